@@ -19,6 +19,7 @@
 
 #include "analyzer.h"
 #include "cansock.h"
+#include "canif.h"
 #include "capture.h"
 #include "input.h"
 #include "logread.h"
@@ -333,8 +334,17 @@ static void signal_ready(int fd)
     close(fd);
 }
 
+/* A warning when a real controller is not error-active (frames may be missing). */
+static void check_controller(const char *iface, const struct canif_status *cs, const char *when)
+{
+    if (cs->state == CANIF_STATE_NA || cs->state == CANIF_ERROR_ACTIVE)
+        return;
+    fprintf(stderr, "gyro-analyze: %s: warning: controller %s %s (frames may be missing)\n",
+            iface, canif_state_name(cs->state), when);
+}
+
 static int capture_live(struct config *cf, struct stream *st, uint64_t samples,
-                        int64_t *drops)
+                        int64_t *drops, struct canif_status *ctrl)
 {
     struct capture_options co = {.samples = samples, .idle_ms = cf->idle_ms,
                                  .start_ms = cf->start_ms};
@@ -346,10 +356,14 @@ static int capture_live(struct config *cf, struct stream *st, uint64_t samples,
                 strerror(-fd), cansock_hint(fd));
         return SOURCE_UNREADABLE;
     }
+    if (canif_status(cf->iface, ctrl) == 0)
+        check_controller(cf->iface, ctrl, "before the capture");
     signal_ready(cf->ready_fd);
     err = capture_run(fd, st, &co, &stop_flag, &cs);
     *drops = cansock_drops(fd);
     cansock_close(fd);
+    if (canif_status(cf->iface, ctrl) == 0)
+        check_controller(cf->iface, ctrl, "at the end of the capture");
     if (!cf->quiet)
         fprintf(stderr, "gyro-analyze: %s: %llu frames in %llu batches, ended by %s\n",
                 cf->iface, (unsigned long long)cs.frames, (unsigned long long)cs.batches,
@@ -413,7 +427,7 @@ static int write_outputs(const struct config *cf, const struct report *rep)
 }
 
 static int finish(struct config *cf, const struct scene *sc, struct stream *st, int64_t drops,
-                  int src_status)
+                  const struct canif_status *ctrl, int src_status)
 {
     static struct analyzer_results res;
     struct report rep;
@@ -427,6 +441,7 @@ static int finish(struct config *cf, const struct scene *sc, struct stream *st, 
         fprintf(stderr, "gyro-analyze: out of memory while closing the stream\n");
     analyzer_run(sc, st, &cf->ao, &res, &rep);
     rep.drops = drops;
+    rep.controller = ctrl;
     if (write_outputs(cf, &rep))
         return 3;
     int code = analyzer_exit_code(&rep);
@@ -474,6 +489,7 @@ static int analyze_file(struct config *cf, const struct scene *sc)
 static int analyze_bus(struct config *cf, const struct scene *sc)
 {
     static struct stream st;
+    struct canif_status ctrl = {.state = CANIF_STATE_NA};
     int64_t drops = -1;
     int status;
 
@@ -481,11 +497,11 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: cannot set up the stream\n", cf->scene_path);
         return 2;
     }
-    status = cf->iface ? capture_live(cf, &st, sc->samples, &drops) : read_log(cf, &st);
+    status = cf->iface ? capture_live(cf, &st, sc->samples, &drops, &ctrl) : read_log(cf, &st);
     if (status == SOURCE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)
-        status = finish(cf, sc, &st, drops, status);
+        status = finish(cf, sc, &st, drops, cf->iface ? &ctrl : NULL, status);
     stream_free(&st);
     return status;
 }

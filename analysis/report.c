@@ -91,7 +91,12 @@ static void text_bus(FILE *f, const struct report *r)
         fprintf(f, "%lld", (long long)r->drops);
     else
         fprintf(f, "n/a");
-    fprintf(f, ", end of run %s\n", r->st->ended ? "seen" : "not seen");
+    fprintf(f, ", end of run %s", r->st->ended ? "seen" : "not seen");
+    if (r->controller && r->controller->state == CANIF_STATE_NA)
+        fprintf(f, ", controller n/a (virtual interface)");
+    else if (r->controller)
+        fprintf(f, ", controller %s", canif_state_name(r->controller->state));
+    fprintf(f, "\n");
 }
 
 int report_text(FILE *f, const struct report *r)
@@ -221,6 +226,9 @@ static json_t *json_bus(const struct report *r)
                             "end_samples", (json_int_t)r->st->end.samples);
     json_object_set_new(bus, "socket_drops",
                         r->drops >= 0 ? json_integer((json_int_t)r->drops) : json_null());
+    json_object_set_new(bus, "controller_state",
+                        r->controller ? json_string(canif_state_name(r->controller->state))
+                                      : json_null());
     return bus;
 }
 

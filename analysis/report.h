@@ -42,6 +42,7 @@
 #include <stdio.h>
 
 #include "analyze.h"
+#include "canif.h"
 #include "stream.h"
 
 #define REPORT_SCHEMA_VERSION 1
@@ -65,6 +66,8 @@ struct report {
     const struct stream *st;        /* NULL for records from files */
     const char *fit;                /* "scene", "auto" or "slope" */
     int64_t drops;                  /* socket drops, < 0 when not applicable */
+    const struct canif_status *controller; /* live capture: the controller at the end
+                                              (state n/a on vcan); NULL for a log */
     size_t ngyros;
     struct report_gyro g[STREAM_MAX_GYROS];
     enum verdict verdict;

@@ -23,6 +23,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "busload.h"
+#include "canif.h"
 #include "canlog.h"
 #include "cansock.h"
 #include "scene.h"
@@ -325,21 +326,45 @@ static int close_sink(struct sink *s)
 }
 
 /*
+ * The bit rate of the load check, and where it came from (written to @why): --bitrate,
+ * else the interface's configured bit rate (libsocketcan, a real controller), else the
+ * scene's (a virtual bus, or a log).
+ */
+static double bus_bitrate(const struct config *cf, const struct scene *sc, char *why,
+                          size_t size)
+{
+    uint32_t bps;
+
+    if (cf->bitrate > 0) {
+        snprintf(why, size, "--bitrate");
+        return cf->bitrate;
+    }
+    if (cf->iface && canif_bitrate(cf->iface, &bps) == 0) {
+        snprintf(why, size, "%s's controller", cf->iface);
+        return (double)bps;
+    }
+    snprintf(why, size, "the scene%s", cf->iface ? ", the interface has no bit timing" : "");
+    return sc->bitrate_bps;
+}
+
+/*
  * The bus budget: the scene's worst-case load at the bus bit rate. Refuses (2) a scene
  * that does not fit when sending on a bus; with a log only says so. The one-line budget
  * goes to @line for the summary.
  */
 static int check_bus(const struct config *cf, const struct scene *sc, char *line, size_t size)
 {
-    char msg[BUSLOAD_MSG_MAX];
+    char msg[BUSLOAD_MSG_MAX], why[64];
     struct busload_result bl;
-    double bitrate = cf->bitrate > 0 ? cf->bitrate : sc->bitrate_bps;
+    double bitrate = bus_bitrate(cf, sc, why, sizeof why);
 
     if (busload_scene(sc, bitrate, &bl)) {
         fprintf(stderr, "gyro-sim: %s: no bus budget at %g bit/s\n", cf->scene_path, bitrate);
         return 2;
     }
     busload_format(&bl, line, size);
+    size_t len = strlen(line);
+    snprintf(line + len, size - len, " (bit rate from %s)", why);
     if (busload_fits(&bl, msg, sizeof msg))
         return 0;
     if (cf->out) {

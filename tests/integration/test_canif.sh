@@ -1,0 +1,107 @@
+#!/bin/bash
+# test_canif.sh - a real CAN controller driver: the kernel's slcan (serial-line CAN)
+# driver on a pseudo-terminal, whose far end (slcan_pty.py) records what the driver
+# transmits. Unlike vcan it has bit timing and a controller state, read through
+# libsocketcan (bench/canif.c):
+#   - gyro-sim takes the bus bit rate from the controller (`ip link set slcan0 type can
+#     bitrate 250000`) and refuses a scene that does not fit at 20 kbit/s;
+#   - gyro-analyze captures on slcan0 (the CAN core's local loopback) and reports the
+#     controller state, error-active;
+#   - the frames the driver wrote to the tty (SLCAN ASCII) are byte for byte those of
+#     gyro-sim --out with the same seed.
+# Runs as root inside ./vcan-setup (the sandbox insmods slcan.ko from the UML modules;
+# a native kernel needs modprobe slcan).
+set -u
+cd "$(dirname "$0")/../.." || exit 2
+. tests/integration/lib.sh
+scratch
+BIN=${GB_BIN:-bin}
+IF=slcan0
+
+load_slcan() {
+  [ -d /sys/module/slcan ] && return 0
+  local ko=/usr/lib/uml/modules/$(uname -r)/kernel/drivers/net/can/slcan/slcan.ko
+  if [ -f "$ko" ]; then insmod "$ko"; else modprobe slcan; fi
+}
+if ! load_slcan 2>"$T_DIR/mod.err"; then
+  not_ok "load the slcan driver: $(cat "$T_DIR/mod.err")"
+  summary test_canif
+  exit
+fi
+ok "slcan driver loaded"
+
+cat >"$T_DIR/s.ini" <<'INI'
+[scene]
+rate     = 256 Hz
+duration = 10 s
+seed     = 5
+[gyro X]
+can_id   = 0x250
+N        = 0.05 deg/sqrt(s)
+INI
+
+/usr/bin/python3 tests/integration/slcan_pty.py "$IF" "$T_DIR/tty.out" "$T_DIR/ready" &
+pty_pid=$!
+for _ in $(seq 50); do [ -s "$T_DIR/ready" ] && break; sleep 0.1; done
+check "slcand attached $IF to a pty (rc $(cat "$T_DIR/ready" 2>/dev/null))" \
+  [ "$(cat "$T_DIR/ready" 2>/dev/null)" = 0 ]
+
+# 20 kbit/s: 256 frames/s of a 135-bit worst-case frame is 173 %: refused.
+ip link set "$IF" down
+ip link set "$IF" type can bitrate 20000 && ip link set "$IF" up
+"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --fast >/dev/null 2>"$T_DIR/slow.err"
+st=$?
+cat "$T_DIR/slow.err"
+check "at 20 kbit/s (from the controller) the scene is refused, exit 2 (got $st)" [ "$st" -eq 2 ]
+check "the refusal names the controller's bit rate" \
+  grep -q "of 20 kbit/s.*bit rate from $IF's controller" "$T_DIR/slow.err"
+
+ip link set "$IF" down
+ip link set "$IF" type can bitrate 250000 && ip link set "$IF" up
+echo "# $(ip -details link show "$IF" | grep -E 'state|bitrate' | tr -s ' \t' ' ' | tr '\n' ';')"
+"$BIN/gyro-analyze" --scene "$T_DIR/s.ini" --iface "$IF" --report "$T_DIR/r.json" \
+  --idle 3 >"$T_DIR/an.txt" 2>&1 &
+an_pid=$!
+sleep 1
+"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --fast 2>"$T_DIR/sim.err"
+sim_st=$?
+wait "$an_pid"
+an_st=$?
+cat "$T_DIR/sim.err"
+check "gyro-sim on $IF exits 0 (got $sim_st)" [ "$sim_st" -eq 0 ]
+check "gyro-sim took 250 kbit/s from the controller" \
+  grep -q "of 250 kbit/s.*bit rate from $IF's controller" "$T_DIR/sim.err"
+check "gyro-analyze on $IF exits 0 (got $an_st)" [ "$an_st" -eq 0 ]
+if [ -s "$T_DIR/r.json" ]; then
+  check "report: controller error-active" \
+    [ "$(json "$T_DIR/r.json" "r['bus']['controller_state']")" = error-active ]
+  check "report: 2560 frames, 0 lost" \
+    [ "$(json "$T_DIR/r.json" "(r['gyros'][0]['frames'], r['gyros'][0]['lost_samples'])")" = "(2560, 0)" ]
+else
+  not_ok "gyro-analyze wrote no report"
+fi
+grep -q 'controller error-active' "$T_DIR/an.txt" && ok "text report names the controller state" ||
+  { cat "$T_DIR/an.txt"; not_ok "text report names the controller state"; }
+
+sleep 0.5
+kill -TERM "$pty_pid"
+wait "$pty_pid"
+# The driver's SLCAN lines (t + 3 hex id + length + data) against the log of the same run.
+"$BIN/gyro-sim" "$T_DIR/s.ini" --out "$T_DIR/ref.log" --quiet
+tr '\r' '\n' <"$T_DIR/tty.out" | sed -n 's/^t\([0-9A-F]\{3\}\)8\([0-9A-F]\{16\}\)$/\1#\2/p' \
+  | tr 'A-F' 'a-f' >"$T_DIR/tty.frames"
+awk '{ print tolower($3) }' "$T_DIR/ref.log" | sed 's/^0*\([0-9a-f]\{3\}#\)/\1/' >"$T_DIR/ref.frames"
+n_tty=$(wc -l <"$T_DIR/tty.frames")
+check "the driver transmitted 2561 frames on the tty (got $n_tty)" [ "$n_tty" -eq 2561 ]
+check "the tty frames equal gyro-sim --out's, byte for byte" \
+  cmp -s "$T_DIR/tty.frames" "$T_DIR/ref.frames"
+check "the driver opened the adapter at 250 kbit/s (SLCAN 'S5')" \
+  grep -q $'S5\r' "$T_DIR/tty.out"
+
+# A virtual interface has no bit timing: the scene's bit rate is used, and said so.
+if [ -d /sys/class/net/vcan0 ]; then
+  "$BIN/gyro-sim" "$T_DIR/s.ini" --iface vcan0 --fast 2>"$T_DIR/v.err"
+  check "on vcan0 gyro-sim uses the scene's bit rate and says why" \
+    grep -q "of 500 kbit/s.*bit rate from the scene, the interface has no bit timing" "$T_DIR/v.err"
+fi
+summary test_canif
