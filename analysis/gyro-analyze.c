@@ -396,8 +396,10 @@ static void check_controller(const char *iface, const struct canif_status *cs, c
 {
     if (cs->state == CANIF_STATE_NA || cs->state == CANIF_ERROR_ACTIVE)
         return;
-    fprintf(stderr, "gyro-analyze: %s: warning: controller %s %s (frames may be missing)\n", iface,
-            canif_state_name(cs->state), when);
+    fprintf(stderr,
+            "gyro-analyze: %s: warning: controller %s %s, tx errors %u, rx errors %u (frames "
+            "may be missing)\n",
+            iface, canif_state_name(cs->state), when, cs->txerr, cs->rxerr);
 }
 
 static int capture_live(struct config *cf, struct stream *st, uint64_t samples, int64_t *drops,

@@ -99,6 +99,8 @@ static void text_bus(FILE *f, const struct report *r)
         fprintf(f, ", controller n/a (virtual interface)");
     else if (r->controller)
         fprintf(f, ", controller %s", canif_state_name(r->controller->state));
+    if (r->controller && r->controller->has_berr)
+        fprintf(f, " (tx errors %u, rx errors %u)", r->controller->txerr, r->controller->rxerr);
     fprintf(f, "\n");
 }
 
@@ -231,6 +233,9 @@ static json_t *json_bus(const struct report *r)
     json_object_set_new(bus, "controller_state",
                         r->controller ? json_string(canif_state_name(r->controller->state))
                                       : json_null());
+    const struct canif_status *c = r->controller;
+    json_object_set_new(bus, "tx_errors", c && c->has_berr ? json_integer(c->txerr) : json_null());
+    json_object_set_new(bus, "rx_errors", c && c->has_berr ? json_integer(c->rxerr) : json_null());
     return bus;
 }
 

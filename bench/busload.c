@@ -4,6 +4,7 @@
 #include "busload.h"
 
 #include "scene.h"
+#include "units.h"
 
 #include <errno.h>
 #include <math.h>
@@ -218,4 +219,25 @@ bool busload_fits(const struct busload_result *res, char *msg, size_t msgsz)
         msg[len] = '\0';
     }
     return res->fits && res->load <= BUSLOAD_LIMIT;
+}
+
+int busload_parse_bitrate(const char *text, double *bps)
+{
+    const char *why = "";
+    char *end;
+    double v;
+
+    if (!text || !bps)
+        return -EINVAL;
+    errno = 0;
+    v = strtod(text, &end);
+    if (end != text && errno == 0 && (*end == 'k' || *end == 'M') && end[1] == '\0')
+        v *= *end == 'k' ? 1e3 : 1e6;
+    else if (end == text || errno || *end)
+        if (unit_parse(text, UNIT_BITRATE, &v, &why) != 0)
+            return -EINVAL;
+    if (!(v >= BUSLOAD_MIN_BITRATE && v <= BUSLOAD_MAX_BITRATE))
+        return -EINVAL;
+    *bps = v;
+    return 0;
 }

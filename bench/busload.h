@@ -133,4 +133,12 @@ int busload_format(const struct busload_result *res, char *buf, size_t size);
  */
 bool busload_fits(const struct busload_result *res, char *msg, size_t msgsz);
 
+/**
+ * busload_parse_bitrate() - a bit rate as users write it: plain bit/s ("500000"), with
+ * vcan-setup's suffixes ("250k", "1M") or with a unit ("500 kbit/s", units.h).
+ * Return: 0, or -EINVAL when it is none of these or outside BUSLOAD_MIN_BITRATE ..
+ * BUSLOAD_MAX_BITRATE (10 kbit/s .. 1 Mbit/s); @bps is written only on success.
+ */
+int busload_parse_bitrate(const char *text, double *bps);
+
 #endif

@@ -4,6 +4,11 @@
  * analyzer's verdict.
  *
  *   gyro-bench run SCENE [--iface IFACE] [--report FILE.json] [--seed N] [--fast|--speed X]
+ *                        [--bitrate BPS] [--restart-ms MS]
+ *
+ * On a real controller (canif.h) --bitrate and --restart-ms configure it and bring it up
+ * before the nodes start (CAP_NET_ADMIN); on a virtual interface it says they do not
+ * apply, and --bitrate only sets the simulator's load check.
  *
  * Exit status: the analyzer's (0 pass, 1 a verdict fails, 2 usage/scene, 3 I/O or bus);
  * when the simulator failed: 2 if it refused the scene (usage, scene, bus budget), else 3.
@@ -19,11 +24,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "busload.h"
+#include "canif.h"
+
 #define MAX_ARGS 32
 
 struct config {
     const char *scene, *iface, *report, *seed, *speed, *bootstrap, *bitrate;
     int fast, quiet;
+    int restart_ms; /* --restart-ms, -1 when not given */
+    int controller; /* a real controller was configured */
 };
 
 static volatile sig_atomic_t got_signal;
@@ -43,7 +53,9 @@ static void usage(FILE *f)
             "      --fast           simulator unpaced (as fast as the bus takes frames)\n"
             "      --speed X        simulator paced at X times real time (default 1)\n"
             "      --bootstrap R    replicas for the coefficient intervals (default 200)\n"
-            "      --bitrate BPS    bus bit rate for the simulator's load check\n"
+            "      --bitrate BPS    bus bit rate (500000, 250k, '500 kbit/s'): set on a real\n"
+            "                       controller, and the simulator's load check\n"
+            "      --restart-ms MS  a real controller restarts MS ms after bus-off (0: never)\n"
             "  -q, --quiet          no summaries from the two nodes\n"
             "  -h, --help, --version\n"
             "exit: the analyzer's: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene,\n"
@@ -53,17 +65,13 @@ static void usage(FILE *f)
 
 static int parse_args(int argc, char **argv, struct config *cf)
 {
-    static const struct option opts[] = {{"iface", required_argument, 0, 'i'},
-                                         {"report", required_argument, 0, 'r'},
-                                         {"seed", required_argument, 0, 'S'},
-                                         {"fast", no_argument, 0, 'F'},
-                                         {"speed", required_argument, 0, 'X'},
-                                         {"bootstrap", required_argument, 0, 'B'},
-                                         {"bitrate", required_argument, 0, 'R'},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {
+        {"iface", required_argument, 0, 'i'},   {"report", required_argument, 0, 'r'},
+        {"seed", required_argument, 0, 'S'},    {"fast", no_argument, 0, 'F'},
+        {"speed", required_argument, 0, 'X'},   {"bootstrap", required_argument, 0, 'B'},
+        {"bitrate", required_argument, 0, 'R'}, {"restart-ms", required_argument, 0, 'M'},
+        {"quiet", no_argument, 0, 'q'},         {"help", no_argument, 0, 'h'},
+        {"version", no_argument, 0, 'V'},       {0, 0, 0, 0}};
     int c;
 
     while ((c = getopt_long(argc, argv, "i:r:qh", opts, NULL)) != -1) {
@@ -89,6 +97,14 @@ static int parse_args(int argc, char **argv, struct config *cf)
         case 'R':
             cf->bitrate = optarg;
             break;
+        case 'M': {
+            char *end;
+            long v = strtol(optarg, &end, 10);
+            if (end == optarg || *end || v < 0 || v > 600000)
+                return -EINVAL;
+            cf->restart_ms = (int)v;
+            break;
+        }
         case 'q':
             cf->quiet = 1;
             break;
@@ -214,16 +230,59 @@ static pid_t start_sim(const struct config *cf, const char *dir)
     push(argv, &n, "--iface", cf->iface);
     push(argv, &n, "--seed", cf->seed);
     push(argv, &n, "--speed", cf->speed);
-    push(argv, &n, "--bitrate", cf->bitrate);
+    push(argv, &n, "--bitrate", cf->controller ? NULL : cf->bitrate);
     push(argv, &n, cf->fast ? "--fast" : NULL, "");
     push(argv, &n, cf->quiet ? "--quiet" : NULL, "");
     argv[n] = NULL;
     return spawn(path, argv, -1);
 }
 
+/*
+ * A real controller gets --bitrate and --restart-ms and is brought up; a virtual one is
+ * left alone (said so when they were given). Return: 0, or an exit status.
+ */
+static int setup_interface(struct config *cf)
+{
+    double bps = 0;
+    int err;
+
+    if (!cf->bitrate && cf->restart_ms < 0)
+        return 0;
+    if (cf->bitrate && busload_parse_bitrate(cf->bitrate, &bps)) {
+        fprintf(stderr, "gyro-bench: invalid --bitrate '%s' (10 kbit/s .. 1 Mbit/s)\n",
+                cf->bitrate);
+        return 2;
+    }
+    const char *step;
+    err = canif_configure(cf->iface, (uint32_t)bps, cf->restart_ms, &step);
+    if (err == -EOPNOTSUPP) {
+        fprintf(stderr, "gyro-bench: %s: virtual interface: bit rate and state not applicable%s\n",
+                cf->iface, cf->bitrate ? " (--bitrate is the simulator's load check only)" : "");
+        return 0;
+    }
+    if (err == -EPERM) {
+        fprintf(stderr,
+                "gyro-bench: %s: configuring the controller needs CAP_NET_ADMIN (run as root, or "
+                "set it up with ip link and leave out --bitrate/--restart-ms)\n",
+                cf->iface);
+        return 3;
+    }
+    if (err) {
+        fprintf(stderr, "gyro-bench: %s: the driver refused the %s step%s\n", cf->iface, step,
+                err == -EINVAL ? " (a setting it does not support)" : "");
+        return 3;
+    }
+    cf->controller = 1; /* the simulator reads the bit rate from it */
+    if (!cf->quiet)
+        fprintf(stderr, "gyro-bench: %s: controller up%s%s%s\n", cf->iface,
+                cf->bitrate ? " at " : "", cf->bitrate ? cf->bitrate : "",
+                cf->restart_ms >= 0 ? ", restart after bus-off set" : "");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    struct config cf = {.iface = "vcan0"};
+    struct config cf = {.iface = "vcan0", .restart_ms = -1};
     struct sigaction sa = {.sa_handler = on_signal};
     char dir[PATH_MAX];
 
@@ -235,6 +294,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "gyro-bench: cannot find my own directory\n");
         return 3;
     }
+    int st = setup_interface(&cf);
+    if (st)
+        return st;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     pid_t an = start_analyzer(&cf, dir);

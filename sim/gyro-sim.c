@@ -77,8 +77,8 @@ static void usage(FILE *f)
             "      --no-end        do not send the end-of-run frame\n"
             "      --truth FILE    per sample and gyro, the true rate and every injected\n"
             "                      component (CSV: " TRUTH_COLUMNS ")\n"
-            "      --bitrate BPS   bus bit rate for the load check, bit/s or with a unit\n"
-            "                      (500000, '500 kbit/s'; default: the scene's bitrate);\n"
+            "      --bitrate BPS   bus bit rate for the load check: 500000, 250k, '500 kbit/s'\n"
+            "                      (default: the controller's, else the scene's bitrate);\n"
             "                      a scene above 80 %% worst-case load is refused on a bus\n"
             "  -q, --quiet         no summary on stderr\n"
             "  -h, --help, --version\n"
@@ -102,18 +102,6 @@ static int parse_seed(const char *s, uint64_t *v)
         return -EINVAL;
     *v = strtoull(s, &end, 0);
     return (end == s || *end || errno) ? -EINVAL : 0;
-}
-
-/* A bit rate: a plain number of bit/s, or a number with a unit ("500 kbit/s"). */
-static int parse_bitrate(const char *s, double *v)
-{
-    const char *why = "";
-
-    if (parse_double(s, BUSLOAD_MIN_BITRATE, BUSLOAD_MAX_BITRATE, v) == 0)
-        return 0;
-    if (unit_parse(s, UNIT_BITRATE, v, &why) != 0)
-        return -EINVAL;
-    return *v >= BUSLOAD_MIN_BITRATE && *v <= BUSLOAD_MAX_BITRATE ? 0 : -EINVAL;
 }
 
 enum {
@@ -158,7 +146,7 @@ static int parse_opt(int c, const char *arg, struct config *cf)
         cf->no_end = 1;
         return 0;
     case OPT_BITRATE:
-        return parse_bitrate(arg, &cf->bitrate);
+        return busload_parse_bitrate(arg, &cf->bitrate);
     case OPT_TRUTH:
         cf->truth = arg;
         return 0;

@@ -3,8 +3,9 @@
 # driver on a pseudo-terminal, whose far end (slcan_pty.py) records what the driver
 # transmits. Unlike vcan it has bit timing and a controller state, read through
 # libsocketcan (bench/canif.c):
-#   - gyro-sim takes the bus bit rate from the controller (`ip link set slcan0 type can
-#     bitrate 250000`) and refuses a scene that does not fit at 20 kbit/s;
+#   - gyro-bench --bitrate/--restart-ms configures the controller (as root; unprivileged
+#     it says CAP_NET_ADMIN and exits 3), gyro-sim takes the bus bit rate from it and
+#     refuses a scene that does not fit at 20 kbit/s;
 #   - gyro-analyze captures on slcan0 (the CAN core's local loopback) and reports the
 #     controller state, error-active;
 #   - the frames the driver wrote to the tty (SLCAN ASCII) are byte for byte those of
@@ -46,32 +47,46 @@ for _ in $(seq 50); do [ -s "$T_DIR/ready" ] && break; sleep 0.1; done
 check "slcand attached $IF to a pty (rc $(cat "$T_DIR/ready" 2>/dev/null))" \
   [ "$(cat "$T_DIR/ready" 2>/dev/null)" = 0 ]
 
-# 20 kbit/s: 256 frames/s of a 135-bit worst-case frame is 173 %: refused.
-ip link set "$IF" down
-ip link set "$IF" type can bitrate 20000 && ip link set "$IF" up
-"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --fast >/dev/null 2>"$T_DIR/slow.err"
+# gyro-bench configures the controller (libsocketcan) before it starts the nodes.
+# 20 kbit/s: 256 frames/s of a 135-bit worst-case frame is 173 %: the simulator refuses.
+"$BIN/gyro-bench" run "$T_DIR/s.ini" --iface "$IF" --bitrate 20k --fast >/dev/null 2>"$T_DIR/slow.err"
 st=$?
 cat "$T_DIR/slow.err"
-check "at 20 kbit/s (from the controller) the scene is refused, exit 2 (got $st)" [ "$st" -eq 2 ]
+check "gyro-bench --bitrate 20k: the scene is refused, exit 2 (got $st)" [ "$st" -eq 2 ]
 check "the refusal names the controller's bit rate" \
   grep -q "of 20 kbit/s.*bit rate from $IF's controller" "$T_DIR/slow.err"
 
-ip link set "$IF" down
-ip link set "$IF" type can bitrate 250000 && ip link set "$IF" up
-echo "# $(ip -details link show "$IF" | grep -E 'state|bitrate' | tr -s ' \t' ' ' | tr '\n' ';')"
-"$BIN/gyro-analyze" --scene "$T_DIR/s.ini" --iface "$IF" --report "$T_DIR/r.json" \
-  --idle 3 >"$T_DIR/an.txt" 2>&1 &
-an_pid=$!
-sleep 1
-"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --fast 2>"$T_DIR/sim.err"
-sim_st=$?
-wait "$an_pid"
-an_st=$?
+# Unprivileged, the controller cannot be configured: said so, exit 3, nothing started.
+if command -v setpriv >/dev/null; then
+  setpriv --reuid=65534 --regid=65534 --clear-groups "$BIN/gyro-bench" run "$T_DIR/s.ini" \
+    --iface "$IF" --bitrate 250k --fast >/dev/null 2>"$T_DIR/perm.err"
+  st=$?
+  cat "$T_DIR/perm.err"
+  check "unprivileged gyro-bench --bitrate: exit 3 naming CAP_NET_ADMIN (got $st)" \
+    [ "$st" -eq 3 ] && grep -q CAP_NET_ADMIN "$T_DIR/perm.err"
+fi
+
+# slcan has no restart after bus-off: the driver refuses restart-ms, said so, exit 3,
+# and the controller is up again.
+"$BIN/gyro-bench" run "$T_DIR/s.ini" --iface "$IF" --restart-ms 100 --fast >/dev/null \
+  2>"$T_DIR/rs.err"
+st=$?
+cat "$T_DIR/rs.err"
+check "slcan refuses --restart-ms: exit 3 naming the step (got $st)" \
+  [ "$st" -eq 3 ] && grep -q "refused the restart-ms step" "$T_DIR/rs.err"
+check "the controller is up again after the refusal" \
+  grep -q "state UP" <<<"$(ip link show "$IF")"
+
+"$BIN/gyro-bench" run "$T_DIR/s.ini" --iface "$IF" --bitrate 250k --fast \
+  --report "$T_DIR/r.json" >"$T_DIR/an.txt" 2>"$T_DIR/sim.err"
+st=$?
 cat "$T_DIR/sim.err"
-check "gyro-sim on $IF exits 0 (got $sim_st)" [ "$sim_st" -eq 0 ]
+details=$(ip -details link show "$IF" | tr -s ' \t' ' ' | tr '\n' ';')
+echo "# $details"
+check "gyro-bench on $IF exits 0 (got $st)" [ "$st" -eq 0 ]
+check "the controller is up at 250 kbit/s" grep -q "state UP.*bitrate 250000[ ;]" <<<"$details"
 check "gyro-sim took 250 kbit/s from the controller" \
   grep -q "of 250 kbit/s.*bit rate from $IF's controller" "$T_DIR/sim.err"
-check "gyro-analyze on $IF exits 0 (got $an_st)" [ "$an_st" -eq 0 ]
 if [ -s "$T_DIR/r.json" ]; then
   check "report: controller error-active" \
     [ "$(json "$T_DIR/r.json" "r['bus']['controller_state']")" = error-active ]
@@ -82,6 +97,7 @@ else
 fi
 grep -q 'controller error-active' "$T_DIR/an.txt" && ok "text report names the controller state" ||
   { cat "$T_DIR/an.txt"; not_ok "text report names the controller state"; }
+check "no libsocketcan chatter on stderr" fails grep -q berr_counter "$T_DIR/sim.err"
 
 sleep 0.5
 kill -TERM "$pty_pid"
@@ -100,6 +116,12 @@ check "the driver opened the adapter at 250 kbit/s (SLCAN 'S5')" \
 
 # A virtual interface has no bit timing: the scene's bit rate is used, and said so.
 if [ -d /sys/class/net/vcan0 ]; then
+  "$BIN/gyro-bench" run "$T_DIR/s.ini" --iface vcan0 --restart-ms 100 --fast --quiet \
+    >/dev/null 2>"$T_DIR/v.err"
+  st=$?
+  cat "$T_DIR/v.err"
+  check "gyro-bench on vcan0 with --restart-ms says it does not apply and carries on (exit $st)" \
+    [ "$st" -eq 0 ] && grep -q "vcan0: virtual interface: bit rate and state not applicable" "$T_DIR/v.err"
   "$BIN/gyro-sim" "$T_DIR/s.ini" --iface vcan0 --fast 2>"$T_DIR/v.err"
   check "on vcan0 gyro-sim uses the scene's bit rate and says why" \
     grep -q "of 500 kbit/s.*bit rate from the scene, the interface has no bit timing" "$T_DIR/v.err"

@@ -334,6 +334,33 @@ static void test_busload_bad_arguments(void **state)
     assert_string_equal(msg, "bus loa");
 }
 
+static void test_busload_parse_bitrate(void **state)
+{
+    static const struct {
+        const char *text;
+        double bps; /* 0: refused */
+    } cases[] = {
+        {"500000", 500e3}, {"250k", 250e3}, {"1M", 1e6}, {"500 kbit/s", 500e3},
+        {"1 Mbit/s", 1e6}, {"10000", 10e3}, {"9999", 0}, {"2M", 0},
+        {"250 K", 0},      {"250kk", 0},    {"", 0},     {"k", 0},
+        {"500 kbit", 0},   {"-250k", 0},    {"nan", 0},  {"125e3", 125e3},
+    };
+    (void)state;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double v = -1;
+        int r = busload_parse_bitrate(cases[i].text, &v);
+        if (cases[i].bps > 0) {
+            assert_int_equal(r, 0);
+            assert_true(v == cases[i].bps);
+        } else {
+            assert_int_equal(r, -EINVAL);
+            assert_true(v == -1); /* untouched */
+        }
+    }
+    assert_int_equal(busload_parse_bitrate(NULL, &(double){0}), -EINVAL);
+    assert_int_equal(busload_parse_bitrate("250k", NULL), -EINVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +374,7 @@ int main(void)
         cmocka_unit_test(test_busload_limit_boundary),
         cmocka_unit_test(test_busload_smpl_prd_suggestion),
         cmocka_unit_test(test_busload_bad_arguments),
+        cmocka_unit_test(test_busload_parse_bitrate),
     };
     return cmocka_run_group_tests_name("busload", tests, NULL, NULL);
 }

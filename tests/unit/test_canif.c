@@ -45,6 +45,23 @@ static void test_canif_not_a_controller(void **state)
     assert_int_equal(st.state, CANIF_STATE_NA);
 }
 
+static void test_canif_configure_paths(void **state)
+{
+    const char *step = "x";
+    unsigned tx = 7, rx = 7;
+    (void)state;
+    /* lo is not a controller: nothing to configure, nothing changed */
+    assert_int_equal(canif_configure("lo", 250000, 100, &step), -EOPNOTSUPP);
+    assert_string_equal(step, "");
+    assert_int_equal(canif_configure("gbnosuch0", 250000, -1, NULL), -ENODEV);
+    assert_int_equal(canif_configure("", 0, -1, NULL), -EINVAL);
+    assert_int_equal(canif_restart("lo"), -EOPNOTSUPP);
+    assert_int_equal(canif_restart("gbnosuch0"), -ENODEV);
+    assert_int_equal(canif_berr("lo", &tx, &rx), -EOPNOTSUPP);
+    assert_int_equal(tx, 7);
+    assert_int_equal(canif_berr("lo", NULL, &rx), -EINVAL);
+}
+
 static void test_canif_state_names(void **state)
 {
     (void)state;
@@ -61,6 +78,7 @@ int main(void)
         cmocka_unit_test(test_canif_unknown_interface),
         cmocka_unit_test(test_canif_bad_arguments),
         cmocka_unit_test(test_canif_not_a_controller),
+        cmocka_unit_test(test_canif_configure_paths),
         cmocka_unit_test(test_canif_state_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
