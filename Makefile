@@ -9,7 +9,7 @@
 # Libraries come from pkg-config; every object lands in build/, binaries in bin/.
 
 CC       ?= cc
-PKGS     := gsl jansson inih libsocketcan
+PKGS     := gsl jansson inih libsocketcan libxml-2.0
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null)

@@ -22,6 +22,7 @@
 #include "canif.h"
 #include "capture.h"
 #include "input.h"
+#include "junit.h"
 #include "logread.h"
 #include "scene.h"
 #include "stream.h"
@@ -39,7 +40,8 @@ static void on_signal(int sig)
 }
 
 struct config {
-    const char *scene_path, *iface, *log, *report, *avar_out;
+    const char *scene_path, *iface, *log, *report, *avar_out, *junit;
+    int json_stdout; /* --json */
     const char *file; /* --csv or --raw */
     const char *gyro; /* --gyro: the scene gyro a file record is compared with */
     struct input_options in;
@@ -73,6 +75,8 @@ static void usage(FILE *f)
             "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default all)\n"
             "  -r, --report FILE      write the JSON report there\n"
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
+            "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
+            "      --json             the JSON report on stdout instead of the table\n"
             "      --seed N           the run's seed, for the report (default: the scene's)\n"
             "      --taus GRID        tau grid: octave (default), decade (1-2-5), K/decade,\n"
             "                         all, or a list of tau in seconds (0.1,1,10); the stop is\n"
@@ -165,7 +169,9 @@ enum {
     OPT_GYRO,
     OPT_FIT,
     OPT_TERMS,
-    OPT_AVAR_OUT
+    OPT_AVAR_OUT,
+    OPT_JUNIT,
+    OPT_JSON
 };
 
 static int parse_terms(const char *s, unsigned *mask)
@@ -300,6 +306,12 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_AVAR_OUT:
         cf->avar_out = arg;
         return 0;
+    case OPT_JUNIT:
+        cf->junit = arg;
+        return 0;
+    case OPT_JSON:
+        cf->json_stdout = 1;
+        return 0;
     default:
         return parse_input_opt(c, arg, cf);
     }
@@ -360,6 +372,8 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"fit", required_argument, 0, OPT_FIT},
                                          {"terms", required_argument, 0, OPT_TERMS},
                                          {"avar-out", required_argument, 0, OPT_AVAR_OUT},
+                                         {"junit", required_argument, 0, OPT_JUNIT},
+                                         {"json", no_argument, 0, OPT_JSON},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;
@@ -472,8 +486,17 @@ static int open_stream(const struct scene *sc, struct stream *st)
 static int write_outputs(const struct config *cf, const struct report *rep)
 {
     int err;
-    if (!cf->quiet)
+    if (!cf->quiet && !cf->json_stdout)
         report_text(stdout, rep);
+    if (cf->json_stdout && (err = report_json_write("-", rep)) != 0) {
+        fprintf(stderr, "gyro-analyze: stdout: cannot write the report: %s\n", strerror(-err));
+        return -1;
+    }
+    if (cf->junit && (err = junit_write(cf->junit, rep)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: cannot write the JUnit report: %s\n", cf->junit,
+                strerror(-err));
+        return -1;
+    }
     if (cf->report && (err = report_json_write(cf->report, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the report: %s\n", cf->report,
                 strerror(-err));

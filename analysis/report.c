@@ -254,21 +254,44 @@ static json_t *json_report(const struct report *r)
     return root;
 }
 
+/* The document and a final newline to @f. Return: 0 or -EIO. */
+static int json_put(json_t *root, FILE *f)
+{
+    return json_dumpf(root, f, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0 ||
+                   fputc('\n', f) == EOF
+               ? -EIO
+               : 0;
+}
+
 int report_json_write(const char *path, const struct report *r)
 {
     char tmp[4096];
     json_t *root;
-    int err = 0;
+    FILE *f;
+    int err;
 
     if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
         return -ENAMETOOLONG;
     root = json_report(r);
     if (!root)
         return -ENOMEM;
-    errno = 0;
-    if (json_dump_file(root, tmp, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0)
-        err = errno ? -errno : -EIO;
-    else if (rename(tmp, path) != 0)
+    if (strcmp(path, "-") == 0) { /* stdout, for scripts */
+        err = json_put(root, stdout);
+        if (fflush(stdout) != 0)
+            err = -EIO;
+        json_decref(root);
+        return err;
+    }
+    f = fopen(tmp, "w");
+    if (!f) {
+        err = -errno;
+        json_decref(root);
+        return err;
+    }
+    err = json_put(root, f);
+    if (fclose(f) != 0 && !err)
+        err = -EIO;
+    if (!err && rename(tmp, path) != 0)
         err = -errno;
     if (err)
         remove(tmp); /* never leave a half-written report behind */

@@ -81,7 +81,8 @@ const char *report_overall(const struct report *r);
 int report_text(FILE *f, const struct report *r);
 
 /**
- * report_json_write() - the JSON report to @path (written to PATH.tmp, then renamed).
+ * report_json_write() - the JSON report to @path (written to PATH.tmp, then renamed;
+ * "-": to stdout).
  * Return: 0, -ENOMEM, or -errno of the failed file operation.
  */
 int report_json_write(const char *path, const struct report *r);

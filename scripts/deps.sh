@@ -9,9 +9,9 @@
 # Otherwise the exact apt-get line is printed and the script exits 1.
 set -eu
 
-build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev"
+build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
-test_pkgs="$demo_pkgs libcmocka-dev can-utils python3"
+test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;

@@ -1,0 +1,217 @@
+/*
+ * junit.c - the report as JUnit XML through libxml2's text writer (junit.h).
+ */
+#include "junit.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <libxml/xmlwriter.h>
+
+/* Outcome counts of the whole report. */
+struct tally {
+    unsigned tests, failures, errors, skipped;
+};
+
+static void count(const struct report *r, struct tally *t)
+{
+    memset(t, 0, sizeof *t);
+    for (size_t i = 0; i < r->ngyros; i++) {
+        const struct analyze_result *ar = r->g[i].ar;
+        if (!ar) {
+            t->tests++, t->errors++;
+            continue;
+        }
+        for (int k = 0; k < TERM_COUNT; k++) {
+            const struct analyze_term *at = &ar->term[k];
+            if (!at->present)
+                continue;
+            t->tests++;
+            t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE;
+            t->skipped += at->verdict == VERDICT_NONE;
+        }
+    }
+}
+
+static int attr_u(xmlTextWriterPtr w, const char *name, unsigned v)
+{
+    return xmlTextWriterWriteFormatAttribute(w, BAD_CAST name, "%u", v);
+}
+
+static int tally_attrs(xmlTextWriterPtr w, const struct tally *t)
+{
+    return attr_u(w, "tests", t->tests) < 0 || attr_u(w, "failures", t->failures) < 0 ||
+                   attr_u(w, "errors", t->errors) < 0 || attr_u(w, "skipped", t->skipped) < 0
+               ? -1
+               : 0;
+}
+
+static int property(xmlTextWriterPtr w, const char *name, const char *value)
+{
+    if (xmlTextWriterStartElement(w, BAD_CAST "property") < 0 ||
+        xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST name) < 0 ||
+        xmlTextWriterWriteAttribute(w, BAD_CAST "value", BAD_CAST value) < 0)
+        return -1;
+    return xmlTextWriterEndElement(w) < 0 ? -1 : 0;
+}
+
+static int properties(xmlTextWriterPtr w, const struct report *r)
+{
+    char buf[64];
+    int e = xmlTextWriterStartElement(w, BAD_CAST "properties") < 0;
+
+    e = e || property(w, "source", r->source ? r->source : "") < 0;
+    snprintf(buf, sizeof buf, "%llu", (unsigned long long)r->seed);
+    e = e || property(w, "seed", buf) < 0;
+    e = e || property(w, "fit", r->fit ? r->fit : "") < 0;
+    snprintf(buf, sizeof buf, "%g", r->confidence);
+    e = e || property(w, "confidence", buf) < 0;
+    snprintf(buf, sizeof buf, "%u", r->bootstrap);
+    e = e || property(w, "bootstrap_replicas", buf) < 0;
+    e = e || property(w, "verdict", report_overall(r)) < 0;
+    return e || xmlTextWriterEndElement(w) < 0 ? -1 : 0;
+}
+
+/* The failure (or skipped) element of one term, with its numbers in the message. */
+static int term_outcome(xmlTextWriterPtr w, enum term k, const struct analyze_term *at,
+                        double confidence)
+{
+    const char *unit = term_unit(k), *name = term_name(k);
+    char msg[512];
+
+    if (at->verdict == VERDICT_PASS)
+        return 0;
+    if (at->verdict == VERDICT_NONE) {
+        snprintf(msg, sizeof msg, "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] (no injected value)",
+                 name, at->estimate, unit, 100 * confidence, at->lo, at->hi);
+        return xmlTextWriterStartElement(w, BAD_CAST "skipped") < 0 ||
+                       xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST msg) < 0 ||
+                       xmlTextWriterEndElement(w) < 0
+                   ? -1
+                   : 0;
+    }
+    if (at->verdict == VERDICT_FAIL)
+        snprintf(msg, sizeof msg,
+                 "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] %s: effective truth %.4g %s "
+                 "(injected %.4g) outside it",
+                 name, at->estimate, unit, 100 * confidence, at->lo, at->hi, unit, at->effective,
+                 unit, at->injected);
+    else
+        snprintf(msg, sizeof msg,
+                 "%s unidentifiable: %.0f %% interval [%.4g, %.4g] %s is wider than a factor 10 "
+                 "(effective truth %.4g); record needed about %.3g s",
+                 name, 100 * confidence, at->lo, at->hi, unit, at->effective, at->record_needed_s);
+    const char *type = at->verdict == VERDICT_FAIL ? "fail" : "unidentifiable";
+    return xmlTextWriterStartElement(w, BAD_CAST "failure") < 0 ||
+                   xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST type) < 0 ||
+                   xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST msg) < 0 ||
+                   xmlTextWriterWriteString(w, BAD_CAST msg) < 0 || xmlTextWriterEndElement(w) < 0
+               ? -1
+               : 0;
+}
+
+/* Every term's numbers as the testcase's system-out, pass or not. */
+static int term_numbers(xmlTextWriterPtr w, enum term k, const struct analyze_term *at,
+                        double confidence)
+{
+    char msg[512];
+    int n = snprintf(msg, sizeof msg, "%s (%s): estimate %.6g %s, %.0f %% interval [%.6g, %.6g]",
+                     term_name(k), term_describe(k), at->estimate, term_unit(k), 100 * confidence,
+                     at->lo, at->hi);
+    if (at->has_injected)
+        snprintf(msg + n, sizeof msg - (size_t)n, ", injected %.6g, effective truth %.6g; %s",
+                 at->injected, at->effective, verdict_name(at->verdict));
+    return xmlTextWriterWriteElement(w, BAD_CAST "system-out", BAD_CAST msg) < 0 ? -1 : 0;
+}
+
+static int testcase_start(xmlTextWriterPtr w, const char *classname, const char *name)
+{
+    return xmlTextWriterStartElement(w, BAD_CAST "testcase") < 0 ||
+                   xmlTextWriterWriteAttribute(w, BAD_CAST "classname", BAD_CAST classname) < 0 ||
+                   xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST name) < 0 ||
+                   xmlTextWriterWriteAttribute(w, BAD_CAST "time", BAD_CAST "0") < 0
+               ? -1
+               : 0;
+}
+
+static int gyro_cases(xmlTextWriterPtr w, const struct report *r, const struct report_gyro *g)
+{
+    char cls[256];
+
+    snprintf(cls, sizeof cls, "%s.%s", r->scene ? r->scene : "record", g->name);
+    if (!g->ar) {
+        const char *why = g->error ? g->error : "analysis failed";
+        return testcase_start(w, cls, "analysis") < 0 ||
+                       xmlTextWriterStartElement(w, BAD_CAST "error") < 0 ||
+                       xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST "error") < 0 ||
+                       xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST why) < 0 ||
+                       xmlTextWriterEndElement(w) < 0 || xmlTextWriterEndElement(w) < 0
+                   ? -1
+                   : 0;
+    }
+    for (int k = 0; k < TERM_COUNT; k++) {
+        const struct analyze_term *at = &g->ar->term[k];
+        if (!at->present)
+            continue;
+        if (testcase_start(w, cls, term_name((enum term)k)) < 0 ||
+            term_outcome(w, (enum term)k, at, r->confidence) < 0 ||
+            term_numbers(w, (enum term)k, at, r->confidence) < 0 || xmlTextWriterEndElement(w) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int write_doc(xmlTextWriterPtr w, const struct report *r)
+{
+    struct tally t;
+
+    count(r, &t);
+    if (xmlTextWriterSetIndent(w, 1) < 0 ||
+        xmlTextWriterStartDocument(w, NULL, "UTF-8", NULL) < 0 ||
+        xmlTextWriterStartElement(w, BAD_CAST "testsuites") < 0 ||
+        xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST "gyrobench") < 0 ||
+        tally_attrs(w, &t) < 0 || xmlTextWriterStartElement(w, BAD_CAST "testsuite") < 0 ||
+        xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST(r->scene ? r->scene : "record")) <
+            0 ||
+        tally_attrs(w, &t) < 0 || properties(w, r) < 0)
+        return -1;
+    for (size_t i = 0; i < r->ngyros; i++)
+        if (gyro_cases(w, r, &r->g[i]) < 0)
+            return -1;
+    return xmlTextWriterEndDocument(w) < 0 ? -1 : 0; /* closes every open element */
+}
+
+int junit_write(const char *path, const struct report *r)
+{
+    char tmp[4096];
+    int to_stdout = strcmp(path, "-") == 0;
+
+    if (!to_stdout && snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return -ENAMETOOLONG;
+    xmlBufferPtr buf = xmlBufferCreate();
+    xmlTextWriterPtr w = buf ? xmlNewTextWriterMemory(buf, 0) : NULL;
+    if (!w) {
+        xmlBufferFree(buf);
+        return -ENOMEM;
+    }
+    int bad = write_doc(w, r);
+    xmlFreeTextWriter(w); /* flushes into buf */
+    if (bad) {
+        xmlBufferFree(buf);
+        return -ENOMEM;
+    }
+    FILE *f = to_stdout ? stdout : fopen(tmp, "w");
+    int err = f ? 0 : -errno;
+    if (f && fwrite(xmlBufferContent(buf), 1, (size_t)xmlBufferLength(buf), f) !=
+                 (size_t)xmlBufferLength(buf))
+        err = -EIO;
+    if (f && (to_stdout ? fflush(f) : fclose(f)) != 0 && !err)
+        err = -EIO;
+    if (!err && !to_stdout && rename(tmp, path) != 0)
+        err = -errno;
+    if (err && !to_stdout && f)
+        remove(tmp);
+    xmlBufferFree(buf);
+    return err;
+}

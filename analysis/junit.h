@@ -1,0 +1,36 @@
+/*
+ * junit.h - the report as JUnit XML, the format CI servers (Jenkins, GitLab, GitHub
+ * actions' test reporters) show as a test result: one testcase per gyro and term.
+ *
+ *   <testsuites name="gyrobench" tests="4" failures="1" errors="0" skipped="0">
+ *     <testsuite name="quick" tests="4" failures="1" errors="0" skipped="0">
+ *       <properties><property name="source" value="vcan0"/>
+ *                   <property name="seed" value="1"/> ... </properties>
+ *       <testcase classname="quick.X" name="N" time="0">            (pass)
+ *       <testcase classname="quick.X" name="K" time="0">
+ *         <failure type="fail" message="K = 0.131 deg/s/sqrt(s), 95 % interval
+ *           [0.104, 0.164], effective truth 0.1 outside it">...</failure>
+ *       </testcase>
+ *       <testcase classname="quick.Y" name="analysis">             (a gyro not analyzed)
+ *         <error type="error" message="why"/></testcase>
+ *     </testsuite>
+ *   </testsuites>
+ *
+ * A fail and an unidentifiable term are failures (type "fail" / "unidentifiable"), as
+ * they are exit 1; a term without an injected value (characterization) is skipped; a gyro
+ * whose analysis failed is one testcase "analysis" with an error. Every number carries
+ * its unit. Written with libxml2's text writer (escaping is the library's job), to
+ * PATH.tmp and renamed. tests/data/junit.xsd is the schema the tests validate against.
+ */
+#ifndef GB_JUNIT_H
+#define GB_JUNIT_H
+
+#include "report.h"
+
+/**
+ * junit_write() - the report @r as JUnit XML to @path ("-" = stdout).
+ * Return: 0, -ENOMEM, or -errno of the failed file operation (-EIO for a write error).
+ */
+int junit_write(const char *path, const struct report *r);
+
+#endif
