@@ -23,6 +23,7 @@
 #include "capture.h"
 #include "input.h"
 #include "junit.h"
+#include "plot.h"
 #include "logread.h"
 #include "scene.h"
 #include "stream.h"
@@ -40,7 +41,7 @@ static void on_signal(int sig)
 }
 
 struct config {
-    const char *scene_path, *iface, *log, *report, *avar_out, *junit;
+    const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
     int json_stdout; /* --json */
     const char *file; /* --csv or --raw */
     const char *gyro; /* --gyro: the scene gyro a file record is compared with */
@@ -77,6 +78,8 @@ static void usage(FILE *f)
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
             "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
             "      --json             the JSON report on stdout instead of the table\n"
+            "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
+            "                         its band, fit, terms and truth; the moving average\n"
             "      --seed N           the run's seed, for the report (default: the scene's)\n"
             "      --taus GRID        tau grid: octave (default), decade (1-2-5), K/decade,\n"
             "                         all, or a list of tau in seconds (0.1,1,10); the stop is\n"
@@ -171,6 +174,7 @@ enum {
     OPT_TERMS,
     OPT_AVAR_OUT,
     OPT_JUNIT,
+    OPT_PLOT,
     OPT_JSON
 };
 
@@ -309,6 +313,9 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_JUNIT:
         cf->junit = arg;
         return 0;
+    case OPT_PLOT:
+        cf->plot = arg;
+        return 0;
     case OPT_JSON:
         cf->json_stdout = 1;
         return 0;
@@ -374,6 +381,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"avar-out", required_argument, 0, OPT_AVAR_OUT},
                                          {"junit", required_argument, 0, OPT_JUNIT},
                                          {"json", no_argument, 0, OPT_JSON},
+                                         {"plot", required_argument, 0, OPT_PLOT},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;
@@ -490,6 +498,12 @@ static int write_outputs(const struct config *cf, const struct report *rep)
         report_text(stdout, rep);
     if (cf->json_stdout && (err = report_json_write("-", rep)) != 0) {
         fprintf(stderr, "gyro-analyze: stdout: cannot write the report: %s\n", strerror(-err));
+        return -1;
+    }
+    if (cf->plot && (err = plot_write(cf->plot, rep, getenv("GB_GNUPLOT"))) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: cannot draw the figures: %s%s\n", cf->plot,
+                strerror(-err),
+                err == -ENOENT ? " (gnuplot not found: apt-get install gnuplot-nox)" : "");
         return -1;
     }
     if (cf->junit && (err = junit_write(cf->junit, rep)) != 0) {

@@ -83,6 +83,38 @@ check "--json on stdout equals --report FILE" cmp -s "$T_DIR/stdout.json" "$T_DI
 check "--json: stdout is JSON only (no table)" \
   python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T_DIR/stdout.json"
 
+# --plot DIR: gnuplot draws PNG and SVG from data files written beside them.
+"$A" --scene config/quick.ini --log "$LOG" --plot "$T_DIR/plots" --bootstrap 50 --quiet
+check "--plot: exit 0" [ $? -eq 0 ]
+for g in X Y; do
+  for fig in adev ma; do
+    check "--plot: $g-$fig.png is a PNG" \
+      [ "$(head -c 8 "$T_DIR/plots/$g-$fig.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]
+    check "--plot: $g-$fig.svg is well-formed XML" xmllint --noout "$T_DIR/plots/$g-$fig.svg"
+  done
+done
+check "--plot: X-adev.dat has one line per tau of the report (plus a header)" \
+  [ "$(($(wc -l <"$T_DIR/plots/X-adev.dat") - 1))" -eq "$(json "$T_DIR/r.json" "len(r['gyros'][0]['avar'])")" ]
+check "--plot: the model file names its columns and units" \
+  grep -q '^# tau_s fit_total_dps N_dps K_dps' "$T_DIR/plots/X-model.dat"
+check "--plot: the fitted total at the shortest tau equals the report's N fit within 1 %" \
+  python3 - "$T_DIR/plots/X-model.dat" "$T_DIR/r.json" <<'PY'
+import json, math, sys
+rows = [l.split() for l in open(sys.argv[1]) if not l.startswith("#")]
+r = json.load(open(sys.argv[2]))["gyros"][0]
+n, k = r["terms"]["N"]["estimate"], r["terms"]["K"]["estimate"]
+tau, total = float(rows[0][0]), float(rows[0][1])
+expect = math.sqrt(n * n / tau + k * k * tau / 3)  # the continuous-time model; m = 1 differs by O(1/m)
+assert abs(total / expect - 1) < 0.01, (total, expect)
+PY
+(cd "$T_DIR/plots" && gnuplot X.gp) && ok "--plot: the saved script redraws (gnuplot X.gp)" ||
+  not_ok "--plot: the saved script redraws (gnuplot X.gp)"
+GB_GNUPLOT=/nonexistent/gnuplot "$A" --scene config/quick.ini --log "$LOG" --plot "$T_DIR/p2" \
+  --bootstrap 50 --quiet 2>"$T_DIR/e.txt"
+st=$?
+check "--plot without gnuplot: exit 3 with the apt-get hint (got $st)" \
+  [ "$st" -eq 3 ] && grep -q 'gnuplot not found: apt-get install gnuplot-nox' "$T_DIR/e.txt"
+
 # An unwritable JUnit path: exit 3, named.
 "$A" --scene config/quick.ini --log "$LOG" --junit /nonexistent/dir/j.xml --bootstrap 50 \
   --quiet 2>"$T_DIR/e.txt"
