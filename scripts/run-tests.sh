@@ -74,6 +74,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script vcan-setup tests/integration/test_vcan_setup.sh
   echo "== bench over vcan"
   run_script bench ./vcan-setup --auto vcan0 -- tests/integration/test_bench.sh
+  echo "== can-utils interop: canplayer replay, cangen foreign traffic, log2asc"
+  run_script interop ./vcan-setup --auto vcan0 -- tests/integration/test_interop.sh
   echo "== a real controller driver (slcan on a pty): bit rate and state via libsocketcan"
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
