@@ -26,15 +26,17 @@ static const char *analyze_error(int err)
 }
 
 /* The per-record options: the shared ones, the terms and device of scene gyro @g (index
- * @i), or for a record without a scene gyro, opt->terms with --fit auto by default. */
+ * @i), or for a record without a scene gyro, or a scene gyro without terms (a real sensor
+ * behind a bridge: characterized, its device settings kept), opt->terms with --fit auto
+ * by default. */
 static struct analyze_options options_for(const struct analyzer_options *opt,
                                           const struct scene_gyro *g, unsigned i)
 {
     return (struct analyze_options){
-        .mask = g            ? g->terms
-                : opt->terms ? opt->terms
-                             : TERM_ALL,
-        .fit = g || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
+        .mask = g && g->terms ? g->terms
+                : opt->terms  ? opt->terms
+                              : TERM_ALL,
+        .fit = (g && g->terms) || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,
         .taus_s = opt->taus_s,
@@ -43,7 +45,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .confidence = opt->confidence,
         .bootstrap = opt->bootstrap,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
-        .filter_m = g ? g->filter_m : 0,
+        .filter_m = g ? g->filter_m : opt->filter_m,
         .sat_counts = g ? g->sat_counts : 8191,
     };
 }
@@ -64,8 +66,9 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
     char why[PROFILE_ERR_MAX];
     int err;
 
+    const double *injected = g->terms ? g->coef : NULL; /* no terms: characterized */
     if (!g->profile[0])
-        return analyze_record(&rec, ao, g->coef, out);
+        return analyze_record(&rec, ao, injected, out);
     if (profile_parse(g->profile, sc->base_dir, &p, why, sizeof why) != 0) {
         snprintf(msg, msgsz, "profile '%s': %s", g->profile, why);
         return -EBADMSG;
@@ -81,7 +84,7 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
                       : sg->counts[k] * g->lsb_dps - profile_sample(p, k, sc->tau0_s);
     rec.counts = NULL;
     rec.rate = rate;
-    err = analyze_record(&rec, ao, g->coef, out);
+    err = analyze_record(&rec, ao, injected, out);
     free(rate);
     profile_destroy(p);
     return err;
@@ -161,7 +164,7 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
     rg->name = g ? g->name : name;
     rg->tau0 = rec->tau0;
     rg->lsb = rec->counts ? rec->lsb : 0.0;
-    int err = analyze_record(rec, &ao, g ? g->coef : NULL, &res->r[0]);
+    int err = analyze_record(rec, &ao, g && g->terms ? g->coef : NULL, &res->r[0]);
     if (err) {
         snprintf(res->error[0], sizeof res->error[0], "%s", analyze_error(err));
         rg->error = res->error[0];

@@ -22,6 +22,7 @@ struct analyzer_options {
     double confidence;
     unsigned bootstrap;
     uint64_t seed;      /* the run's seed (reported); the bootstrap derives its own */
+    unsigned filter_m;  /* SENS_AVG M of a record without a scene gyro (--filter) */
     const char *source; /* "vcan0", "log:FILE" */
 };
 

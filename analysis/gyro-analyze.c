@@ -42,9 +42,10 @@ static void on_signal(int sig)
 
 struct config {
     const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
-    int json_stdout; /* --json */
-    const char *file; /* --csv or --raw */
-    const char *gyro; /* --gyro: the scene gyro a file record is compared with */
+    const char *typical; /* --typical FILE.ini[:GYRO] | none; NULL: the ADIS16250's */
+    int json_stdout;     /* --json */
+    const char *file;    /* --csv or --raw */
+    const char *gyro;    /* --gyro: the scene gyro a file record is compared with */
     struct input_options in;
     double rate_hz;
     int raw; /* --raw given: --format is required */
@@ -78,6 +79,9 @@ static void usage(FILE *f)
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
             "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
             "      --json             the JSON report on stdout instead of the table\n"
+            "      --filter M         characterization: the part ran SENS_AVG M (2^M taps)\n"
+            "      --typical S.ini[:G] characterization: typical values beside the estimates\n"
+            "                         from scene S (gyro G); 'none'; default: the ADIS16250's\n"
             "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
             "                         its band, fit, terms and truth; the moving average\n"
             "      --seed N           the run's seed, for the report (default: the scene's)\n"
@@ -175,6 +179,8 @@ enum {
     OPT_AVAR_OUT,
     OPT_JUNIT,
     OPT_PLOT,
+    OPT_TYPICAL,
+    OPT_FILTER,
     OPT_JSON
 };
 
@@ -313,6 +319,17 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_JUNIT:
         cf->junit = arg;
         return 0;
+    case OPT_FILTER: {
+        char *end;
+        unsigned long fm = strtoul(arg, &end, 10);
+        if (end == arg || *end || fm > 7)
+            return -EINVAL;
+        cf->ao.filter_m = (unsigned)fm;
+        return 0;
+    }
+    case OPT_TYPICAL:
+        cf->typical = arg;
+        return 0;
     case OPT_PLOT:
         cf->plot = arg;
         return 0;
@@ -382,6 +399,8 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"junit", required_argument, 0, OPT_JUNIT},
                                          {"json", no_argument, 0, OPT_JSON},
                                          {"plot", required_argument, 0, OPT_PLOT},
+                                         {"typical", required_argument, 0, OPT_TYPICAL},
+                                         {"filter", required_argument, 0, OPT_FILTER},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;
@@ -524,6 +543,35 @@ static int write_outputs(const struct config *cf, const struct report *rep)
     return 0;
 }
 
+/*
+ * The typical values a characterization is set beside: --typical FILE.ini[:GYRO], none,
+ * or the built-in ADIS16250 values. Return: 0, or 2 (a message was printed).
+ */
+static int load_typical(const struct config *cf, struct typical *t, int *use)
+{
+    char path[512], err[SCENE_ERR_MAX] = "";
+    const char *gyro = NULL;
+
+    *use = !cf->typical || strcmp(cf->typical, "none") != 0;
+    if (!cf->typical) {
+        typical_adis16250(t);
+        return 0;
+    }
+    if (!*use)
+        return 0;
+    snprintf(path, sizeof path, "%s", cf->typical);
+    char *colon = strrchr(path, ':');
+    if (colon && strstr(colon, ".ini") == NULL) {
+        *colon = '\0';
+        gyro = colon + 1;
+    }
+    if (typical_from_scene(path, gyro, t, err, sizeof err) != 0) {
+        fprintf(stderr, "gyro-analyze: --typical: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
 static int finish(struct config *cf, const struct scene *sc, struct stream *st, int64_t drops,
                   const struct canif_status *ctrl, int src_status)
 {
@@ -538,6 +586,14 @@ static int finish(struct config *cf, const struct scene *sc, struct stream *st, 
     if (stream_finish(st))
         fprintf(stderr, "gyro-analyze: out of memory while closing the stream\n");
     analyzer_run(sc, st, &cf->ao, &res, &rep);
+    static struct typical typ; /* gyros without terms are characterized: typical beside */
+    int use_typ = 0;
+    for (size_t i = 0; i < sc->ngyros; i++)
+        if (!sc->gyro[i].terms && !use_typ && load_typical(cf, &typ, &use_typ))
+            return 2;
+    for (size_t i = 0; use_typ && i < sc->ngyros; i++)
+        if (!sc->gyro[i].terms)
+            rep.g[i].typical = &typ;
     rep.drops = drops;
     rep.controller = ctrl;
     if (write_outputs(cf, &rep))
@@ -579,7 +635,15 @@ static int analyze_file(struct config *cf, const struct scene *sc)
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc ? sc->seed : 1;
+    static struct typical typ;
+    int use_typ = 0;
+    if (!sc && load_typical(cf, &typ, &use_typ)) {
+        input_record_free(&in);
+        return 2;
+    }
     analyzer_run_record(cf->file, &rec, sc, g, &cf->ao, &res, &rep);
+    if (use_typ)
+        rep.g[0].typical = &typ;
     r = write_outputs(cf, &rep) ? 3 : analyzer_exit_code(&rep);
     input_record_free(&in);
     return r;

@@ -17,6 +17,17 @@ const char *report_overall(const struct report *r)
 
 /* ---- text ---- */
 
+/* A characterized term beside its typical value: the ratio says where the part stands. */
+static void text_typical(FILE *f, enum term t, const struct analyze_term *at,
+                         const struct typical *typ)
+{
+    if (!typ || at->has_injected || !isfinite(typ->coef[t]))
+        return;
+    fprintf(f, "       %s: typical %.4g %s (%s): estimate / typical = %.3g [%.3g, %.3g]\n",
+            term_name(t), typ->coef[t], term_unit(t), typ->source, at->estimate / typ->coef[t],
+            at->lo / typ->coef[t], at->hi / typ->coef[t]);
+}
+
 static void text_term(FILE *f, enum term t, const struct analyze_term *at)
 {
     char inj[32] = "-", eff[32] = "-", ci[64];
@@ -79,8 +90,10 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     fprintf(f, "    %-2s %-11s %-11s %-11s %-24s %-15s %s\n", "", "injected", "effective",
             "estimate", "interval", "verdict", "unit");
     for (int t = 0; t < TERM_COUNT; t++)
-        if (g->ar->term[t].present)
+        if (g->ar->term[t].present) {
             text_term(f, (enum term)t, &g->ar->term[t]);
+            text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
+        }
     text_stationarity(f, g->ar);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
@@ -195,6 +208,14 @@ static json_t *json_counters(const struct report_gyro *g)
                      "saturated", (json_int_t)s->saturated);
 }
 
+/* "typical": {"value", "source"} for a characterized term with a typical value, else null. */
+static json_t *json_typical(enum term t, const struct analyze_term *at, const struct typical *typ)
+{
+    if (!typ || at->has_injected || !isfinite(typ->coef[t]))
+        return json_null();
+    return json_pack("{s:f,s:s}", "value", typ->coef[t], "source", typ->source);
+}
+
 static json_t *json_gyro(const struct report_gyro *g)
 {
     json_t *o = json_counters(g);
@@ -211,9 +232,12 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
     json_t *terms = json_object();
     for (int t = 0; t < TERM_COUNT; t++)
-        if (g->ar->term[t].present)
-            json_object_set_new(terms, term_name((enum term)t),
-                                json_term((enum term)t, &g->ar->term[t]));
+        if (g->ar->term[t].present) {
+            json_t *jt = json_term((enum term)t, &g->ar->term[t]);
+            json_object_set_new(jt, "typical",
+                                json_typical((enum term)t, &g->ar->term[t], g->typical));
+            json_object_set_new(terms, term_name((enum term)t), jt);
+        }
     json_object_set_new(o, "terms", terms);
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));

@@ -16,7 +16,8 @@
  *     "verdict": "pass", "error": null | "message",
  *     "terms": {"N": {"unit": "deg/sqrt(s)", "injected": 0.05, "effective": 0.05001,
  *                     "estimate": 0.0499, "ci": [0.0493, 0.0505], "verdict": "pass",
- *                     "record_needed_s": null | 3600}, ...},
+ *                     "record_needed_s": null | 3600,
+ *                     "typical": null | {"value": 0.056, "source": "..."}}, ...},
  *     "avar": [{"tau_s": 0.0039, "m": 1, "clusters": 30719, "avar": 0.64, "adev": 0.8,
  *               "edf": 20479.6, "ci": [0.79, 0.81]}, ...],
  *     "stationarity": null | {"mean_dps", "mean_ci": [lo, hi], "trend_dps2",
@@ -44,6 +45,7 @@
 #include "analyze.h"
 #include "canif.h"
 #include "stream.h"
+#include "typical.h"
 
 #define REPORT_SCHEMA_VERSION 1
 
@@ -54,6 +56,8 @@ struct report_gyro {
     const struct analyze_result *ar; /* NULL when the analysis failed */
     const char *error;               /* why it failed, or NULL */
     double tau0, lsb;
+    const struct typical *typical; /* characterization: typical values beside the
+                                      estimates, or NULL */
 };
 
 /** The whole report. */

@@ -70,6 +70,7 @@ if [ "$unit_only" -eq 0 ]; then
   echo "== programs on files (host)"
   run_script cli tests/integration/test_cli.sh
   run_script reports tests/integration/test_reports.sh
+  run_script characterize tests/integration/test_characterize.sh
   echo "== vcan-setup"
   run_script vcan-setup tests/integration/test_vcan_setup.sh
   echo "== bench over vcan"
