@@ -41,7 +41,7 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes
+.PHONY: all demo test unit deps format clean check-extremes fuzz
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -103,6 +103,29 @@ build/rel/check_extremes: tests/extremes/check_extremes.c build/rel/libgyrobench
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
+
+# libFuzzer targets (clang): the frame decoders via the stream, the log reader, the scene
+# parser, the CSV/raw reader. Each runs FUZZ_TIME seconds from its seeds (tests/fuzz/seeds,
+# config/ for scenes) into a corpus under build/fuzz; crashes land in build/fuzz/crashes
+# and belong in tests/fuzz/regress/TARGET/ once fixed (every file there is re-run first).
+FUZZ_TIME ?= 60
+FUZZ_CC   ?= clang
+FUZZ_TARGETS := frame logread scene csv
+FUZZ_FLAGS := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
+              -fno-sanitize-recover=undefined -std=c11 -D_GNU_SOURCE -DGB_VERSION='"$(VERSION)"' \
+              $(INCLUDES) $(PKG_CFLAGS)
+FUZZ_OBJ := $(patsubst %.c,build/fuzz/obj/%.o,$(LIB_SRC))
+.SECONDARY: $(FUZZ_OBJ)
+
+build/fuzz/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+
+build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) $(LDLIBS_ALL)
+
+fuzz: $(patsubst %,build/fuzz/fuzz_%,$(FUZZ_TARGETS))
+	@scripts/fuzz.sh $(FUZZ_TIME) $(FUZZ_TARGETS)
 
 format:
 	clang-format -i $$(git ls-files '*.c' '*.h')

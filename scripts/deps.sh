@@ -3,7 +3,8 @@
 #
 #   scripts/deps.sh build   compiler, pkg-config and the libraries
 #   scripts/deps.sh demo    build + what vcan-setup needs (iproute2, kmod, user-mode-linux)
-#   scripts/deps.sh test    demo + cmocka, can-utils, python3 (integration tests)
+#   scripts/deps.sh test    demo + cmocka, can-utils, python3, xmllint, gnuplot, clang
+#                           (integration tests, JUnit validation, plots, libFuzzer)
 #
 # As root, missing packages are installed with apt-get (after one 'apt-get update').
 # Otherwise the exact apt-get line is printed and the script exits 1.
@@ -11,7 +12,7 @@ set -eu
 
 build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
-test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils gnuplot-nox"
+test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils gnuplot-nox clang"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;
