@@ -31,7 +31,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
                                           const struct scene_gyro *g, unsigned i)
 {
     return (struct analyze_options){
-        .mask = g ? g->terms : opt->terms ? opt->terms : TERM_ALL,
+        .mask = g ? g->terms : opt->terms ? opt->terms : TERM_IEEE,
         .fit = g || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,

@@ -21,10 +21,79 @@ static const double b_excess[5] = {
 /* alpha (edf.h convention) of each term: N white rate, K random-walk rate, B flicker
  * rate, R ramp (treated as the steepest rate noise), Q white angle. */
 static const int term_alpha[TERM_COUNT] = {
-    [TERM_N] = 0, [TERM_K] = -2, [TERM_B] = -1, [TERM_R] = -2, [TERM_Q] = 2,
+    [TERM_N] = 0, [TERM_K] = -2, [TERM_B] = -1, [TERM_R] = -2, [TERM_Q] = 2, [TERM_V] = 0,
 };
 
+#define GM_SERIES_BELOW 0.1 /* m eps under which G's basis is summed as a series (model.h) */
+
+/* G, m eps < GM_SERIES_BELOW: (1/m^2) sum_{k>=3} (-1)^(k+1) [C(2m+1,k) - 4 C(m+1,k)] eps^(k-2),
+ * the binomials times eps^(k-2) carried from k = 2; stops when a term no longer counts
+ * (terms fall at least as (2 m eps) / k) or at k = 2m + 1, the polynomial's degree. */
+static double gm_series(double md, double eps)
+{
+    double a = (2.0 * md + 1.0) * md, b = (md + 1.0) * md / 2.0; /* C(2m+1,2), C(m+1,2) */
+    double sum = 0.0;
+
+    for (double k = 3.0; k <= 2.0 * md + 1.0; k += 1.0) {
+        a *= (2.0 * md + 2.0 - k) / k * eps;
+        b *= (md + 2.0 - k) / k * eps;
+        double term = a - 4.0 * b;
+        sum += fmod(k, 2.0) == 1.0 ? term : -term;
+        if (fabs(term) <= 1e-18 * fabs(sum))
+            break;
+    }
+    return sum / (md * md);
+}
+
+/* G: the exact AR(1) AVAR per unit process variance (model.h). */
+static double gm_basis(uint64_t m, double tau0, double tc)
+{
+    double md = (double)m, h = tau0 / tc, eps = -expm1(-h);
+
+    if (!(eps > 0.0) || !isfinite(h))
+        return NAN;
+    if (md * eps < GM_SERIES_BELOW)
+        return gm_series(md, eps);
+    double phi = exp(-h), pm = -expm1(-md * h); /* 1 - phi^m; 3 - phi^m = 2 + pm */
+    return (md * -expm1(-2.0 * h) - phi * pm * (2.0 + pm)) / (md * md * eps * eps);
+}
+
+/* sin(pi x) with x reduced modulo 2 first (x = m f tau0 can be large). */
+static double sin_pi(double x)
+{
+    return sin(M_PI * fmod(x, 2.0));
+}
+
+/* V: sin^4(m omega/2) / (m^2 sin^2(omega/2)), omega/2 = pi f tau0. */
+static double vib_basis(uint64_t m, double tau0, double f)
+{
+    double c = f * tau0, md = (double)m, s1 = sin_pi(c), sm = sin_pi(md * c);
+
+    if (!(f > 0.0) || !isfinite(c))
+        return NAN;
+    if (s1 == 0.0)
+        return 0.0; /* f a multiple of the sample rate: every sample is the same */
+    return sm * sm * sm * sm / (md * md * s1 * s1);
+}
+
+double model_vib_gain(double vib_hz, double tau0, unsigned filter_m)
+{
+    double c = vib_hz * tau0, L = ldexp(1.0, (int)(filter_m > 7 ? 0 : filter_m));
+
+    if (filter_m > 7 || !(vib_hz > 0.0) || !(tau0 > 0.0) || !isfinite(c))
+        return NAN;
+    if (filter_m == 0)
+        return 1.0;
+    double s1 = sin_pi(c), d = s1 == 0.0 ? 1.0 : sin_pi(L * c) / (L * s1);
+    return d * d;
+}
+
 double model_basis(enum term t, uint64_t m, double tau0)
+{
+    return model_basis_sh(t, m, tau0, NULL);
+}
+
+double model_basis_sh(enum term t, uint64_t m, double tau0, const struct term_shape *sh)
 {
     if (m == 0 || !(tau0 > 0.0) || !isfinite(tau0))
         return NAN;
@@ -42,6 +111,11 @@ double model_basis(enum term t, uint64_t m, double tau0)
         return 0.5 * tau * tau;
     case TERM_Q:
         return 3.0 / (tau * tau);
+    case TERM_G:
+        return sh && sh->gm_tc_s > 0.0 && isfinite(sh->gm_tc_s) ? gm_basis(m, tau0, sh->gm_tc_s)
+                                                                : NAN;
+    case TERM_V:
+        return sh && isfinite(sh->vib_hz) ? vib_basis(m, tau0, sh->vib_hz) : NAN;
     default:
         return NAN;
     }
@@ -49,26 +123,40 @@ double model_basis(enum term t, uint64_t m, double tau0)
 
 double model_avar(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0)
 {
+    return model_avar_sh(coef, mask, m, tau0, NULL);
+}
+
+double model_avar_sh(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0,
+                     const struct term_shape *sh)
+{
     double sum = 0.0;
     for (int t = 0; t < TERM_COUNT; t++)
         if (mask & TERM_BIT(t))
-            sum += coef[t] * coef[t] * model_basis((enum term)t, m, tau0);
+            sum += coef[t] * coef[t] * model_basis_sh((enum term)t, m, tau0, sh);
     return sum;
 }
 
 int model_alpha(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0)
 {
+    return model_alpha_sh(coef, mask, m, tau0, NULL);
+}
+
+int model_alpha_sh(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0,
+                   const struct term_shape *sh)
+{
     int best = -1;
     double best_v = -1.0;
     for (int t = 0; t < TERM_COUNT; t++) {
-        if (!(mask & TERM_BIT(t)))
+        if (!(mask & TERM_BIT(t)) || t == TERM_V)
             continue;
-        double v = coef[t] * coef[t] * model_basis((enum term)t, m, tau0);
+        double v = coef[t] * coef[t] * model_basis_sh((enum term)t, m, tau0, sh);
         if (v > best_v) { /* first term wins a tie; NaN never wins */
             best_v = v;
             best = t;
         }
     }
+    if (best == TERM_G)
+        return (double)m * tau0 < sh->gm_tc_s ? -2 : 0;
     return best < 0 ? 0 : term_alpha[best];
 }
 
@@ -100,12 +188,22 @@ uint64_t model_filter_m_min(unsigned filter_m)
 
 double model_basis_filtered(enum term t, uint64_t m, double tau0, unsigned filter_m)
 {
+    return model_basis_filtered_sh(t, m, tau0, filter_m, NULL);
+}
+
+double model_basis_filtered_sh(enum term t, uint64_t m, double tau0, unsigned filter_m,
+                               const struct term_shape *sh)
+{
     if (filter_m == 0)
-        return model_basis(t, m, tau0);
+        return model_basis_sh(t, m, tau0, sh);
     if (filter_m > 7 || m < model_filter_m_min(filter_m))
         return NAN;
-    double b = model_basis(t, m, tau0);
+    double b = model_basis_sh(t, m, tau0, sh);
     if (t == TERM_N)
         b *= 1.0 - 3.0 * model_filter_s1(filter_m) / (2.0 * (double)m);
+    if (t == TERM_V) {
+        double g = model_vib_gain(sh->vib_hz, tau0, filter_m);
+        b *= g * g;
+    }
     return b;
 }

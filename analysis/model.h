@@ -11,7 +11,25 @@
  *      (exact for m <= 4, asymptotic beyond: see below)
  *   R  ramp Omega_k = R k tau0:                        basis tau^2 / 2            (exact)
  *   Q  white angle error of variance Q^2:              basis 3 / tau^2            (exact)
- * with tau = m tau0.
+ *   G  stationary AR(1) of variance G^2, phi = exp(-tau0/Tc) (first-order Gauss-Markov,
+ *      Zhang 2008), with eps = 1 - phi:                basis
+ *        [m (1 - phi^2) - phi (1 - phi^m)(3 - phi^m)] / (m^2 eps^2)        (exact)
+ *      evaluated as written when m eps >= 0.1, else as the same polynomial expanded in
+ *      eps (exact identity, every coefficient by the binomial theorem):
+ *        (1/m^2) sum_{k=3}^{2m+1} (-1)^(k+1) [C(2m+1, k) - 4 C(m+1, k)] eps^(k-2)
+ *      (the closed form loses 2 log10(1/(m eps)) digits to cancellation; the series
+ *      converges like (2 m eps)^k / k!). Limits: tau << Tc a random walk of K^2 = 2 G^2/Tc,
+ *      tau >> Tc white of N^2 = 2 G^2 Tc; sigma peaks at tau = 1.893 Tc at 0.6174 G.
+ *   V  sampled sinusoid A sin(omega k + theta), omega = 2 pi f tau0, averaged over a
+ *      uniform phase theta:                            basis
+ *        sin^4(m omega / 2) / (m^2 sin^2(omega / 2))                        (exact)
+ *      (the continuous A^2 sin^4(pi f tau) / (pi f tau)^2 is its limit for f tau0 -> 0).
+ *      A is the PEAK amplitude (RMS = A / sqrt 2). The form is periodic and even in
+ *      omega: a frequency above Nyquist gives its alias's AVAR (scenes refuse f >= 1/(2
+ *      tau0)). Unlike the noise terms a sinusoid's AVAR estimate scatters little about
+ *      this expectation (its phase is averaged over the clusters of the record).
+ * with tau = m tau0. G and V need their struct term_shape (the _sh functions below);
+ * without one (the plain functions) their basis is NaN.
  *
  * B at small m. The asymptotic flicker AVAR B^2 2 ln2/pi is not what a discrete flicker
  * record shows at the first cluster sizes, and a fit of N and B on the asymptotic basis
@@ -56,8 +74,24 @@
 
 #include "terms.h"
 
-/** model_basis() - AVAR per unit squared coefficient; NaN for a bad term, m == 0 or tau0 <= 0. */
+/** model_basis() - AVAR per unit squared coefficient; NaN for a bad term, m == 0 or tau0 <= 0,
+ * and for G and V (they need a shape: model_basis_sh()). */
 double model_basis(enum term t, uint64_t m, double tau0);
+
+/**
+ * model_basis_sh() - model_basis() with the second parameters of G and V: G needs
+ * sh->gm_tc_s finite and > 0, V sh->vib_hz finite and > 0 (else NaN; @sh NULL: NaN for G
+ * and V). Other terms ignore @sh.
+ */
+double model_basis_sh(enum term t, uint64_t m, double tau0, const struct term_shape *sh);
+
+/**
+ * model_vib_gain() - the SENS_AVG filter M's amplitude gain at V's frequency: two cascaded
+ * boxcars of L = 2^M taps, D^2 with D = sin(L omega/2) / (L sin(omega/2)), omega =
+ * 2 pi f tau0 (1 for M = 0; NaN for M > 7 or a bad f, tau0). A sinusoid comes out of
+ * the filter as a sinusoid of amplitude gain x A (after 2 (L - 1) samples).
+ */
+double model_vib_gain(double vib_hz, double tau0, unsigned filter_m);
 
 /**
  * model_avar() - the model's AVAR at m: sum over the terms in @mask of coef[t]^2 * basis.
@@ -65,11 +99,24 @@ double model_basis(enum term t, uint64_t m, double tau0);
  */
 double model_avar(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0);
 
+/** model_avar_sh() - model_avar() with G's and V's shape (see model_basis_sh()). */
+double model_avar_sh(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0,
+                     const struct term_shape *sh);
+
 /**
  * model_alpha() - the noise type (edf.h convention) that dominates the model at m: the
  * alpha of the largest term (N 0, K -2, B -1, R -2, Q +2). 0 when @mask is empty.
  */
 int model_alpha(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0);
+
+/**
+ * model_alpha_sh() - model_alpha() with G and V: G counts as random-walk rate (-2) at
+ * tau < Tc and white rate (0) beyond (its two limits; an approximation near the peak);
+ * V never dominates (a sinusoid is not a power-law noise and its estimate scatters less
+ * than any: the EDF is that of the largest other term, 0 when V is alone).
+ */
+int model_alpha_sh(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double tau0,
+                   const struct term_shape *sh);
 
 /**
  * model_filter_s1() - S1 = sum over lags l of |l| r(l), where r is the autocorrelation of
@@ -92,5 +139,13 @@ uint64_t model_filter_m_min(unsigned filter_m);
  * the filter's cut-off) and keep their basis. NaN for m below the minimum.
  */
 double model_basis_filtered(enum term t, uint64_t m, double tau0, unsigned filter_m);
+
+/**
+ * model_basis_filtered_sh() - model_basis_filtered() with G's and V's shape: V's basis
+ * times model_vib_gain()^2 (exact for a sinusoid), G's unchanged (exact in the limit
+ * Tc >> 2^M tau0, like the other low-frequency terms).
+ */
+double model_basis_filtered_sh(enum term t, uint64_t m, double tau0, unsigned filter_m,
+                               const struct term_shape *sh);
 
 #endif

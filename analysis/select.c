@@ -4,13 +4,14 @@
  *
  * A selection context carries the curve, the options with a variable mask, the
  * threshold L = chi2_{1-alpha}(1) and the sets already visited (one bit per mask: there
- * are 2^TERM_COUNT = 32 of them). Every step refits from scratch; nothing is allocated
+ * are 2^TERM_COUNT = 128 of them). Every step refits from scratch; nothing is allocated
  * here beyond what fit_nnls() allocates per call.
  */
 #include "select.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -22,10 +23,10 @@ struct select_ctx {
     const struct avar_point *pts;
     size_t n;
     double tau0;
-    struct fit_options opt; /* *base, the mask set per fit */
-    unsigned cand;          /* base->mask */
-    double limit;           /* chi2_{1-alpha}(1) */
-    uint32_t visited;       /* bit s: mask s has been the current set */
+    struct fit_options opt;                    /* *base, the mask set per fit */
+    unsigned cand;                             /* base->mask */
+    double limit;                              /* chi2_{1-alpha}(1) */
+    uint64_t visited[(1u << TERM_COUNT) / 64]; /* bit s: mask s has been the current set */
 };
 
 /* A move from select_step(): the next set and its fit. */
@@ -33,6 +34,11 @@ struct select_move {
     unsigned mask;
     struct fit_result fit;
 };
+
+static bool was_visited(const struct select_ctx *cx, unsigned mask)
+{
+    return (cx->visited[mask / 64] >> (mask % 64)) & 1u;
+}
 
 static int fit_set(struct select_ctx *cx, unsigned mask, struct fit_result *r)
 {
@@ -108,7 +114,7 @@ static int try_add(struct select_ctx *cx, unsigned mask, double chi2, struct sel
     double best = -INFINITY;
     for (int t = 0; t < TERM_COUNT; t++) {
         unsigned sup = mask | TERM_BIT(t);
-        if (!(cx->cand & TERM_BIT(t)) || sup == mask || (cx->visited & (UINT32_C(1) << sup)))
+        if (!(cx->cand & TERM_BIT(t)) || sup == mask || was_visited(cx, sup))
             continue;
         int rc = fit_set(cx, sup, &r);
         if (rc == -EDOM)
@@ -159,13 +165,13 @@ int select_terms(const struct avar_point *pts, size_t n, double tau0,
     if (!base || !mask_out || !(alpha > 0.0 && alpha < 1.0) || base->mask == 0 ||
         (base->mask & ~TERM_ALL) != 0)
         return -EINVAL;
-    struct select_ctx cx = {pts, n, tau0, *base, base->mask, gsl_cdf_chisq_Qinv(alpha, 1.0), 0};
+    struct select_ctx cx = {pts, n, tau0, *base, base->mask, gsl_cdf_chisq_Qinv(alpha, 1.0), {0}};
     if (!(cx.limit > 0.0) || !isfinite(cx.limit))
         return -EINVAL;
     struct select_move cur = {base->mask, {{0}, 0, 0, 0.0}};
     int rc = fit_set(&cx, cur.mask, &cur.fit);
     while (rc == 0) {
-        cx.visited |= UINT32_C(1) << cur.mask;
+        cx.visited[cur.mask / 64] |= UINT64_C(1) << (cur.mask % 64);
         struct select_move next;
         rc = select_step(&cx, cur.mask, &cur.fit, &next);
         if (rc != 1)

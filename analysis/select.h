@@ -41,7 +41,7 @@
  *      a correlated one was still in the model may become significant later);
  *   5. otherwise stop: S is the selection and its fit the result.
  *   A set once current is never re-entered by rule 4 and rules 1-3 only shrink S, so it
- *   ends after fewer than 2^5 additions (at most 5 + 5 fits per step).
+ *   ends after fewer than 2^p additions for p candidates (at most 2 p fits per step).
  */
 #ifndef GB_SELECT_H
 #define GB_SELECT_H

@@ -102,7 +102,7 @@ static size_t closest(const struct slope_pt *q, size_t k, double s)
 int slope_estimate(const struct avar_point *pts, size_t n, unsigned mask, double coef[TERM_COUNT],
                    unsigned *found)
 {
-    if ((!pts && n > 0) || !coef || mask == 0 || (mask & ~TERM_ALL) != 0)
+    if ((!pts && n > 0) || !coef || mask == 0 || (mask & ~TERM_IEEE) != 0)
         return -EINVAL;
     if (n < 3)
         return -EDOM;

@@ -49,7 +49,8 @@
  *   finite and > 0, avar finite and > 0 (a zero AVAR has no logarithm); the rest are
  *   skipped. Points are sorted by tau; of several with the same tau the first in that
  *   order (the smallest avar) is kept.
- * @mask: terms to estimate (TERM_BIT mask, at least one term, no bit beyond TERM_ALL).
+ * @mask: terms to estimate (TERM_BIT mask, at least one term, only the five of TERM_IEEE:
+ *   G and V have no slope line).
  * @coef: out, TERM_COUNT coefficients in terms.h units (N deg/sqrt(s), K deg/s/sqrt(s),
  *   B deg/s, R deg/s^2, Q deg, for avar in (deg/s)^2). A term outside @mask, or not
  *   found, gets 0.

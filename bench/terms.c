@@ -15,6 +15,8 @@ static const struct {
     [TERM_B] = {"B", "deg/s", "bias instability"},
     [TERM_R] = {"R", "deg/s^2", "rate ramp"},
     [TERM_Q] = {"Q", "deg", "angle quantization"},
+    [TERM_G] = {"G", "deg/s", "Gauss-Markov bias (sigma)"},
+    [TERM_V] = {"V", "deg/s", "vibration (peak amplitude)"},
 };
 
 const char *term_name(enum term t)

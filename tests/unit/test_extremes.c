@@ -445,7 +445,7 @@ static void test_constant_input(void **state)
             assert_int_equal(p[i].clusters,
                              est == AVAR_OVERLAPPING ? n - 2 * m[i] + 1 : n / m[i] - 1);
         }
-        for (unsigned mask = 1; mask <= TERM_ALL; mask++) {
+        for (unsigned mask = 1; mask <= TERM_IEEE; mask++) {
             struct fit_options fo = {.mask = mask, .n_samples = n, .est = est};
             struct fit_result fr;
             assert_int_equal(fit_nnls(p, nm, TAU0, &fo, &fr), -ERANGE);

@@ -56,7 +56,7 @@ static double max_share(const double *coef, enum term t, double tau0, unsigned l
     for (unsigned e = 0; e <= log2_max; e++) {
         uint64_t m = UINT64_C(1) << e;
         double v = coef[t] * coef[t] * model_basis(t, m, tau0);
-        double s = v / model_avar(coef, TERM_ALL, m, tau0);
+        double s = v / model_avar(coef, TERM_IEEE, m, tau0);
         best = s > best ? s : best;
     }
     return best;
@@ -82,7 +82,7 @@ static void test_exact_masks(void **state)
 {
     (void)state;
     const unsigned masks[] = {BIT(N), BIT(N) | BIT(K), BIT(N) | BIT(K) | BIT(R),
-                              BIT(N) | BIT(B) | BIT(K), TERM_ALL};
+                              BIT(N) | BIT(B) | BIT(K), TERM_IEEE};
     for (size_t k = 0; k < sizeof masks / sizeof masks[0]; k++)
         check_exact(bench_coef, masks[k], 1.0 / 256.0, UINT64_C(1) << 22, 20);
 }
@@ -98,9 +98,9 @@ static void test_exact_wide_dominant(void **state)
                                      [TERM_B] = 1.07e-8,
                                      [TERM_K] = 3.9e-10,
                                      [TERM_R] = 1e-12};
-    for (int t = 0; t < TERM_COUNT; t++)
+    for (int t = 0; t <= TERM_Q; t++)
         assert_true(max_share(coef, (enum term)t, tau0, 30) > 0.5);
-    check_exact(coef, TERM_ALL, tau0, UINT64_C(1) << 32, 30);
+    check_exact(coef, TERM_IEEE, tau0, UINT64_C(1) << 32, 30);
 }
 
 /* (b2) B = 1e-12 and R = 1e-18 are buried (share < 1e-9): only N, Q, K are identifiable;
@@ -113,8 +113,8 @@ static void test_exact_wide_buried(void **state)
         [TERM_N] = 1e-3, [TERM_Q] = 1e-5, [TERM_K] = 1e-9, [TERM_B] = 1e-12, [TERM_R] = 1e-18};
     const unsigned ident = BIT(N) | BIT(Q) | BIT(K);
     struct avar_point pts[MAXPTS];
-    size_t n = make_curve(coef, TERM_ALL, tau0, UINT64_C(1) << 32, 30, pts);
-    struct fit_options o = opts(TERM_ALL, UINT64_C(1) << 32);
+    size_t n = make_curve(coef, TERM_IEEE, tau0, UINT64_C(1) << 32, 30, pts);
+    struct fit_options o = opts(TERM_IEEE, UINT64_C(1) << 32);
     struct fit_result r;
     assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), 0);
     for (int t = 0; t < TERM_COUNT; t++) {
@@ -192,11 +192,11 @@ static void test_backtrack_exact(void **state)
         struct avar_point pts[MAXPTS];
         unsigned data = cases[k].data;
         size_t n = make_curve(bench_coef, data, tau0, UINT64_C(1) << 22, cases[k].log2_max, pts);
-        struct fit_options o = opts(TERM_ALL, UINT64_C(1) << 22);
+        struct fit_options o = opts(TERM_IEEE, UINT64_C(1) << 22);
         struct fit_result r;
         assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), 0);
         assert_int_equal(r.active & data, data);
-        for (int t = 0; t < TERM_COUNT; t++) {
+        for (int t = 0; t <= TERM_Q; t++) {
             if (data & TERM_BIT(t)) {
                 assert_rel(r.coef[t], bench_coef[t], 1e-8);
                 continue;
@@ -215,8 +215,8 @@ static void test_scaling(void **state)
     (void)state;
     const double tau0 = 1.0 / 256.0, scale[] = {1e-20, 1e20};
     struct avar_point pts[MAXPTS], sc[MAXPTS];
-    size_t n = make_curve(bench_coef, TERM_ALL, tau0, UINT64_C(1) << 22, 20, pts);
-    struct fit_options o = opts(TERM_ALL, UINT64_C(1) << 22);
+    size_t n = make_curve(bench_coef, TERM_IEEE, tau0, UINT64_C(1) << 22, 20, pts);
+    struct fit_options o = opts(TERM_IEEE, UINT64_C(1) << 22);
     struct fit_result r0, r;
     assert_int_equal(fit_nnls(pts, n, tau0, &o, &r0), 0);
     for (size_t k = 0; k < 2; k++) {
@@ -225,7 +225,7 @@ static void test_scaling(void **state)
             sc[i].avar *= scale[k];
         }
         assert_int_equal(fit_nnls(sc, n, tau0, &o, &r), 0);
-        assert_int_equal(r.active, TERM_ALL);
+        assert_int_equal(r.active, TERM_IEEE);
         for (int t = 0; t < TERM_COUNT; t++)
             assert_rel(r.coef[t], r0.coef[t] * sqrt(scale[k]), 1e-9);
     }
@@ -237,7 +237,7 @@ static void test_errors(void **state)
     (void)state;
     const double tau0 = 1.0 / 256.0;
     struct avar_point pts[MAXPTS];
-    size_t n = make_curve(bench_coef, TERM_ALL, tau0, UINT64_C(1) << 22, 20, pts);
+    size_t n = make_curve(bench_coef, TERM_IEEE, tau0, UINT64_C(1) << 22, 20, pts);
     struct fit_options o = opts(0, UINT64_C(1) << 22);
     struct fit_result r;
     assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), -EINVAL);
@@ -278,8 +278,8 @@ static void test_skipped_points(void **state)
     (void)state;
     const double tau0 = 1.0 / 256.0;
     struct avar_point pts[MAXPTS], holes[MAXPTS + 2];
-    size_t n = make_curve(bench_coef, TERM_ALL, tau0, UINT64_C(1) << 22, 20, pts);
-    struct fit_options o = opts(TERM_ALL, UINT64_C(1) << 22);
+    size_t n = make_curve(bench_coef, TERM_IEEE, tau0, UINT64_C(1) << 22, 20, pts);
+    struct fit_options o = opts(TERM_IEEE, UINT64_C(1) << 22);
     struct fit_result r0, r;
     assert_int_equal(fit_nnls(pts, n, tau0, &o, &r0), 0);
 

@@ -164,9 +164,9 @@ static void test_model_avar_sum(void **state)
     const double coef[TERM_COUNT] = {0.05, 1e-3, 0.003, 3e-5, 0.006};
     for (uint64_t m = 1; m <= (UINT64_C(1) << 30); m *= 4) {
         double sum = 0.0;
-        for (int t = 0; t < TERM_COUNT; t++)
+        for (int t = 0; t <= TERM_Q; t++)
             sum += coef[t] * coef[t] * model_basis((enum term)t, m, tau0);
-        assert_rel(model_avar(coef, TERM_ALL, m, tau0), sum, 1e-15);
+        assert_rel(model_avar(coef, TERM_IEEE, m, tau0), sum, 1e-15);
         double nk = coef[TERM_N] * coef[TERM_N] * model_basis(TERM_N, m, tau0) +
                     coef[TERM_K] * coef[TERM_K] * model_basis(TERM_K, m, tau0);
         assert_rel(model_avar(coef, TERM_BIT(TERM_N) | TERM_BIT(TERM_K), m, tau0), nk, 1e-15);
@@ -201,12 +201,12 @@ static void test_alpha_five_terms(void **state)
     const double tau0 = 1e-3;
     const double coef[TERM_COUNT] = {
         [TERM_N] = 1e-3, [TERM_K] = 1e-5, [TERM_B] = 1e-3, [TERM_R] = 1e-9, [TERM_Q] = 1e-4};
-    assert_int_equal(model_alpha(coef, TERM_ALL, 1, tau0), 2);          /* Q 3e-2, N 1e-3 */
-    assert_int_equal(model_alpha(coef, TERM_ALL, 100, tau0), 0);        /* N 1e-5, Q 3e-6 */
-    assert_int_equal(model_alpha(coef, TERM_ALL, 100000, tau0), -1);    /* B 4.4e-7, N 1e-8 */
-    assert_int_equal(model_alpha(coef, TERM_ALL, 100000000, tau0), -2); /* K 3.3e-6, B 4.4e-7 */
-    assert_int_equal(model_alpha(coef, TERM_ALL, UINT64_C(1) << 40, tau0), -2); /* R 0.6, K 0.04 */
-    assert_int_equal(model_alpha(coef, 0, 1, tau0), 0);                         /* empty mask */
+    assert_int_equal(model_alpha(coef, TERM_IEEE, 1, tau0), 2);          /* Q 3e-2, N 1e-3 */
+    assert_int_equal(model_alpha(coef, TERM_IEEE, 100, tau0), 0);        /* N 1e-5, Q 3e-6 */
+    assert_int_equal(model_alpha(coef, TERM_IEEE, 100000, tau0), -1);    /* B 4.4e-7, N 1e-8 */
+    assert_int_equal(model_alpha(coef, TERM_IEEE, 100000000, tau0), -2); /* K 3.3e-6, B 4.4e-7 */
+    assert_int_equal(model_alpha(coef, TERM_IEEE, UINT64_C(1) << 40, tau0), -2); /* R 0.6, K 0.04 */
+    assert_int_equal(model_alpha(coef, 0, 1, tau0), 0);                          /* empty mask */
     assert_int_equal(model_alpha(coef, TERM_BIT(TERM_B), 1, tau0), -1);
 }
 
@@ -251,15 +251,171 @@ static void test_model_filtered_white_exact(void **state)
     assert_rel(model_basis_filtered(TERM_N, 3, 0.5, 0), model_basis(TERM_N, 3, 0.5), 1e-15);
 }
 
+/* ---- G: first-order Gauss-Markov, V: sinusoid ----------------------------------------- */
+
+/* The oracle of G: AVAR / G^2 = (1/m^2) sum_{l=1}^{2m-1} c_l (phi^l - 1), c_l = 2m - 3l (l <= m),
+ * l - 2m (l > m), straight from the autocovariance G^2 phi^|l| (sum_l c_l = 0 removes
+ * l = 0; expm1 keeps the digits when phi -> 1), in long double. */
+static double gm_oracle(double h, uint64_t m)
+{
+    long double s = 0.0L, dm = (long double)m;
+    for (uint64_t l = 1; l < 2 * m; l++) {
+        long double dl = (long double)l, c = l <= m ? 2 * dm - 3 * dl : dl - 2 * dm;
+        s += c * expm1l(-(long double)h * dl);
+    }
+    return (double)(s / (dm * dm));
+}
+
+/* The closed form (model.h) and its eps series against the oracle, on both sides of the
+ * switch at m eps = 0.1 and from Tc = tau0/2 to 1e7 tau0 (the oracle in long double keeps
+ * about 1e-15 here); the CSV's AR(1) rows (Tc = 100 samples, variance 1). */
+static void test_gm_basis_exact(void **state)
+{
+    (void)state;
+    const double tcs[] = {0.5, 1.0, 3.0, 10.0, 99.0, 1e3, 1e5, 1e7};
+    const uint64_t ms[] = {1, 2, 3, 5, 9, 10, 11, 33, 100, 1000, 4096};
+    struct term_shape sh = {0};
+    for (size_t i = 0; i < sizeof tcs / sizeof tcs[0]; i++) {
+        sh.gm_tc_s = tcs[i];
+        for (size_t j = 0; j < sizeof ms / sizeof ms[0]; j++)
+            assert_rel(model_basis_sh(TERM_G, ms[j], 1.0, &sh), gm_oracle(1.0 / tcs[i], ms[j]),
+                       1e-13);
+    }
+    sh.gm_tc_s = 10.0 / 1.0;
+    assert_rel(model_basis_sh(TERM_G, 1, 1.0, &sh), -expm1(-0.1), 1e-15); /* m = 1: 1 - phi */
+    sh.gm_tc_s = 0.25; /* tau0 = 2.5 ms, Tc = 100 samples */
+    assert_rel(model_basis_sh(TERM_G, 256, 0.0025, &sh), 3.6976746801e-01, 1e-10);
+    assert_rel(model_basis_sh(TERM_G, 1, 0.0025, &sh), 9.9501662513e-03, 1e-10);
+    /* random-walk limit tau << Tc: K^2 = 2 G^2 / Tc, discrete (2m^2+1) K^2 tau0/(6m) */
+    sh.gm_tc_s = 1e6;
+    assert_rel(model_basis_sh(TERM_G, 1, 1.0, &sh), 2.0 / 1e6 * model_basis(TERM_K, 1, 1.0), 2e-6);
+    /* white limit tau >> Tc: N^2 = G^2 tau0 sum_l phi^|l| = G^2 tau0 (1 + phi)/(1 - phi), the
+     * discrete 2 G^2 Tc (+8.2 % at Tc = tau0); relative correction ~ 1.5 Tc / tau */
+    sh.gm_tc_s = 1.0;
+    double n2 = (1.0 + exp(-1.0)) / -expm1(-1.0);
+    assert_rel(model_basis_sh(TERM_G, 100000, 1.0, &sh) / (n2 * model_basis(TERM_N, 100000, 1.0)),
+               1.0, 2e-5);
+}
+
+/* The AVAR of the continuous process peaks at tau = 1.893 Tc at sigma = 0.6174 G (allan.md);
+ * the discrete one with Tc = 1000 tau0 does too, within the grid step. */
+static void test_gm_peak(void **state)
+{
+    (void)state;
+    struct term_shape sh = {.gm_tc_s = 1000.0};
+    uint64_t best = 1;
+    for (uint64_t m = 1; m <= 10000; m++)
+        if (model_basis_sh(TERM_G, m, 1.0, &sh) > model_basis_sh(TERM_G, best, 1.0, &sh))
+            best = m;
+    assert_rel((double)best, 1893.0, 0.002);
+    assert_rel(sqrt(model_basis_sh(TERM_G, best, 1.0, &sh)), 0.6174, 2e-4);
+}
+
+/* The oracle of V: AVAR = (1/(2m^2)) sum_{|l|<2m} w_l r(l), r(l) = (A^2/2) cos(omega l), with
+ * w_l = 2m - 3|l| (|l| <= m), |l| - 2m (m < |l| < 2m): the cluster kernel's autocorrelation. */
+static double vib_oracle(double c, uint64_t m)
+{
+    long double s = 0.0L, dm = (long double)m;
+    for (int64_t l = -(int64_t)(2 * m - 1); l < (int64_t)(2 * m); l++) {
+        long double al = (long double)(l < 0 ? -l : l);
+        long double w = al <= dm ? 2 * dm - 3 * al : al - 2 * dm;
+        s += w * 0.5L * cosl(2.0L * (long double)M_PI * (long double)c * (long double)l);
+    }
+    return (double)(s / (2.0L * dm * dm));
+}
+
+static void test_vib_basis_exact(void **state)
+{
+    (void)state;
+    const double tau0 = 1.0 / 256.0, fs[] = {0.01, 1.0, 12.5, 50.0, 127.0};
+    const uint64_t ms[] = {1, 2, 3, 7, 20, 21, 64, 500};
+    struct term_shape sh = {0};
+    for (size_t i = 0; i < sizeof fs / sizeof fs[0]; i++) {
+        sh.vib_hz = fs[i];
+        for (size_t j = 0; j < sizeof ms / sizeof ms[0]; j++) {
+            double want = vib_oracle(fs[i] * tau0, ms[j]);
+            assert_abs(model_basis_sh(TERM_V, ms[j], tau0, &sh), want, 1e-12 * (1.0 + want));
+        }
+    }
+    /* a whole number of periods per cluster: zero (12.5 Hz at 256 Hz: m = 512/25 k, k = 25) */
+    sh.vib_hz = 16.0; /* 16 samples per period */
+    assert_abs(model_basis_sh(TERM_V, 16, tau0, &sh), 0.0, 1e-30);
+    assert_abs(model_basis_sh(TERM_V, 48, tau0, &sh), 0.0, 1e-30);
+    /* half a period per cluster: the maximum, sin^4 = 1 */
+    assert_rel(model_basis_sh(TERM_V, 8, tau0, &sh), 1.0 / (64.0 * pow(sin(M_PI / 16.0), 2)),
+               1e-14);
+    /* continuous limit f tau0 -> 0: sin^4(pi f tau) / (pi f tau)^2 */
+    sh.vib_hz = 1e-3;
+    double x = M_PI * 1e-3 * 200.0 * tau0;
+    assert_rel(model_basis_sh(TERM_V, 200, tau0, &sh), pow(sin(x), 4) / (x * x), 1e-6);
+    /* aliasing: f and fs - f give the same sampled AVAR */
+    sh.vib_hz = 200.0;
+    struct term_shape alias = {.vib_hz = 56.0};
+    assert_rel(model_basis_sh(TERM_V, 5, tau0, &sh), model_basis_sh(TERM_V, 5, tau0, &alias),
+               1e-12);
+}
+
+/* V through SENS_AVG: the gain is |sum_j h_j e^{-i omega j}| of the triangle h (two boxcars). */
+static void test_vib_filtered_gain(void **state)
+{
+    (void)state;
+    const double tau0 = 1.0 / 256.0;
+    for (unsigned fm = 0; fm <= 4; fm++) {
+        size_t L = (size_t)1 << fm, nh = 2 * L - 1;
+        for (double f = 1.0; f < 128.0; f += 17.0) {
+            double re = 0.0, im = 0.0, w = 2.0 * M_PI * f * tau0;
+            for (size_t j = 0; j < nh; j++) {
+                double h = (double)(j < L ? j + 1 : nh - j) / (double)(L * L);
+                re += h * cos(w * (double)j);
+                im -= h * sin(w * (double)j);
+            }
+            double g = model_vib_gain(f, tau0, fm);
+            assert_rel(fabs(g), hypot(re, im), 1e-12);
+            struct term_shape sh = {.vib_hz = f};
+            uint64_t m = model_filter_m_min(fm) + 3;
+            assert_rel(model_basis_filtered_sh(TERM_V, m, tau0, fm, &sh),
+                       g * g * model_basis_sh(TERM_V, m, tau0, &sh), 1e-14);
+        }
+    }
+    assert_true(isnan(model_vib_gain(1.0, tau0, 8)));
+}
+
+/* Without a shape G and V are NaN; model_alpha_sh(): G as RW below Tc, white above; V never. */
+static void test_shaped_alpha_and_bad(void **state)
+{
+    (void)state;
+    struct term_shape sh = {.gm_tc_s = 10.0, .vib_hz = 5.0};
+    const double coef[TERM_COUNT] = {[TERM_N] = 1e-6, [TERM_G] = 1.0, [TERM_V] = 100.0};
+    const unsigned gv = TERM_BIT(TERM_G) | TERM_BIT(TERM_V) | TERM_BIT(TERM_N);
+    assert_true(isnan(model_basis(TERM_G, 4, 1.0)));
+    assert_true(isnan(model_basis(TERM_V, 4, 1.0)));
+    assert_true(isnan(model_basis_sh(TERM_G, 4, 1.0, &(struct term_shape){.vib_hz = 5.0})));
+    assert_true(isnan(model_basis_sh(TERM_V, 4, 1.0, &(struct term_shape){.gm_tc_s = 5.0})));
+    assert_int_equal(model_alpha_sh(coef, gv, 1, 0.1, &sh), -2);   /* tau 0.1 s < Tc */
+    assert_int_equal(model_alpha_sh(coef, gv, 1000, 0.1, &sh), 0); /* tau 100 s > Tc */
+    assert_int_equal(model_alpha_sh(coef, TERM_BIT(TERM_V), 3, 0.1, &sh), 0);
+    double sum = 1e-12 * model_basis(TERM_N, 7, 0.1) + model_basis_sh(TERM_G, 7, 0.1, &sh) +
+                 1e4 * model_basis_sh(TERM_V, 7, 0.1, &sh);
+    assert_rel(model_avar_sh(coef, gv, 7, 0.1, &sh), sum, 1e-15);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_closed_form_csv),    cmocka_unit_test(test_basis_values),
-        cmocka_unit_test(test_basis_bad_args),     cmocka_unit_test(test_model_avar_sum),
-        cmocka_unit_test(test_alpha_crossover_nk), cmocka_unit_test(test_alpha_five_terms),
+        cmocka_unit_test(test_closed_form_csv),
+        cmocka_unit_test(test_basis_values),
+        cmocka_unit_test(test_basis_bad_args),
+        cmocka_unit_test(test_model_avar_sum),
+        cmocka_unit_test(test_alpha_crossover_nk),
+        cmocka_unit_test(test_alpha_five_terms),
         cmocka_unit_test(test_b_small_m),
         cmocka_unit_test(test_model_filtered_white_exact),
+        cmocka_unit_test(test_gm_basis_exact),
+        cmocka_unit_test(test_gm_peak),
+        cmocka_unit_test(test_vib_basis_exact),
+        cmocka_unit_test(test_vib_filtered_gain),
+        cmocka_unit_test(test_shaped_alpha_and_bad),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -86,7 +86,7 @@ static void test_noiseless(void **state)
     for (size_t k = 0; k < sizeof subsets / sizeof subsets[0]; k++) {
         struct avar_point pts[MAXPTS];
         size_t n = make_curve(subsets[k], NULL, pts);
-        struct fit_options o = opts(TERM_ALL);
+        struct fit_options o = opts(TERM_IEEE);
         struct fit_result r;
         unsigned sel = 0;
         assert_int_equal(select_terms(pts, n, tau0, &o, 0.01, &sel, &r), 0);
@@ -105,7 +105,7 @@ static void run_subset(gsl_rng *rng, size_t k, unsigned *hits, unsigned *bad)
         gsl_rng_set(rng, 1000u * (unsigned)(k + 1) + s);
         struct avar_point pts[MAXPTS];
         size_t n = make_curve(subsets[k], rng, pts);
-        struct fit_options o = opts(TERM_ALL);
+        struct fit_options o = opts(TERM_IEEE);
         struct fit_result r;
         unsigned sel = 0;
         if (select_terms(pts, n, tau0, &o, 0.01, &sel, &r) != 0) {
@@ -159,7 +159,7 @@ static void test_errors(void **state)
     (void)state;
     struct avar_point pts[MAXPTS];
     size_t n = make_curve(BIT(N) | BIT(K), NULL, pts);
-    struct fit_options o = opts(TERM_ALL);
+    struct fit_options o = opts(TERM_IEEE);
     struct fit_result r;
     unsigned sel = 0;
     assert_int_equal(select_terms(pts, n, tau0, NULL, 0.01, &sel, &r), -EINVAL);
@@ -173,7 +173,7 @@ static void test_errors(void **state)
     assert_int_equal(select_terms(pts, n, tau0, &o, 0.01, &sel, &r), -EINVAL);
     o.mask = TERM_ALL + 1u;
     assert_int_equal(select_terms(pts, n, tau0, &o, 0.01, &sel, &r), -EINVAL);
-    o.mask = TERM_ALL;
+    o.mask = TERM_IEEE;
     assert_int_equal(select_terms(pts, 4, tau0, &o, 0.01, &sel, &r), -EDOM);
     assert_int_equal(select_terms(pts, n, tau0, &o, 0.01, &sel, NULL), 0);
     assert_int_equal(sel, BIT(N) | BIT(K));

@@ -51,7 +51,7 @@ static void test_single_exact(void **state)
         size_t n = make_curve(coef0, TERM_BIT(ts[k]), 20, pts);
         double c[TERM_COUNT];
         unsigned found = 0;
-        assert_int_equal(slope_estimate(pts, n, TERM_ALL, c, &found), 0);
+        assert_int_equal(slope_estimate(pts, n, TERM_IEEE, c, &found), 0);
         assert_int_equal(found, TERM_BIT(ts[k]));
         for (int t = 0; t < TERM_COUNT; t++)
             assert_rel(c[t], t == (int)ts[k] ? coef0[t] : 0.0, 1e-9);
@@ -72,7 +72,7 @@ static void test_k_discrete(void **state)
         size_t n = make_curve(coef0, BIT(K), log2_max[k], pts);
         double c[TERM_COUNT], m = (double)pts[n - 1].m;
         unsigned found = 0;
-        assert_int_equal(slope_estimate(pts, n, TERM_ALL, c, &found), 0);
+        assert_int_equal(slope_estimate(pts, n, TERM_IEEE, c, &found), 0);
         assert_int_equal(found, BIT(K));
         double want = coef0[TERM_K] * sqrt(1.0 + 1.0 / (2.0 * m * m));
         assert_rel(c[TERM_K], want, 1e-9);
@@ -106,10 +106,10 @@ static void test_overlap_reads_high(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
-    size_t n = make_curve(coef0, TERM_ALL, 20, pts);
+    size_t n = make_curve(coef0, TERM_IEEE, 20, pts);
     double c[TERM_COUNT];
     unsigned found = 0;
-    assert_int_equal(slope_estimate(pts, n, TERM_ALL, c, &found), 0);
+    assert_int_equal(slope_estimate(pts, n, TERM_IEEE, c, &found), 0);
     for (int t = 0; t < TERM_COUNT; t++) {
         print_message("all five: %s found %d, estimate/truth %.4f\n", term_name((enum term)t),
                       (found & TERM_BIT(t)) != 0, c[t] / coef0[t]);
@@ -145,17 +145,17 @@ static void test_skipped_and_order(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS], odd[MAXPTS + 4];
-    size_t n = make_curve(coef0, TERM_ALL, 20, pts);
+    size_t n = make_curve(coef0, TERM_IEEE, 20, pts);
     double c0[TERM_COUNT], c[TERM_COUNT];
     unsigned f0 = 0, f = 0;
-    assert_int_equal(slope_estimate(pts, n, TERM_ALL, c0, &f0), 0);
+    assert_int_equal(slope_estimate(pts, n, TERM_IEEE, c0, &f0), 0);
     for (size_t i = 0; i < n; i++)
         odd[i] = pts[n - 1 - i];
     odd[n] = (struct avar_point){3, 3 * tau0, 0, 1.0};       /* no cluster */
     odd[n + 1] = (struct avar_point){5, 5 * tau0, 100, NAN}; /* NaN */
     odd[n + 2] = (struct avar_point){6, 6 * tau0, 100, 0.0}; /* zero */
     odd[n + 3] = pts[7];                                     /* duplicate */
-    assert_int_equal(slope_estimate(odd, n + 4, TERM_ALL, c, &f), 0);
+    assert_int_equal(slope_estimate(odd, n + 4, TERM_IEEE, c, &f), 0);
     assert_int_equal(f, f0);
     for (int t = 0; t < TERM_COUNT; t++)
         assert_true(c[t] == c0[t]);
