@@ -88,6 +88,8 @@ enum gyro_key {
     GK_B,
     GK_R,
     GK_Q,
+    GK_G,
+    GK_V,
     GK_PROFILE,
     GK_B_GENERATOR,
     GK_TEMP_SLOPE,
@@ -520,6 +522,58 @@ static int gk_term(struct parse_state *st, const struct key_def *k, const char *
     return 0;
 }
 
+/* G and V: "QUANTITY QUANTITY"; the second starts at the first blank after the first
+ * number that is followed by a digit, '.', '+' or '-'. 0, or -1 when there is no second. */
+static int split_pair(const char *value, char *first, size_t size, const char **second)
+{
+    char *end;
+    size_t len;
+
+    (void)strtod(value, &end);
+    if (end == value)
+        return -1;
+    for (const char *p = end; *p; p++) {
+        if ((*p != ' ' && *p != '\t') || !strchr("0123456789.+-", p[1]))
+            continue;
+        len = (size_t)(p - value);
+        if (len >= size)
+            return -1;
+        memcpy(first, value, len);
+        first[len] = '\0';
+        *second = p + 1;
+        return 0;
+    }
+    return -1;
+}
+
+/* G = SIGMA deg/s TC s, V = AMPLITUDE deg/s FREQUENCY Hz: both > 0. The Nyquist limit of
+ * V's frequency is checked after the last line (the rate may come later). */
+static int gk_shaped(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    const bool gm = k->arg == TERM_G;
+    const char *example = gm ? "G = 0.005 deg/s 20 s (sigma, correlation time)"
+                             : "V = 0.2 deg/s 12.5 Hz (peak amplitude, frequency)";
+    const char *second = NULL, *why = "";
+    char first[200];
+    double c, p;
+
+    if (split_pair(value, first, sizeof first, &second) != 0)
+        return fail(st, "%s = '%.40s': want two quantities, e.g. %s", k->name, value, example);
+    if (unit_parse(first, UNIT_RATE, &c, &why) != 0 ||
+        unit_parse(second, gm ? UNIT_TIME : UNIT_FREQ, &p, &why) != 0)
+        return fail(st, "%s = '%.40s': %s; write e.g. %s", k->name, value, why, example);
+    if (!(c > 0.0) || !(p > 0.0))
+        return fail(st, "%s = '%.40s': both must be > 0 (leave the term out instead)", k->name,
+                    value);
+    st->g->coef[k->arg] = c;
+    st->g->terms |= TERM_BIT(k->arg);
+    if (gm)
+        st->g->shape.gm_tc_s = p;
+    else
+        st->g->shape.vib_hz = p;
+    return 0;
+}
+
 /* The profile text verbatim (inih has trimmed it); parsed by the simulator. */
 static int gk_profile(struct parse_state *st, const struct key_def *k, const char *value)
 {
@@ -637,6 +691,8 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_B] = {"B", gk_term, TERM_B},
     [GK_R] = {"R", gk_term, TERM_R},
     [GK_Q] = {"Q", gk_term, TERM_Q},
+    [GK_G] = {"G", gk_shaped, TERM_G},
+    [GK_V] = {"V", gk_shaped, TERM_V},
     [GK_PROFILE] = {"profile", gk_profile, 0},
     [GK_B_GENERATOR] = {"b_generator", gk_b_generator, 0},
     [GK_TEMP_SLOPE] = {"temperature_slope", gk_temp_slope, 0},
@@ -650,7 +706,8 @@ static const struct key_def gyro_keys[GK_COUNT] = {
 
 static const char scene_key_list[] = "name, rate, smpl_prd, duration, seed, end_id, bitrate";
 static const char gyro_key_list[] =
-    "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, profile, b_generator, "
+    "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, G, V, profile, "
+    "b_generator, "
     "temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, gyro_off";
 
 /* ---- sections ---------------------------------------------------------------------- */
@@ -865,6 +922,23 @@ static int check_temp_ramps(struct parse_state *st)
     return 0;
 }
 
+/* V's frequency below Nyquist: a sampled sinusoid above it is its alias (model.h). */
+static int check_vibration(struct parse_state *st)
+{
+    const struct scene *sc = st->sc;
+
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+
+        if ((g->terms & TERM_BIT(TERM_V)) && !(g->shape.vib_hz < 0.5 * sc->rate_hz))
+            return fail_at(st, st->gyro_key_line[i][GK_V],
+                           "V: %g Hz of [gyro %s] is not below the Nyquist frequency %g Hz (rate "
+                           "%g Hz): it would alias",
+                           g->shape.vib_hz, g->name, 0.5 * sc->rate_hz, sc->rate_hz);
+    }
+    return 0;
+}
+
 static int check_ids(struct parse_state *st)
 {
     const struct scene *sc = st->sc;
@@ -938,8 +1012,8 @@ int scene_parse(const char *text, const char *origin, struct scene *sc, char *er
         st.failed = 0;
         fail_at(&st, ret, "syntax error: expected 'key = value' or '[section]'");
     }
-    if (!st.failed && check_timing(&st) == 0 && check_ids(&st) == 0)
-        check_temp_ramps(&st);
+    if (!st.failed && check_timing(&st) == 0 && check_ids(&st) == 0 && check_temp_ramps(&st) == 0)
+        check_vibration(&st);
     if (st.failed) {
         copy_err(err, errsz, st.msg);
         return -EINVAL;

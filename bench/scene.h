@@ -25,6 +25,10 @@
  *   B = 0.014 deg/s
  *   R = 1e-4 deg/s^2
  *   Q = 0.006 deg
+ *   G = 0.005 deg/s 20 s            ; first-order Gauss-Markov bias: sigma (stationary
+ *                                   ; sd, a rate unit) and correlation time Tc (a time)
+ *   V = 0.2 deg/s 12.5 Hz           ; vibration: PEAK amplitude (a rate unit, not RMS)
+ *                                   ; and frequency (a frequency, below rate/2)
  *   profile    = sine 5 deg/s 1 Hz  ; true rate the gyro is turned at (sim/profile.h
  *                                   ; has the grammar); default "": zero rate
  *   b_generator = gm                ; how B is generated: gm (sum of Gauss-Markov
@@ -47,6 +51,11 @@
  * integer -2048..2047 LSB (signed decimal); gyro_scale an integer 0..0x0FFF (4095),
  * decimal or 0x hex, no unit; temperature_slope finite, and the temperature at the last
  * sample (temperature + slope (samples - 1) tau0) must fit TEMP_OUT like temperature.
+ *
+ * G and V take two quantities separated by blanks (the second starts at the first blank
+ * followed by a digit, '.', '+' or '-'), both > 0. V's frequency must be below the
+ * Nyquist frequency rate/2 (a sampled sinusoid above it is its alias): checked after the
+ * last line, the error names the V line.
  *
  * Coefficients are written as their square roots with a unit (the paper's Table 1 gives
  * squares; config/seed-imu.ini shows both).
@@ -100,6 +109,7 @@ struct scene_gyro {
     double temp_c;           /* degC */
     unsigned terms;          /* TERM_BIT() mask of the terms present */
     double coef[TERM_COUNT]; /* coefficients, terms.h units; 0 when absent */
+    struct term_shape shape; /* G's Tc (s) and V's frequency (Hz); 0 when absent */
     bool has_bias;
     double bias_dps;                 /* constant bias, deg/s */
     int line;                        /* line of the [gyro ...] header, for messages */
@@ -129,7 +139,7 @@ struct scene {
     double bitrate_bps; /* CAN bit rate, bit/s (default 500e3) */
     size_t ngyros;
     struct scene_gyro gyro[SCENE_MAX_GYROS];
-    char origin[SCENE_ORIGIN_MAX]; /* the file (or origin) the scene came from */
+    char origin[SCENE_ORIGIN_MAX];   /* the file (or origin) the scene came from */
     char base_dir[SCENE_ORIGIN_MAX]; /* its directory: relative paths in the scene (profile
                                         files) are relative to it; "." for a bare name */
 };
@@ -147,8 +157,8 @@ struct scene {
  * 80, 160 or 320 deg/s; saturation 1..8191 LSB; filter 0..7; at least one gyro, at most
  * SCENE_MAX_GYROS; unique gyro names and CAN ids; ids <= 0x7FF and != end_id; bitrate
  * 10 kbit/s..1 Mbit/s; profile at most SCENE_PROFILE_MAX - 1 characters; b_generator gm
- * or kasdin; the device error keys within the ranges above; no duplicated keys or
- * sections.
+ * or kasdin; the device error keys within the ranges above; G and V two quantities > 0,
+ * V's frequency below rate/2; no duplicated keys or sections.
  */
 int scene_load(const char *path, struct scene *sc, char *err, size_t errsz);
 

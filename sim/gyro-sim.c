@@ -32,7 +32,8 @@
 
 #define SEND_TIMEOUT_MS 2000
 
-#define TRUTH_COLUMNS "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,input_dps,counts"
+#define TRUTH_COLUMNS \
+    "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,G_dps,V_dps,input_dps,counts"
 #define TRUTH_HEADER TRUTH_COLUMNS "\n"
 
 static volatile sig_atomic_t stop_flag;

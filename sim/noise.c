@@ -4,7 +4,7 @@
  *
  * Each term in the mask owns one gsl_rng (mt19937) seeded by noise_seed(); absent terms
  * own nothing and cost nothing. noise_fill() first writes the constant bias (or 0) into
- * the caller's buffer, then adds the terms in the fixed order N, K, B, R, Q, each term
+ * the caller's buffer, then adds the terms in the fixed order N, K, B, R, Q, G, V, each term
  * advancing only its own generator and state. The sum for one sample is therefore always
  * formed in the same order from the same draws, whatever the split of the run into calls:
  * the output is bit-identical for 1 x n or many odd-sized calls. B is either the GM sum
@@ -48,7 +48,11 @@ struct noise {
     double q_step;      /* Q: angle step q = sqrt(12) Q */
     double q_prev;      /* Q: e_{k-1} (e_{-1} drawn at creation) */
     double tau0;
-    bool b_kasdin; /* B from fl (NOISE_B_KASDIN), else from gm */
+    bool b_kasdin;       /* B from fl (NOISE_B_KASDIN), else from gm */
+    struct gm_proc g_ar; /* G: the AR(1), stationary from the start */
+    double v_amp;        /* V: peak amplitude A */
+    double v_cycles;     /* V: f tau0, cycles per sample */
+    double v_phase;      /* V: theta, rad */
 };
 
 #define FL_CHUNK 4096 /* B (Kasdin): samples per flicker_fill() into fl_buf */
@@ -101,6 +105,11 @@ static bool params_ok(const struct noise_params *p)
             return false;
     if ((p->terms & TERM_BIT(TERM_B)) && p->record_samples == 0)
         return false;
+    if ((p->terms & TERM_BIT(TERM_G)) && !coef_ok(p->shape.gm_tc_s))
+        return false;
+    if ((p->terms & TERM_BIT(TERM_V)) &&
+        (!coef_ok(p->shape.vib_hz) || !isfinite(p->shape.vib_hz * p->tau0_s)))
+        return false;
     if (p->b_generator != NOISE_B_GM && p->b_generator != NOISE_B_KASDIN)
         return false;
     return !p->has_bias || isfinite(p->bias_dps);
@@ -131,6 +140,23 @@ static int gm_init(struct noise *g, const struct noise_params *p)
         g->gm[j].x = gsl_ran_gaussian_ziggurat(g->rng[TERM_B], sigma);
     }
     return 0;
+}
+
+/* G: phi, drive and the stationary start x_{-1} ~ N(0, G^2); V: the phase. */
+static void shaped_init(struct noise *g, const struct noise_params *p)
+{
+    if (g->terms & TERM_BIT(TERM_G)) {
+        double h = p->tau0_s / p->shape.gm_tc_s, sd = p->coef[TERM_G];
+
+        g->g_ar.phi = exp(-h);
+        g->g_ar.drive = sd * sqrt(-expm1(-2.0 * h));
+        g->g_ar.x = gsl_ran_gaussian_ziggurat(g->rng[TERM_G], sd);
+    }
+    if (g->terms & TERM_BIT(TERM_V)) {
+        g->v_amp = p->coef[TERM_V];
+        g->v_cycles = p->shape.vib_hz * p->tau0_s;
+        g->v_phase = 2.0 * M_PI * gsl_rng_uniform(g->rng[TERM_V]);
+    }
 }
 
 /* The per-sample scale of term @t (0 for a term not in the mask; B: the coefficient). */
@@ -182,6 +208,7 @@ static int rngs_init(struct noise *g, const struct noise_params *p, uint64_t run
     }
     if (g->terms & TERM_BIT(TERM_Q))
         g->q_prev = g->q_step * (gsl_rng_uniform(g->rng[TERM_Q]) - 0.5);
+    shaped_init(g, p);
     if (g->terms & TERM_BIT(TERM_B))
         return p->b_generator == NOISE_B_KASDIN ? kasdin_init(g, p) : gm_init(g, p);
     return 0;
@@ -299,21 +326,58 @@ static void add_quantization(struct noise *g, double *out, size_t n)
     }
 }
 
+/* G: x_k = phi x_{k-1} + G sqrt(1 - phi^2) g_k. */
+static void add_gauss_markov_bias(struct noise *g, double *out, size_t n)
+{
+    gsl_rng *r = g->rng[TERM_G];
+    struct gm_proc *q = &g->g_ar;
+
+    for (size_t i = 0; i < n; i++) {
+        q->x = q->phi * q->x + gsl_ran_gaussian_ziggurat(r, q->drive);
+        out[i] += q->x;
+    }
+}
+
+/* V: A sin(2 pi frac(f tau0 k) + theta), k the global sample index. */
+static void add_vibration(const struct noise *g, double *out, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        double cyc = g->v_cycles * (double)(g->k + i);
+
+        out[i] += g->v_amp * sin(2.0 * M_PI * (cyc - floor(cyc)) + g->v_phase);
+    }
+}
+
 /* Term @t's next @n samples added into @out. */
 static void add_term(struct noise *g, enum term t, double *out, size_t n)
 {
     switch (t) {
-    case TERM_N: add_white(g, out, n); break;
-    case TERM_K: add_random_walk(g, out, n); break;
+    case TERM_N:
+        add_white(g, out, n);
+        break;
+    case TERM_K:
+        add_random_walk(g, out, n);
+        break;
     case TERM_B:
         if (g->b_kasdin)
             add_kasdin(g, out, n);
         else
             add_gauss_markov(g, out, n);
         break;
-    case TERM_R: add_ramp(g, out, n); break;
-    case TERM_Q: add_quantization(g, out, n); break;
-    default: break;
+    case TERM_R:
+        add_ramp(g, out, n);
+        break;
+    case TERM_Q:
+        add_quantization(g, out, n);
+        break;
+    case TERM_G:
+        add_gauss_markov_bias(g, out, n);
+        break;
+    case TERM_V:
+        add_vibration(g, out, n);
+        break;
+    default:
+        break;
     }
 }
 

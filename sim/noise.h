@@ -49,15 +49,24 @@
  *      [-q/2, q/2) with q = sqrt(12) Q, enters the rate as (e_k - e_{k-1}) / tau0; e_{-1} is
  *      drawn at creation, so the first sample is like every other (AVAR exactly
  *      3 Q^2 / tau^2 in expectation)
+ *   G  first-order Gauss-Markov bias of stationary sd G and correlation time Tc
+ *      (shape.gm_tc_s): the exact discrete AR(1) x_k = phi x_{k-1} + G sqrt(1 - phi^2) g_k,
+ *      phi = exp(-tau0/Tc), x_{-1} drawn from N(0, G^2) at creation (stationary from the
+ *      first sample; exact AVAR model.h). One draw and one multiply-add per sample.
+ *   V  vibration A sin(2 pi f k tau0 + theta), A the PEAK amplitude (deg/s), f =
+ *      shape.vib_hz, theta uniform on [0, 2 pi) drawn at creation. The phase is taken as
+ *      2 pi frac(f tau0 k) + theta (error at most 2^-53 f tau0 k cycles: 1e-7 cycles after
+ *      1e9 cycles). No draw per sample. Any f > 0 is generated; above 1/(2 tau0) the
+ *      samples are those of the alias (scenes refuse such an f).
  *   bias  constant, deg/s
- * The sample is bias + N + K + B + R + Q, added in that order.
+ * The sample is bias + N + K + B + R + Q + G + V, added in that order.
  *
  * Each term draws from its own gsl_rng (mt19937), seeded by noise_seed(seed, gyro, term),
  * so adding or removing a term never changes another term's realization, and absent terms
  * cost nothing. Gaussian deviates by the ziggurat method (gsl_ran_gaussian_ziggurat),
  * uniforms by gsl_rng_uniform. Note: GSL's mt19937 keeps only the low 32 bits of its seed
  * (and maps 0 to 4357), so two of a run's streams coincide with probability about
- * streams^2 / 2^33 (7e-7 for 16 gyros x 5 terms).
+ * streams^2 / 2^33 (1.5e-6 for 16 gyros x 7 terms).
  */
 #ifndef GB_NOISE_H
 #define GB_NOISE_H
@@ -83,6 +92,7 @@ struct noise_params {
     bool has_bias;
     double bias_dps;
     enum noise_b_generator b_generator; /* B's generator; 0 (zero-initialized) = GM sum */
+    struct term_shape shape;            /* G's Tc and V's f (terms.h), for G and V only */
 };
 
 struct noise;
@@ -97,13 +107,14 @@ uint64_t noise_seed(uint64_t run_seed, unsigned gyro_index, enum term t);
 
 /**
  * noise_create() - a generator for one gyro. Draws the start values (B's x_{-1} (GM
- * sum; Kasdin's B draws nothing at creation), Q's e_{-1}) from the terms' own streams. Coefficients
- * of terms not in the mask are ignored. Return: the generator, or NULL with errno EINVAL (bad
- * parameters: @p NULL, tau0 not finite and > 0, a mask bit outside TERM_ALL, a coefficient in the
- * mask not finite and > 0, a per-sample scale that overflows (e.g. N / sqrt(tau0)), B in the mask
- * with record_samples 0, has_bias with a non-finite bias, an unknown b_generator) or ENOMEM (with
- * GSL's default error handler an allocation failure inside gsl_rng_alloc aborts instead; the
- * programs and tests call gsl_set_error_handler_off()).
+ * sum; Kasdin's B draws nothing at creation), Q's e_{-1}, G's x_{-1}, V's phase) from the terms'
+ * own streams. Coefficients of terms not in the mask are ignored. Return: the generator, or NULL
+ * with errno EINVAL (bad parameters: @p NULL, tau0 not finite and > 0, a mask bit outside TERM_ALL,
+ * a coefficient in the mask not finite and > 0, a per-sample scale that overflows (e.g. N /
+ * sqrt(tau0)), B in the mask with record_samples 0, G with shape.gm_tc_s or V with shape.vib_hz not
+ * finite and > 0, has_bias with a non-finite bias, an unknown b_generator) or ENOMEM (with GSL's
+ * default error handler an allocation failure inside gsl_rng_alloc aborts instead; the programs and
+ * tests call gsl_set_error_handler_off()).
  */
 struct noise *noise_create(const struct noise_params *p, uint64_t run_seed, unsigned gyro_index);
 

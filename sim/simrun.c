@@ -62,6 +62,7 @@ static int gyro_init(struct simrun_gyro *g, const struct scene *sc, unsigned i, 
         .has_bias = sg->has_bias,
         .bias_dps = sg->bias_dps,
         .b_generator = sg->b_generator == SCENE_B_KASDIN ? NOISE_B_KASDIN : NOISE_B_GM,
+        .shape = sg->shape,
     };
     struct adis_config ac = {
         .range_code = sg->range_code,

@@ -32,7 +32,7 @@ struct simrun_truth {
  * simrun_create() - a run of @sc with @seed. The scene must stay valid while the run lives.
  * Each gyro's profile text is parsed here (relative files from sc->base_dir).
  * @truth: keep each term's contribution for simrun_step()'s truth output (costs
- * SIMRUN_BLOCK x 5 doubles per gyro).
+ * SIMRUN_BLOCK x TERM_COUNT (7) doubles per gyro).
  * Return: the run, or NULL with errno EINVAL (@err, when not NULL, says why: a bad
  * profile names the scene file and line) or ENOMEM.
  */

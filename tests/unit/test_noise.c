@@ -427,6 +427,110 @@ static void test_bias_kasdin_selected(void **state)
     free(b);
 }
 
+/* ---- (e2) G: first-order Gauss-Markov, V: vibration --------------------------------- */
+
+static struct noise_params params_gm(double G, double tc, double tau0, uint64_t n)
+{
+    struct noise_params p = params_one(TERM_G, G, tau0, n);
+    p.shape.gm_tc_s = tc;
+    return p;
+}
+
+/*
+ * G against its exact discrete AVAR (ar1_avar() above: the autocovariance sum, independent
+ * of analysis/model.c), averaged over seeds, at m from far below Tc (random-walk-like) to
+ * far above (white-like). The AR(1) estimate scatters between those two limits, so the
+ * bound takes the larger of the random-walk-FM and white-FM 4-sigma bounds (SP 1065).
+ */
+static void test_gauss_markov_avar(void **state)
+{
+    enum { SEEDS = 16 };
+    const size_t n = (size_t)1 << 16, ms[] = {1, 4, 32, 128, 512, 2048};
+    const double G = 0.01, tau0 = 0.01, tc = 1.28; /* Tc = 128 samples */
+    double acc[6] = {0};
+    struct noise_params p = params_gm(G, tc, tau0, n);
+
+    (void)state;
+    for (int s = 0; s < SEEDS; s++) {
+        double *y = generate(&p, 700 + (uint64_t)s, 1, n);
+        for (size_t i = 0; i < 6; i++)
+            acc[i] += test_avar_textbook(y, n, ms[i]) / SEEDS;
+        free(y);
+    }
+    for (size_t i = 0; i < 6; i++) {
+        double tol = fmax(avar_bound(RWFM, n, ms[i], SEEDS), avar_bound(WFM, n, ms[i], SEEDS));
+        assert_rel(acc[i], ar1_avar(G * G, tau0 / tc, ms[i]), tol);
+    }
+}
+
+/* G starts stationary: across generators the first sample has variance G^2 (sd sqrt(2/S)),
+ * and the lag-1 correlation over a long record is phi (sd about 1/sqrt(n)). */
+static void test_gauss_markov_stationary(void **state)
+{
+    enum { S = 4000 };
+    const double G = 0.02, tau0 = 0.01, tc = 0.05, phi = exp(-tau0 / tc);
+    const size_t n = (size_t)1 << 18;
+    struct noise_params p = params_gm(G, tc, tau0, 100);
+    double ss = 0.0, c0 = 0.0, c1 = 0.0;
+
+    (void)state;
+    for (uint64_t s = 0; s < S; s++) {
+        double y;
+        struct noise *g = noise_create(&p, 3000 + s, 0);
+        assert_non_null(g);
+        noise_fill(g, &y, 1);
+        ss += y * y;
+        noise_destroy(g);
+    }
+    assert_rel(ss / S, G * G, SIGMAS * sqrt(2.0 / S));
+    p.record_samples = n;
+    double *y = generate(&p, 77, 0, n);
+    for (size_t i = 0; i + 1 < n; i++) {
+        c0 += y[i] * y[i];
+        c1 += y[i] * y[i + 1];
+    }
+    /* the lag-1 sample correlation of an AR(1): sd sqrt((1 - phi^2) / n) */
+    assert_abs(c1 / c0, phi, SIGMAS * sqrt((1.0 - phi * phi) / (double)n));
+    free(y);
+}
+
+/*
+ * V is deterministic given its phase: y_k = A sin(2 pi f tau0 k + theta). Its samples never
+ * exceed A; over whole periods the mean square is A^2/2 (peak, not RMS); the phase differs
+ * between seeds. The overlapping AVAR of one record is (A'^2/2)(1 - mean of cos(2 omega k +
+ * 2 phi0)) over C clusters, so it is within 1/(C |sin omega|) of the phase-averaged exact
+ * basis (model.h), whatever the phase: that is the bound.
+ */
+static void test_vibration_exact(void **state)
+{
+    const size_t n = 25600; /* 100 s at 256 Hz: 1250 periods of 12.5 Hz */
+    const double A = 0.2, f = 12.5, tau0 = 1.0 / 256.0, w = 2.0 * M_PI * f * tau0;
+    const size_t ms[] = {1, 3, 10, 20, 41, 100};
+    struct noise_params p = params_one(TERM_V, A, tau0, n);
+    double ss = 0.0, peak = 0.0;
+
+    (void)state;
+    p.shape.vib_hz = f;
+    double *y = generate(&p, 5, 0, n), *z = generate(&p, 6, 0, n);
+    for (size_t i = 0; i < n; i++) {
+        ss += y[i] * y[i];
+        peak = fmax(peak, fabs(y[i]));
+    }
+    assert_true(peak <= A && peak > 0.99 * A);
+    assert_rel(ss / (double)n, A * A / 2.0, 1e-9);
+    assert_true(fabs(y[0] - z[0]) > 1e-3); /* another seed, another phase */
+    for (size_t i = 0; i < sizeof ms / sizeof ms[0]; i++) {
+        double dm = (double)ms[i], sm = sin(dm * w / 2.0);
+        double exact = A * A * pow(sm, 4) / (dm * dm * pow(sin(w / 2.0), 2));
+        double c = (double)(n - 2 * ms[i] + 1);
+        double bound = exact / (c * fabs(sin(w))) + 1e-15;
+        assert_abs(test_avar_textbook(y, n, ms[i]), exact, bound);
+        assert_abs(test_avar_textbook(z, n, ms[i]), exact, bound);
+    }
+    free(y);
+    free(z);
+}
+
 /* ---- (f) bias, empty scene ------------------------------------------------------------ */
 
 static void test_bias_only_is_constant(void **state)
@@ -455,11 +559,15 @@ static struct noise_params params_all(void)
 {
     struct noise_params p = params_one(TERM_N, 0.05, 0.01, 5000);
 
-    p.terms = TERM_ALL;
     p.coef[TERM_K] = 0.002;
     p.coef[TERM_B] = 0.01;
     p.coef[TERM_R] = 1e-4;
     p.coef[TERM_Q] = 0.001;
+    p.terms = TERM_ALL;
+    p.coef[TERM_G] = 0.004;
+    p.shape.gm_tc_s = 0.5;
+    p.coef[TERM_V] = 0.03;
+    p.shape.vib_hz = 7.0;
     p.has_bias = true;
     p.bias_dps = 0.2;
     return p;
@@ -590,6 +698,13 @@ static void test_create_rejects(void **state)
     }
     p = params_one(TERM_B, 1.0, 0.01, 0); /* B without a record length */
     expect_einval(&p);
+    for (size_t i = 0; i < 4; i++) { /* G's Tc, V's frequency */
+        p = params_gm(1.0, bad[i], 0.01, 100);
+        expect_einval(&p);
+        p = params_one(TERM_V, 1.0, 0.01, 100);
+        p.shape.vib_hz = bad[i];
+        expect_einval(&p);
+    }
     p = params_one(TERM_N, 1.0, 0.01, 100);
     p.terms |= 1u << TERM_COUNT; /* unknown term bit */
     expect_einval(&p);
@@ -644,6 +759,9 @@ int main(void)
         cmocka_unit_test(test_bias_instability_avar),
         cmocka_unit_test(test_first_sample_stationary),
         cmocka_unit_test(test_bias_kasdin_selected),
+        cmocka_unit_test(test_gauss_markov_avar),
+        cmocka_unit_test(test_gauss_markov_stationary),
+        cmocka_unit_test(test_vibration_exact),
         cmocka_unit_test(test_bias_only_is_constant),
         cmocka_unit_test(test_terms_independent),
         cmocka_unit_test(test_split_invariance),

@@ -124,7 +124,7 @@ static void test_scene_seed_imu_ini_fields(void **state)
         assert_rel(g->temp_c, 25.0, TOL);
         assert_true(g->has_bias);
         assert_rel(g->bias_dps, want[i].bias, TOL);
-        assert_int_equal(g->terms, TERM_ALL);
+        assert_int_equal(g->terms, TERM_IEEE);
         for (int t = 0; t < TERM_COUNT; t++) /* 6 significant digits of the root */
             assert_rel(g->coef[t] * g->coef[t], want[i].coef[t], 1e-5);
     }
@@ -189,7 +189,7 @@ static void test_scene_all_keys_and_units(void **state)
     assert_rel(g->temp_c, -40.0, TOL);
     assert_true(g->has_bias);
     assert_true(g->bias_dps == 0.0);
-    assert_int_equal(g->terms, TERM_ALL);
+    assert_int_equal(g->terms, TERM_IEEE);
     assert_rel(g->coef[TERM_N], 0.05, TOL);
     assert_rel(g->coef[TERM_K], 1.0 / 216000.0, TOL);
     assert_rel(g->coef[TERM_B], 0.01, TOL);
@@ -495,6 +495,21 @@ static const struct bad bad_scenes[] = {
     {HDR GX "gyro_off = nan LSB\n", 6, "gyro_off"},                     /* NaN */
     {HDR GX "gyro_off = 1 LSB\ngyro_off = 2 LSB\n", 7, "gyro_off"},     /* duplicated */
     {HDR "scale_error = 1 %\n" GX, 4, "scale_error"},                   /* not a scene key */
+    /* G and V: two quantities */
+    {HDR GX "G = 0.005 deg/s\n", 6, "G"},                            /* no Tc */
+    {HDR GX "G = 0.005 deg/s 20\n", 6, "G"},                         /* Tc without unit */
+    {HDR GX "G = 0.005 deg/s 20 Hz\n", 6, "G"},                      /* Tc not a time */
+    {HDR GX "G = 0.005 deg 20 s\n", 6, "G"},                         /* sigma not a rate */
+    {HDR GX "G = 0 deg/s 20 s\n", 6, "G"},                           /* sigma 0 */
+    {HDR GX "G = 0.005 deg/s -20 s\n", 6, "G"},                      /* Tc < 0 */
+    {HDR GX "G = 0.005 deg/s 20 s\nG = 0.005 deg/s 20 s\n", 7, "G"}, /* duplicated */
+    {HDR GX "V = 0.2 deg/s\n", 6, "V"},                              /* no frequency */
+    {HDR GX "V = 0.2 deg/s 12.5 s\n", 6, "V"},                       /* not a frequency */
+    {HDR GX "V = 0.2 deg/s nan Hz\n", 6, "V"},                       /* NaN */
+    {HDR GX "V = 0.2 deg/s 0 Hz\n", 6, "V"},                         /* f = 0 */
+    {HDR GX "V = 0.2 deg/s 128 Hz\n", 6, "Nyquist"},                 /* f = rate/2 */
+    {HDR GX "V = 0.2 deg/s 300 Hz\n", 6, "V: 300 Hz"},               /* above: aliases */
+    {HDR "[gyro X]\nV = 0.2 deg/s 1 kHz\n[gyro Y]\n", 5, "Nyquist"}, /* checked at the end */
 };
 
 static void check_bad(size_t i, const struct bad *b)
@@ -520,6 +535,31 @@ static void test_scene_bad_catalogue_is_einval_with_line_and_key(void **state)
     (void)state;
     for (size_t i = 0; i < sizeof bad_scenes / sizeof bad_scenes[0]; i++)
         check_bad(i, &bad_scenes[i]);
+}
+
+/* G = sigma Tc and V = amplitude frequency, in any units of their kinds. */
+static void test_scene_gm_and_vibration(void **state)
+{
+    struct scene sc;
+
+    (void)state;
+    expect_ok("[scene]\nrate = 256 Hz\nduration = 2 min\n[gyro X]\nN = 0.05 deg/sqrt(s)\n"
+              "G = 0.005 deg/s 20 s\nV = 0.2 deg/s 12.5 Hz\n[gyro Y]\n"
+              "G = 18 deg/h 1.5 min ; inline comment\nV = 1e-3 rad/s 0.1 kHz\n",
+              &sc);
+    const struct scene_gyro *x = &sc.gyro[0], *y = &sc.gyro[1];
+    assert_int_equal(x->terms, TERM_BIT(TERM_N) | TERM_BIT(TERM_G) | TERM_BIT(TERM_V));
+    assert_rel(x->coef[TERM_G], 0.005, TOL);
+    assert_rel(x->shape.gm_tc_s, 20.0, TOL);
+    assert_rel(x->coef[TERM_V], 0.2, TOL);
+    assert_rel(x->shape.vib_hz, 12.5, TOL);
+    assert_int_equal(y->terms, TERM_BIT(TERM_G) | TERM_BIT(TERM_V));
+    assert_rel(y->coef[TERM_G], 0.005, TOL); /* 18 deg/h */
+    assert_rel(y->shape.gm_tc_s, 90.0, TOL);
+    assert_rel(y->coef[TERM_V], 1e-3 * 180.0 / M_PI, TOL);
+    assert_rel(y->shape.vib_hz, 100.0, TOL);
+    expect_ok("[scene]\nrate = 256 Hz\nduration = 2 min\n[gyro X]\nN = 0.05 deg/sqrt(s)\n", &sc);
+    assert_true(sc.gyro[0].shape.gm_tc_s == 0.0 && sc.gyro[0].shape.vib_hz == 0.0);
 }
 
 static void test_scene_seventeen_gyros_rejected(void **state)
@@ -645,6 +685,7 @@ int main(void)
         cmocka_unit_test(test_scene_device_error_keys),
         cmocka_unit_test(test_scene_ini_syntax_variants),
         cmocka_unit_test(test_scene_bad_catalogue_is_einval_with_line_and_key),
+        cmocka_unit_test(test_scene_gm_and_vibration),
         cmocka_unit_test(test_scene_seventeen_gyros_rejected),
         cmocka_unit_test(test_scene_long_line_rejected),
         cmocka_unit_test(test_scene_long_profile_rejected),
