@@ -57,6 +57,7 @@ struct fit_work {
     double *b;               /* n weighted targets */
     double *r;               /* n residuals */
     double c[TERM_COUNT];    /* column norms of the weighted basis */
+    struct term_shape shape; /* G's Tc and V's frequency of this fit */
 };
 
 /* The smallest m used: the caller's m_min, and where the filtered basis is exact. */
@@ -93,6 +94,10 @@ static int check_args(const struct avar_point *pts, size_t n, double tau0,
         return -EINVAL;
     if (opt->filter_m > 7)
         return -EINVAL;
+    if ((opt->mask & TERM_BIT(TERM_V)) && !(opt->shape.vib_hz > 0.0 && isfinite(opt->shape.vib_hz)))
+        return -EINVAL;
+    if (!(opt->shape.gm_tc_s >= 0.0 && isfinite(opt->shape.gm_tc_s)))
+        return -EINVAL;
     return 0;
 }
 
@@ -126,6 +131,7 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
     wk->tau0 = tau0;
     wk->est = opt->est;
     wk->n_phase = opt->n_samples + 1;
+    wk->shape = opt->shape;
     for (size_t i = 0; i < n; i++) {
         if (!point_usable(&pts[i], eff_m_min(opt)))
             continue;
@@ -133,8 +139,8 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
         wk->n_phase = np > wk->n_phase ? np : wk->n_phase;
         wk->row[wk->n] = (struct fit_row){pts[i].m, pts[i].avar, EDF_NONE, 0.0};
         for (size_t j = 0; j < wk->p; j++)
-            wk->basis[wk->n * wk->p + j] =
-                model_basis_filtered((enum term)wk->term[j], pts[i].m, tau0, opt->filter_m);
+            wk->basis[wk->n * wk->p + j] = model_basis_filtered_sh(
+                (enum term)wk->term[j], pts[i].m, tau0, opt->filter_m, &opt->shape);
         wk->n++;
     }
     return 0;
@@ -164,7 +170,7 @@ static double row_weight(struct fit_work *wk, size_t i, const double *coef, cons
             s += x[j] * wk->basis[i * wk->p + j];
         if (s > 0.0 && isfinite(s))
             model = s; /* else keep the data (a row the model cannot reach) */
-        alpha = model_alpha(coef, wk->mask, wk->row[i].m, wk->tau0);
+        alpha = model_alpha_sh(coef, wk->mask, wk->row[i].m, wk->tau0, &wk->shape);
     }
     if (!(model > 0.0))
         return 0.0; /* AVAR exactly 0 and no model yet: left out of this pass */
@@ -327,6 +333,7 @@ static void fill_result(const struct fit_work *wk, const double *x, double chi2,
     }
     res->points_used = wk->n;
     res->chi2 = chi2;
+    res->gm_tc_s = (wk->mask & TERM_BIT(TERM_G)) ? wk->shape.gm_tc_s : 0.0;
 }
 
 /* The reweighting passes; x in squared coefficients, per column. */
@@ -352,14 +359,12 @@ static int reweight_loop(struct fit_work *wk, unsigned passes, double *x, double
     return 0;
 }
 
-int fit_nnls(const struct avar_point *pts, size_t n, double tau0, const struct fit_options *opt,
-             struct fit_result *res)
+/* The fit at a fixed shape (G's Tc given when G is in the mask). */
+static int fit_fixed(const struct avar_point *pts, size_t n, double tau0,
+                     const struct fit_options *opt, struct fit_result *res)
 {
-    if (res)
-        memset(res, 0, sizeof *res);
-    int rc = check_args(pts, n, tau0, opt, res);
-    if (rc)
-        return rc;
+    int rc;
+    memset(res, 0, sizeof *res);
     size_t nuse = 0, npos = 0, p = 0;
     for (size_t i = 0; i < n; i++) {
         bool ok = point_usable(&pts[i], eff_m_min(opt));
@@ -385,5 +390,115 @@ int fit_nnls(const struct avar_point *pts, size_t n, double tau0, const struct f
     if (rc == 0)
         fill_result(&wk, x, chi2, res);
     work_free(&wk);
+    return rc;
+}
+
+/* ---- G: the profile over Tc ---------------------------------------------------------- */
+
+struct tc_profile {
+    const struct avar_point *pts;
+    size_t n;
+    double tau0;
+    struct fit_options opt; /* the caller's, gm_tc_s set per evaluation */
+    struct fit_result best; /* the fit of the smallest chi2 so far */
+    int first_err;          /* of the first failed evaluation, 0 if none */
+};
+
+/* chi2 of the fit at Tc = exp(u); INFINITY when it fails. Keeps the best fit. */
+static double profile_at(struct tc_profile *pf, double u)
+{
+    struct fit_result r;
+    pf->opt.shape.gm_tc_s = exp(u);
+    int rc = fit_fixed(pf->pts, pf->n, pf->tau0, &pf->opt, &r);
+    if (rc) {
+        pf->first_err = pf->first_err ? pf->first_err : rc;
+        return INFINITY;
+    }
+    if (!(pf->best.gm_tc_s > 0.0) || r.chi2 < pf->best.chi2)
+        pf->best = r;
+    return r.chi2;
+}
+
+/* Golden-section search of the chi2 over [a, b] (the bracket of a grid minimum). */
+static void golden_refine(struct tc_profile *pf, double a, double b)
+{
+    const double g = 0.5 * (sqrt(5.0) - 1.0);
+    double c = b - g * (b - a), d = a + g * (b - a);
+    double fc = profile_at(pf, c), fd = profile_at(pf, d);
+    while (b - a > 1e-6) {
+        if (fc <= fd) {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = profile_at(pf, c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = profile_at(pf, d);
+        }
+    }
+}
+
+/* Smallest and largest tau of the usable points (false when there are none). */
+static bool tau_range(const struct avar_point *pts, size_t n, double tau0,
+                      const struct fit_options *opt, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        if (!point_usable(&pts[i], eff_m_min(opt)))
+            continue;
+        double tau = (double)pts[i].m * tau0;
+        *lo = tau < *lo ? tau : *lo;
+        *hi = tau > *hi ? tau : *hi;
+    }
+    return *hi > 0.0;
+}
+
+static int fit_profile(const struct avar_point *pts, size_t n, double tau0,
+                       const struct fit_options *opt, struct fit_result *res)
+{
+    double lo, hi;
+    if (!tau_range(pts, n, tau0, opt, &lo, &hi))
+        return fit_fixed(pts, n, tau0, opt, res); /* no usable point: its error */
+    struct tc_profile pf = {pts, n, tau0, *opt, {{0}, 0, 0, 0.0, 0.0, false}, 0};
+    double u0 = log(lo / FIT_TC_MARGIN), u1 = log(hi * FIT_TC_MARGIN);
+    double step = log(10.0) / FIT_TC_PER_DECADE, best = INFINITY;
+    size_t k = (size_t)ceil((u1 - u0) / step), ibest = 0;
+    for (size_t i = 0; i <= k; i++) {
+        double c = profile_at(&pf, u0 + (double)i * step);
+        if (c < best) {
+            best = c;
+            ibest = i;
+        }
+    }
+    if (!isfinite(best))
+        return pf.first_err;
+    if (ibest > 0 && ibest < k)
+        golden_refine(&pf, u0 + (double)(ibest - 1) * step, u0 + (double)(ibest + 1) * step);
+    *res = pf.best;
+    res->gm_tc_inside = res->gm_tc_s >= lo && res->gm_tc_s <= hi;
+    return 0;
+}
+
+int fit_nnls(const struct avar_point *pts, size_t n, double tau0, const struct fit_options *opt,
+             struct fit_result *res)
+{
+    if (res)
+        memset(res, 0, sizeof *res);
+    int rc = check_args(pts, n, tau0, opt, res);
+    if (rc)
+        return rc;
+    if (!(opt->mask & TERM_BIT(TERM_G)))
+        return fit_fixed(pts, n, tau0, opt, res);
+    if (opt->shape.gm_tc_s == 0.0)
+        return fit_profile(pts, n, tau0, opt, res);
+    double lo, hi;
+    rc = fit_fixed(pts, n, tau0, opt, res);
+    if (rc == 0 && tau_range(pts, n, tau0, opt, &lo, &hi))
+        res->gm_tc_inside = opt->shape.gm_tc_s >= lo && opt->shape.gm_tc_s <= hi;
     return rc;
 }

@@ -9,10 +9,21 @@
  * The design matrix is scaled: rows by w_i, columns to unit norm, so coefficients from
  * 1e-12 to 1e3 in one fit neither underflow nor lose digits. NNLS by Lawson-Hanson active
  * sets, the passive subproblem by QR (GSL).
+ *
+ * G and V. V's frequency is known (opt->shape.vib_hz): V is one more column (A^2). G is
+ * linear in sigma^2 only for a given Tc: with opt->shape.gm_tc_s = 0 the fit profiles Tc,
+ * i.e. minimises the chi2 of the fit at fixed Tc over u = ln Tc, first on a grid of
+ * FIT_TC_PER_DECADE points per decade from tau_lo / FIT_TC_MARGIN to tau_hi FIT_TC_MARGIN
+ * (tau_lo, tau_hi: the smallest and largest tau of the usable points), then by golden
+ * section between the grid neighbours of the best point (to 1e-6 in u). At a grid edge there is
+ * no refinement. Tc is identifiable only inside [tau_lo, tau_hi] (fit_result.gm_tc_inside):
+ * beyond, G is a random walk (Tc >> tau: only G^2/Tc shows) or white (Tc << tau: only
+ * G^2 Tc shows) on the whole curve.
  */
 #ifndef GB_FIT_H
 #define GB_FIT_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -25,22 +36,29 @@ struct fit_options {
     uint64_t n_samples; /* record length in samples, for the EDF (phase points = n + 1);
                            0 or too small: the least length the cluster counts imply */
     enum avar_estimator est;
-    uint64_t m_min;      /* points with m < m_min are left out (e.g. filter span); 0 = none */
-    unsigned filter_m;   /* the record went through the SENS_AVG filter M (0..7): the basis
-                            is model_basis_filtered(); m_min must then be at least
-                            model_filter_m_min(M) (smaller points are left out) */
-    unsigned iterations; /* reweighting passes after the first solve (0 -> 4); stops
-                            early once no x_t moves by more than 1e-12 relative */
+    uint64_t m_min;          /* points with m < m_min are left out (e.g. filter span); 0 = none */
+    unsigned filter_m;       /* the record went through the SENS_AVG filter M (0..7): the basis
+                                is model_basis_filtered(); m_min must then be at least
+                                model_filter_m_min(M) (smaller points are left out) */
+    unsigned iterations;     /* reweighting passes after the first solve (0 -> 4); stops
+                                early once no x_t moves by more than 1e-12 relative */
+    struct term_shape shape; /* V: vib_hz, required (> 0) with V in the mask; G: gm_tc_s > 0
+                                fixes Tc, 0 profiles it (above) */
 };
+
+#define FIT_TC_PER_DECADE 8
+#define FIT_TC_MARGIN     10.0
 
 /** Fit result. */
 struct fit_result {
     double coef[TERM_COUNT]; /* fitted coefficients (terms.h units), 0 for terms not fitted */
     unsigned active;         /* terms that came out > 0 */
     size_t points_used;
-    double chi2; /* sum of squared weighted residuals, with the weights of the last pass
-                    (~1 per point when the model fits; points are correlated, so it is not
-                    a chi-square variate) */
+    double chi2;       /* sum of squared weighted residuals, with the weights of the last pass
+                          (~1 per point when the model fits; points are correlated, so it is not
+                          a chi-square variate) */
+    double gm_tc_s;    /* G fitted: its Tc, s (fixed or profiled); else 0 */
+    bool gm_tc_inside; /* G fitted: tau_lo <= Tc <= tau_hi of the usable points */
 };
 
 /**
@@ -56,10 +74,12 @@ struct fit_result {
  * seen in practice) the current feasible iterate is used as it is (best effort).
  * @res (when not NULL) is zeroed first; on error it stays zero.
  * Return: 0; -EINVAL bad arguments (NULL, empty mask or bits beyond TERM_ALL, tau0 not
- * finite or <= 0, unknown estimator); -EDOM fewer usable points, or fewer usable points
+ * finite or <= 0, unknown estimator, V without a frequency, a negative or non-finite
+ * gm_tc_s); -EDOM fewer usable points, or fewer usable points
  * with avar > 0, than terms; -ERANGE all usable points have avar == 0 (a constant input),
  * or the weighted basis overflows; -ENOMEM.
- * Allocation: two blocks sized to the usable points per call, nothing from GSL.
+ * Allocation: two blocks sized to the usable points per fit (a profile of Tc makes
+ * about 10 (decades + 2) + 30 fits), nothing from GSL.
  */
 int fit_nnls(const struct avar_point *pts, size_t n, double tau0, const struct fit_options *opt,
              struct fit_result *res);

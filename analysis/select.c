@@ -59,12 +59,13 @@ static unsigned count_bits(unsigned mask)
 static double term_share(const struct select_ctx *cx, const struct fit_result *r, enum term t)
 {
     double best = 0.0, x = r->coef[t] * r->coef[t];
+    struct term_shape sh = {r->gm_tc_s, cx->opt.shape.vib_hz}; /* G's Tc as fitted */
     for (size_t i = 0; i < cx->n; i++) {
         const struct avar_point *p = &cx->pts[i];
         if (p->m < 1 || p->m < cx->opt.m_min || p->clusters == 0 || !isfinite(p->avar) ||
             !(p->avar > 0.0))
             continue;
-        double s = x * model_basis(t, p->m, cx->tau0) / p->avar;
+        double s = x * model_basis_sh(t, p->m, cx->tau0, &sh) / p->avar;
         best = s > best ? s : best;
     }
     return best;
@@ -168,7 +169,7 @@ int select_terms(const struct avar_point *pts, size_t n, double tau0,
     struct select_ctx cx = {pts, n, tau0, *base, base->mask, gsl_cdf_chisq_Qinv(alpha, 1.0), {0}};
     if (!(cx.limit > 0.0) || !isfinite(cx.limit))
         return -EINVAL;
-    struct select_move cur = {base->mask, {{0}, 0, 0, 0.0}};
+    struct select_move cur = {base->mask, {{0}, 0, 0, 0.0, 0.0, false}};
     int rc = fit_set(&cx, cur.mask, &cur.fit);
     while (rc == 0) {
         cx.visited[cur.mask / 64] |= UINT64_C(1) << (cur.mask % 64);

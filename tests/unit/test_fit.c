@@ -477,10 +477,132 @@ static void test_b_excess_statistics(void **state)
     assert_true(fabs(mb - 1.0) <= 3.0 * seb + 0.003);
 }
 
+/* ---- G (profiled Tc) and V (known frequency) ----------------------------------------- */
+
+/* Octave curve of the exact model with shapes. */
+static size_t make_curve_sh(const double *coef, unsigned mask, const struct term_shape *sh,
+                            double tau0, uint64_t n_samples, unsigned log2_max,
+                            struct avar_point *pts)
+{
+    size_t k = make_curve(coef, mask & TERM_IEEE, tau0, n_samples, log2_max, pts);
+    for (size_t i = 0; i < k; i++)
+        pts[i].avar = model_avar_sh(coef, mask, pts[i].m, tau0, sh);
+    return k;
+}
+
+/* (h) A noiseless N + G + V curve: the profile finds Tc (chi2 0 at the truth) and the NNLS
+ * sigma and A; golden section stops at 1e-6 in ln Tc, so Tc to ~1e-6 and the linear
+ * coefficients to the same order. A fixed Tc gives the same fit; Tc outside the tau range
+ * is flagged. */
+static void test_gm_vib_exact(void **state)
+{
+    (void)state;
+    const double tau0 = 0.01,
+                 coef[TERM_COUNT] = {[TERM_N] = 0.01, [TERM_G] = 0.005, [TERM_V] = 0.5};
+    const unsigned mask = BIT(N) | BIT(G) | BIT(V);
+    const double tcs[] = {0.37, 5.0, 60.0};
+    for (size_t k = 0; k < 3; k++) {
+        struct term_shape sh = {.gm_tc_s = tcs[k], .vib_hz = 3.3};
+        struct avar_point pts[MAXPTS];
+        size_t n = make_curve_sh(coef, mask, &sh, tau0, UINT64_C(1) << 20, 18, pts);
+        struct fit_options o = opts(mask, UINT64_C(1) << 20);
+        struct fit_result r, rf;
+        o.shape.vib_hz = 3.3;
+        assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), 0);
+        assert_rel(r.gm_tc_s, tcs[k], 1e-5);
+        assert_true(r.gm_tc_inside);
+        assert_int_equal(r.active, mask);
+        for (int t = 0; t < TERM_COUNT; t++)
+            assert_rel(r.coef[t], coef[t], 1e-5);
+        o.shape.gm_tc_s = tcs[k];
+        assert_int_equal(fit_nnls(pts, n, tau0, &o, &rf), 0);
+        assert_rel(rf.gm_tc_s, tcs[k], 0.0);
+        for (int t = 0; t < TERM_COUNT; t++)
+            assert_rel(rf.coef[t], coef[t], 1e-9);
+    }
+    /* Tc = 1e4 s beyond the largest tau (2621 s): a random walk on the whole curve */
+    struct term_shape far = {.gm_tc_s = 1e4, .vib_hz = 3.3};
+    struct avar_point pts[MAXPTS];
+    size_t n = make_curve_sh(coef, mask, &far, tau0, UINT64_C(1) << 20, 18, pts);
+    struct fit_options o = opts(mask, UINT64_C(1) << 20);
+    struct fit_result r;
+    o.shape.vib_hz = 3.3;
+    assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), 0);
+    assert_false(r.gm_tc_inside);
+    /* V needs its frequency; G's Tc must be finite and >= 0 */
+    o.shape.vib_hz = 0.0;
+    assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), -EINVAL);
+    o.shape.vib_hz = 3.3;
+    o.shape.gm_tc_s = -1.0;
+    assert_int_equal(fit_nnls(pts, n, tau0, &o, &r), -EINVAL);
+}
+
+/*
+ * (i) Seeded records of N + G + V from the generators (sim/noise.c), 100 Hz, 2^18 samples,
+ * octave grid to n/4, S = 16 seeds: the mean estimate of each of sigma, Tc, A and N lies
+ * within 4 standard errors (4 sd / sqrt(S), sd measured over the seeds) of the truth, i.e.
+ * the fit is unbiased to within what S records can tell; and each single estimate is
+ * within 5 sd of the truth (no outlier fit).
+ */
+static void test_gm_vib_seeded(void **state)
+{
+    (void)state;
+    enum { S = 16 };
+    const size_t n = (size_t)1 << 18;
+    const double tau0 = 0.01;
+    struct noise_params p = {.tau0_s = tau0,
+                             .record_samples = n,
+                             .terms = BIT(N) | BIT(G) | BIT(V),
+                             .coef = {[TERM_N] = 0.01, [TERM_G] = 0.005, [TERM_V] = 0.5},
+                             .shape = {.gm_tc_s = 5.0, .vib_hz = 3.3}};
+    const double truth[4] = {p.coef[TERM_N], p.coef[TERM_G], p.shape.gm_tc_s, p.coef[TERM_V]};
+    double est[4][S], *y = malloc(n * sizeof *y);
+    uint64_t m[40];
+    struct avar_point pts[40];
+    size_t nm = avar_grid(AVAR_GRID_OCTAVE, 0, avar_default_m_max(n, AVAR_OVERLAPPING), m, 40);
+    assert_non_null(y);
+    for (unsigned s = 0; s < S; s++) {
+        struct noise *g = noise_create(&p, 4100 + s, 0);
+        struct fit_options o = opts(p.terms, n);
+        struct fit_result r;
+        assert_non_null(g);
+        noise_fill(g, y, n);
+        noise_destroy(g);
+        assert_int_equal(avar_rate(y, n, tau0, AVAR_OVERLAPPING, m, nm, pts), 0);
+        o.shape.vib_hz = 3.3;
+        assert_int_equal(fit_nnls(pts, nm, tau0, &o, &r), 0);
+        assert_true(r.gm_tc_inside);
+        est[0][s] = r.coef[TERM_N];
+        est[1][s] = r.coef[TERM_G];
+        est[2][s] = r.gm_tc_s;
+        est[3][s] = r.coef[TERM_V];
+    }
+    free(y);
+    for (int q = 0; q < 4; q++) {
+        double mean = 0.0, ss = 0.0;
+        for (unsigned s = 0; s < S; s++)
+            mean += est[q][s] / S;
+        for (unsigned s = 0; s < S; s++)
+            ss += (est[q][s] - mean) * (est[q][s] - mean);
+        double sd = sqrt(ss / (S - 1));
+        assert_abs(mean, truth[q], 4.0 * sd / sqrt((double)S));
+        for (unsigned s = 0; s < S; s++)
+            assert_abs(est[q][s], truth[q], 5.0 * sd);
+        print_message("fit seeded %s: mean/truth %.4f, sd/truth %.4f\n",
+                      q == 2 ? "Tc"
+                             : term_name(q == 0   ? TERM_N
+                                         : q == 1 ? TERM_G
+                                                  : TERM_V),
+                      mean / truth[q], sd / truth[q]);
+    }
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gm_vib_exact),
+        cmocka_unit_test(test_gm_vib_seeded),
         cmocka_unit_test(test_exact_masks),
         cmocka_unit_test(test_exact_wide_dominant),
         cmocka_unit_test(test_exact_wide_buried),
