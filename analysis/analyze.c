@@ -100,6 +100,31 @@ static void judge(struct analyze_result *res, const double *injected,
                               : VERDICT_UNIDENTIFIABLE;
 }
 
+/* G: Tc's verdict, and both G verdicts unidentifiable when Tc is outside the tau range;
+ * then the gyro's verdict again with Tc's. */
+static void judge_tc(struct analyze_result *res, const struct analyze_options *opt,
+                     const double *injected, const struct analyze_record *r)
+{
+    struct analyze_term *tc = &res->gm_tc, *g = &res->term[TERM_G];
+    if (!tc->present)
+        return;
+    tc->has_injected = injected != NULL && opt->shape.gm_tc_s > 0.0;
+    tc->injected = tc->effective = tc->has_injected ? opt->shape.gm_tc_s : 0.0;
+    tc->verdict = term_verdict(tc);
+    if (!res->fit.gm_tc_inside) {
+        tc->verdict = tc->has_injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
+        g->verdict = g->has_injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
+    }
+    tc->record_needed_s = record_needed(tc, r);
+    g->record_needed_s = record_needed(g, r);
+    if (res->verdict == VERDICT_NONE || res->verdict == VERDICT_FAIL)
+        return;
+    if (tc->verdict == VERDICT_FAIL || g->verdict == VERDICT_FAIL)
+        res->verdict = VERDICT_FAIL;
+    else if (tc->verdict == VERDICT_UNIDENTIFIABLE || g->verdict == VERDICT_UNIDENTIFIABLE)
+        res->verdict = VERDICT_UNIDENTIFIABLE;
+}
+
 static int record_avar(const struct analyze_record *r, enum avar_estimator est, const uint64_t *m,
                        size_t nm, struct avar_point *pts)
 {
@@ -174,6 +199,7 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .est = opt->est,
         .m_min = opt->filter_m ? 4u << opt->filter_m : 0,
         .filter_m = opt->filter_m,
+        .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
     };
     err = fit_curve(opt, r, res, fo);
     res->mask = fo->mask;
@@ -186,7 +212,8 @@ static void curve_bars(const struct analyze_record *r, const struct analyze_opti
 {
     for (size_t i = 0; i < res->npts; i++) {
         const struct avar_point *p = &res->pts[i];
-        int alpha = model_alpha(res->fit.coef, res->mask, p->m, r->tau0);
+        struct term_shape sh = {res->fit.gm_tc_s, opt->shape.vib_hz};
+        int alpha = model_alpha_sh(res->fit.coef, res->mask, p->m, r->tau0, &sh);
         double lo = NAN, hi = NAN;
         res->edf[i] = edf_avar(alpha, p->m, r->n + 1, opt->est);
         if (p->clusters &&
@@ -201,16 +228,26 @@ static void curve_bars(const struct analyze_record *r, const struct analyze_opti
 
 static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
                      const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     double lo[TERM_COUNT], double hi[TERM_COUNT])
+                     double lo[TERM_COUNT], double hi[TERM_COUNT], double tc_ci[2])
 {
     struct bootstrap_setup bs = {
-        .pattern = r->counts, .rate_pattern = r->counts ? NULL : r->rate, .n = r->n,
-        .lsb = r->lsb, .sat_counts = opt->sat_counts, .tau0 = r->tau0,
-        .mean_dps = res->mean_dps, .m = m, .nm = res->npts, .fit = *fo,
+        .pattern = r->counts,
+        .rate_pattern = r->counts ? NULL : r->rate,
+        .n = r->n,
+        .lsb = r->lsb,
+        .sat_counts = opt->sat_counts,
+        .tau0 = r->tau0,
+        .mean_dps = res->mean_dps,
+        .m = m,
+        .nm = res->npts,
+        .fit = *fo,
         .method = opt->fit == ANALYZE_FIT_SLOPE ? BOOTSTRAP_SLOPE : BOOTSTRAP_NNLS,
-        .reps = opt->bootstrap, .confidence = opt->confidence, .seed = opt->seed,
+        .reps = opt->bootstrap,
+        .confidence = opt->confidence,
+        .seed = opt->seed,
+        .gm_tc_s = res->fit.gm_tc_s,
     };
-    return bootstrap_intervals(&bs, res->fit.coef, lo, hi);
+    return bootstrap_intervals_tc(&bs, res->fit.coef, lo, hi, &tc_ci[0], &tc_ci[1]);
 }
 
 /* The stationarity findings of a counts record (the KS test thinned past the filter). */
@@ -236,7 +273,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
                    const double *injected, struct analyze_result *res)
 {
     uint64_t m[ANALYZE_MAX_POINTS];
-    double lo[TERM_COUNT] = {0}, hi[TERM_COUNT] = {0};
+    double lo[TERM_COUNT] = {0}, hi[TERM_COUNT] = {0}, tc_ci[2] = {0};
     struct fit_options fo;
     uint64_t used;
     int err;
@@ -253,7 +290,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     if (err)
         return err;
     curve_bars(r, opt, res);
-    err = intervals(r, opt, &fo, m, res, lo, hi);
+    err = intervals(r, opt, &fo, m, res, lo, hi, tc_ci);
     if (err)
         return err;
     for (int t = 0; t < TERM_COUNT; t++) {
@@ -262,7 +299,12 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         res->term[t] = (struct analyze_term){
             .present = true, .estimate = res->fit.coef[t], .lo = lo[t], .hi = hi[t]};
     }
+    if (res->mask & TERM_BIT(TERM_G))
+        res->gm_tc = (struct analyze_term){
+            .present = true, .estimate = res->fit.gm_tc_s, .lo = tc_ci[0], .hi = tc_ci[1]};
+    res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
     judge(res, injected, r, res->mask);
+    judge_tc(res, opt, injected, r);
     stationarity_of(r, opt, res);
     return 0;
 }

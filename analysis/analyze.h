@@ -15,7 +15,12 @@
  *                   a record would
  *   pass            the effective truth lies in [lo, hi]
  *   fail            otherwise
- * The gyro's verdict is pass when every term passes, fail when any term fails, else
+ * G has two verdicts, one for sigma and one for its correlation time Tc (analyze_result.
+ * gm_tc, in s, interval from the same bootstrap with Tc re-estimated in every replica);
+ * both are unidentifiable when the fitted Tc lies outside the tau range of the fitted
+ * points (fit.h: only G^2/Tc or G^2 Tc shows there). V's verdict is on its peak amplitude;
+ * its frequency is known, not estimated.
+ * The gyro's verdict is pass when every term (and Tc) passes, fail when any fails, else
  * unidentifiable. Without injected values (a real sensor) there is no verdict.
  */
 #ifndef GB_ANALYZE_H
@@ -54,26 +59,29 @@ struct analyze_record {
     const int16_t *counts; /* counts, AVAR_MISSING = lost; or NULL and: */
     const double *rate;    /* rates in deg/s, NaN = lost */
     size_t n;
-    double lsb;            /* deg/s per count (counts records); for rate records the data's
-                              resolution when known (it enters N_eff), else 0 */
-    double tau0;           /* s */
+    double lsb;  /* deg/s per count (counts records); for rate records the data's
+                    resolution when known (it enters N_eff), else 0 */
+    double tau0; /* s */
 };
 
 /** How to analyze. */
 struct analyze_options {
-    unsigned mask;          /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
+    unsigned mask; /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
     enum analyze_fit fit;
     enum avar_grid_kind grid;
-    unsigned per_decade;    /* for AVAR_GRID_PER_DECADE */
-    const double *taus_s;   /* an explicit grid instead (ntaus > 0): tau values in s, each
-                               rounded to the nearest m >= 1 and kept when m <= the stop */
+    unsigned per_decade;  /* for AVAR_GRID_PER_DECADE */
+    const double *taus_s; /* an explicit grid instead (ntaus > 0): tau values in s, each
+                             rounded to the nearest m >= 1 and kept when m <= the stop */
     size_t ntaus;
     enum avar_estimator est;
-    double confidence;      /* of the coefficient intervals, e.g. 0.95 */
-    unsigned bootstrap;     /* replicas, >= 20 */
-    uint64_t seed;          /* of the bootstrap */
-    unsigned filter_m;      /* device SENS_AVG M of the record */
-    int sat_counts;         /* device saturation, LSB */
+    double confidence;       /* of the coefficient intervals, e.g. 0.95 */
+    unsigned bootstrap;      /* replicas, >= 20 */
+    uint64_t seed;           /* of the bootstrap */
+    unsigned filter_m;       /* device SENS_AVG M of the record */
+    int sat_counts;          /* device saturation, LSB */
+    struct term_shape shape; /* vib_hz: V's frequency, known, required with V in mask;
+                                gm_tc_s: G's injected Tc for its verdict (0: none); the
+                                fit always estimates Tc */
 };
 
 /** One term's outcome. */
@@ -98,13 +106,15 @@ struct analyze_result {
     double edf[ANALYZE_MAX_POINTS];    /* Greenhall-Riley EDF, noise type from the fitted model */
     double dev_lo[ANALYZE_MAX_POINTS]; /* ANALYZE_CURVE_CONFIDENCE bounds of the DEVIATION, deg/s */
     double dev_hi[ANALYZE_MAX_POINTS];
-    unsigned mask;          /* the terms fitted (after --fit auto's selection) */
+    unsigned mask; /* the terms fitted (after --fit auto's selection) */
     struct fit_result fit;
     struct analyze_term term[TERM_COUNT];
+    struct analyze_term gm_tc; /* G's correlation time, s (present with G) */
+    double vib_hz;             /* V's (known) frequency, Hz, when V is fitted */
     uint64_t samples, missing;
-    double mean_dps;        /* mean rate of the samples used, deg/s */
+    double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
-    bool has_stationarity;  /* counts records: the paper's stationarity analysis */
+    bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 

@@ -43,6 +43,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
         .filter_m = g ? g->filter_m : 0,
         .sat_counts = g ? g->sat_counts : 8191,
+        .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
     };
 }
 

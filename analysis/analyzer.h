@@ -23,6 +23,7 @@ struct analyzer_options {
     unsigned bootstrap;
     uint64_t seed;      /* the run's seed (reported); the bootstrap derives its own */
     const char *source; /* "vcan0", "log:FILE" */
+    double vib_hz;      /* V's frequency, Hz, when there is no scene gyro (--vib-hz) */
 };
 
 /** Per-gyro results, caller-owned (large: keep it off the stack or static in main). */

@@ -169,6 +169,8 @@ static void model_params(const struct bootstrap_setup *s, const double coef[TERM
     np->record_samples = s->n;
     np->has_bias = true;
     np->bias_dps = s->mean_dps;
+    np->shape.gm_tc_s = s->gm_tc_s;
+    np->shape.vib_hz = s->fit.shape.vib_hz;
     for (int t = 0; t < TERM_COUNT; t++) {
         if ((s->fit.mask & TERM_BIT(t)) && coef[t] > 0.0) {
             np->terms |= TERM_BIT(t);
@@ -177,8 +179,9 @@ static void model_params(const struct bootstrap_setup *s, const double coef[TERM
     }
 }
 
+/* est[TERM_COUNT]: each replica's Tc (G only). */
 static int run_replicas(const struct bootstrap_setup *s, const struct noise_params *np,
-                        double *est[TERM_COUNT], size_t *good)
+                        double *est[TERM_COUNT + 1], size_t *good)
 {
     int16_t *c = s->pattern ? malloc(s->n * sizeof *c) : NULL;
     size_t nrate = s->pattern ? (s->n < BOOT_BLOCK ? s->n : BOOT_BLOCK) : s->n;
@@ -197,6 +200,7 @@ static int run_replicas(const struct bootstrap_setup *s, const struct noise_para
             continue;
         for (int t = 0; t < TERM_COUNT; t++)
             est[t][*good] = fr.coef[t];
+        est[TERM_COUNT][*good] = fr.gm_tc_s;
         (*good)++;
     }
 out:
@@ -209,16 +213,28 @@ out:
 int bootstrap_intervals(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
                         double lo[TERM_COUNT], double hi[TERM_COUNT])
 {
-    double *est[TERM_COUNT] = {0};
+    return bootstrap_intervals_tc(s, coef, lo, hi, NULL, NULL);
+}
+
+int bootstrap_intervals_tc(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
+                           double lo[TERM_COUNT], double hi[TERM_COUNT], double *tc_lo,
+                           double *tc_hi)
+{
+    double *est[TERM_COUNT + 1] = {0}, dummy[2] = {0};
     struct noise_params np;
     size_t good = 0;
     int err = 0;
 
+    tc_lo = tc_lo ? tc_lo : &dummy[0];
+    tc_hi = tc_hi ? tc_hi : &dummy[1];
+    *tc_lo = *tc_hi = 0.0;
     if (!s || !coef || !lo || !hi || (!s->pattern == !s->rate_pattern) || s->n == 0 || !s->m ||
         s->nm == 0 ||
         s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
         return -EINVAL;
-    for (int t = 0; t < TERM_COUNT; t++) {
+    if ((s->fit.mask & TERM_BIT(TERM_G)) && !(s->gm_tc_s > 0.0 && isfinite(s->gm_tc_s)))
+        return -EINVAL;
+    for (int t = 0; t <= TERM_COUNT; t++) {
         est[t] = malloc(s->reps * sizeof *est[t]);
         if (!est[t]) {
             err = -ENOMEM;
@@ -236,8 +252,10 @@ int bootstrap_intervals(const struct bootstrap_setup *s, const double coef[TERM_
     for (int t = 0; t < TERM_COUNT; t++)
         if (s->fit.mask & TERM_BIT(t))
             term_interval(coef[t], est[t], good, s->confidence, &lo[t], &hi[t]);
+    if (s->fit.mask & TERM_BIT(TERM_G))
+        term_interval(s->gm_tc_s, est[TERM_COUNT], good, s->confidence, tc_lo, tc_hi);
 out:
-    for (int t = 0; t < TERM_COUNT; t++)
+    for (int t = 0; t <= TERM_COUNT; t++)
         free(est[t]);
     return err;
 }

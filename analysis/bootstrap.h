@@ -52,6 +52,9 @@ struct bootstrap_setup {
     unsigned reps;           /* replicas (>= 20) */
     double confidence;       /* (0, 1), e.g. 0.95 */
     uint64_t seed;
+    double gm_tc_s; /* G in fit.mask: the fitted Tc the replicas simulate (each
+                       replica re-estimates it when fit.shape.gm_tc_s is 0);
+                       V's frequency is fit.shape.vib_hz */
 };
 
 /**
@@ -61,5 +64,15 @@ struct bootstrap_setup {
  */
 int bootstrap_intervals(const struct bootstrap_setup *setup, const double coef[TERM_COUNT],
                         double lo[TERM_COUNT], double hi[TERM_COUNT]);
+
+/**
+ * bootstrap_intervals_tc() - bootstrap_intervals(), and with G in setup->fit.mask the
+ * interval of its Tc (s) in @tc_lo, @tc_hi from the replicas' re-estimated Tc (the same
+ * log-scale basic bootstrap around setup->gm_tc_s); both 0 without G. @tc_lo, @tc_hi may
+ * be NULL. Return: as bootstrap_intervals(); -EINVAL also for G with gm_tc_s not > 0.
+ */
+int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coef[TERM_COUNT],
+                           double lo[TERM_COUNT], double hi[TERM_COUNT], double *tc_lo,
+                           double *tc_hi);
 
 #endif

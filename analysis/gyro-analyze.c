@@ -69,7 +69,10 @@ static void usage(FILE *f)
             "      --fit METHOD       scene (the scene's terms, NNLS; default), auto (terms kept\n"
             "                         by a significance test; default without a scene), slope\n"
             "                         (IEEE/MATLAB slope lines, for comparison)\n"
-            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default all)\n"
+            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default the\n"
+            "                         five N,K,B,R,Q); also G (Gauss-Markov: sigma deg/s, its\n"
+            "                         Tc in s fitted) and V (vibration: peak amplitude deg/s)\n"
+            "      --vib-hz HZ        V's known frequency for --terms with V\n"
             "  -r, --report FILE      write the JSON report there\n"
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
             "      --seed N           the run's seed, for the report (default: the scene's)\n"
@@ -145,7 +148,7 @@ static int parse_num(const char *s, double lo, double hi, double *v)
 
 enum { OPT_SEED = 256, OPT_GRID, OPT_EST, OPT_CONF, OPT_BOOT, OPT_IDLE, OPT_START, OPT_RCVBUF,
        OPT_READY, OPT_VERSION, OPT_CSV, OPT_RAW, OPT_FORMAT, OPT_RATE, OPT_UNIT, OPT_LSB,
-       OPT_COLUMN, OPT_GYRO, OPT_FIT, OPT_TERMS, OPT_AVAR_OUT };
+       OPT_COLUMN, OPT_GYRO, OPT_FIT, OPT_TERMS, OPT_AVAR_OUT, OPT_VIB_HZ };
 
 static int parse_terms(const char *s, unsigned *mask)
 {
@@ -253,6 +256,7 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_FIT: return parse_fit(arg, &cf->ao.fit);
     case OPT_TERMS: return parse_terms(arg, &cf->ao.terms);
     case OPT_AVAR_OUT: cf->avar_out = arg; return 0;
+    case OPT_VIB_HZ: return parse_num(arg, 1e-300, 1e300, &cf->ao.vib_hz);
     default: return parse_input_opt(c, arg, cf);
     }
 }
@@ -274,6 +278,10 @@ static int check_args(const struct config *cf, int extra)
     }
     if (cf->file && !(cf->rate_hz > 0.0)) {
         fprintf(stderr, "gyro-analyze: --csv/--raw need --rate HZ\n");
+        return -EINVAL;
+    }
+    if ((cf->ao.terms & TERM_BIT(TERM_V)) && !(cf->ao.vib_hz > 0.0)) {
+        fprintf(stderr, "gyro-analyze: --terms with V needs --vib-hz HZ (its known frequency)\n");
         return -EINVAL;
     }
     if (cf->file && cf->scene_path && !cf->gyro) {
@@ -303,6 +311,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
         {"column", required_argument, 0, OPT_COLUMN}, {"gyro", required_argument, 0, OPT_GYRO},
         {"fit", required_argument, 0, OPT_FIT}, {"terms", required_argument, 0, OPT_TERMS},
         {"avar-out", required_argument, 0, OPT_AVAR_OUT},
+        {"vib-hz", required_argument, 0, OPT_VIB_HZ},
         {"version", no_argument, 0, OPT_VERSION}, {0, 0, 0, 0}};
     int c;
 

@@ -17,7 +17,16 @@ const char *report_overall(const struct report *r)
 
 /* ---- text ---- */
 
+static void text_term_row(FILE *f, const char *name, const char *unit,
+                          const struct analyze_term *at);
+
 static void text_term(FILE *f, enum term t, const struct analyze_term *at)
+{
+    text_term_row(f, term_name(t), term_unit(t), at);
+}
+
+static void text_term_row(FILE *f, const char *name, const char *unit,
+                          const struct analyze_term *at)
 {
     char inj[32] = "-", eff[32] = "-", ci[64];
     if (at->has_injected) {
@@ -25,16 +34,16 @@ static void text_term(FILE *f, enum term t, const struct analyze_term *at)
         snprintf(eff, sizeof eff, "%.4g", at->effective);
     }
     snprintf(ci, sizeof ci, "[%.4g, %.4g]", at->lo, at->hi);
-    fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-15s %s\n", term_name(t), inj, eff,
-            at->estimate, ci, verdict_name(at->verdict), term_unit(t));
+    fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-15s %s\n", name, inj, eff, at->estimate, ci,
+            verdict_name(at->verdict), unit);
     if (at->verdict == VERDICT_UNIDENTIFIABLE) {
         if (isfinite(at->record_needed_s))
-            fprintf(f, "       %s: about %.3g s of record would identify it (interval within "
-                       "a factor %.0f)\n",
-                    term_name(t), at->record_needed_s, ANALYZE_UNIDENTIFIABLE_RATIO);
+            fprintf(f,
+                    "       %s: about %.3g s of record would identify it (interval within "
+                    "a factor %.0f)\n",
+                    name, at->record_needed_s, ANALYZE_UNIDENTIFIABLE_RATIO);
         else
-            fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n",
-                    term_name(t));
+            fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n", name);
     }
 }
 
@@ -78,6 +87,14 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present)
             text_term(f, (enum term)t, &g->ar->term[t]);
+    if (g->ar->gm_tc.present) {
+        text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc);
+        if (!g->ar->fit.gm_tc_inside)
+            fprintf(f, "       Tc: outside the tau range of the curve: G and Tc unidentifiable\n");
+    }
+    if (g->ar->term[TERM_V].present)
+        fprintf(f, "       V: peak amplitude (RMS = V/sqrt(2)) at the known %.6g Hz\n",
+                g->ar->vib_hz);
     text_stationarity(f, g->ar);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
@@ -129,6 +146,24 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
     json_object_set_new(o, "ci", json_pack("[o,o]", real_or_null(at->lo), real_or_null(at->hi)));
     json_object_set_new(o, "verdict", json_string(verdict_name(at->verdict)));
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
+    return o;
+}
+
+/* G's object gains "tc" (its correlation time, same fields, unit "s", and "inside": Tc
+ * within the curve's tau range); V's gains "frequency_hz" and "amplitude": "peak". */
+static json_t *json_term_full(enum term t, const struct analyze_result *ar)
+{
+    json_t *o = json_term(t, &ar->term[t]);
+    if (t == TERM_G && ar->gm_tc.present) {
+        json_t *tc = json_term(t, &ar->gm_tc);
+        json_object_set_new(tc, "unit", json_string("s"));
+        json_object_set_new(tc, "inside", json_boolean(ar->fit.gm_tc_inside));
+        json_object_set_new(o, "tc", tc);
+    }
+    if (t == TERM_V) {
+        json_object_set_new(o, "frequency_hz", real_or_null(ar->vib_hz));
+        json_object_set_new(o, "amplitude", json_string("peak"));
+    }
     return o;
 }
 
@@ -204,7 +239,7 @@ static json_t *json_gyro(const struct report_gyro *g)
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present)
             json_object_set_new(terms, term_name((enum term)t),
-                                json_term((enum term)t, &g->ar->term[t]));
+                                json_term_full((enum term)t, g->ar));
     json_object_set_new(o, "terms", terms);
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
