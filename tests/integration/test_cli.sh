@@ -134,4 +134,36 @@ for p in arw-only datasheet; do
   check "preset $p.ini passes its own check (seed 1)" [ $? -eq 0 ]
 done
 
+# G (Gauss-Markov) and V (vibration) end to end: gyro-sim --out, then gyro-analyze --log.
+"$BIN/gyro-sim" config/gm-vibration.ini --out "$T_DIR/gv.log" --quiet
+"$A" --scene config/gm-vibration.ini --log "$T_DIR/gv.log" --report "$T_DIR/gv.json" --quiet
+st=$?
+check "gm-vibration.ini: N, G, Tc and V pass (seed 1, exit $st)" [ "$st" -eq 0 ]
+check "gm-vibration.ini: report has G.tc (unit s, inside) and V at 12.5 Hz, peak" \
+  [ "$(json "$T_DIR/gv.json" 'sorted(r["gyros"][0]["terms"]), r["gyros"][0]["terms"]["G"]["tc"]["unit"], r["gyros"][0]["terms"]["G"]["tc"]["inside"], r["gyros"][0]["terms"]["V"]["frequency_hz"], r["gyros"][0]["terms"]["V"]["amplitude"]')" = "(['G', 'N', 'V'], 's', True, 12.5, 'peak')" ]
+check "gm-vibration.ini: the Tc interval brackets the injected 2 s" \
+  [ "$(json "$T_DIR/gv.json" 'r["gyros"][0]["terms"]["G"]["tc"]["ci"][0] < 2 < r["gyros"][0]["terms"]["G"]["tc"]["ci"][1]')" = True ]
+printf '[scene]\nrate = 100 Hz\nduration = 20 s\n[gyro X]\nN = 0.05 deg/sqrt(s)\nG = 0.01 deg/s 0.2 s\nV = 0.3 deg/s 7 Hz\n' >"$T_DIR/gvt.ini"
+"$BIN/gyro-sim" "$T_DIR/gvt.ini" --out /dev/null --truth "$T_DIR/gvt.csv" --quiet
+check "--truth: G_dps and V_dps columns; input = bias + N + G + V; |V| <= 0.3" python3 - "$T_DIR/gvt.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+ok = len(rows) == 2000 and all(abs(float(r["input_dps"]) - float(r["N_dps"]) - float(r["G_dps"]) - float(r["V_dps"])) < 1e-8 for r in rows)
+ok = ok and max(abs(float(r["V_dps"])) for r in rows) <= 0.3 and all(float(r["K_dps"]) == 0 for r in rows)
+sys.exit(0 if ok else 1)
+PY
+printf '[scene]\nrate = 256 Hz\nduration = 2 min\n[gyro X]\nN = 0.05 deg/sqrt(s)\nG = 0.05 deg/s 1000 s\n' >"$T_DIR/gmfar.ini"
+"$BIN/gyro-sim" "$T_DIR/gmfar.ini" --out "$T_DIR/gmfar.log" --quiet
+"$A" --scene "$T_DIR/gmfar.ini" --log "$T_DIR/gmfar.log" --bootstrap 50 --report "$T_DIR/gmfar.json" >"$T_DIR/gmfar.txt"
+st=$?
+check "Tc = 1000 s in a 2 min record: exit 1 (got $st), G and Tc unidentifiable" \
+  [ "$st" -eq 1 -a "$(json "$T_DIR/gmfar.json" 'r["gyros"][0]["terms"]["G"]["verdict"] + "," + r["gyros"][0]["terms"]["G"]["tc"]["verdict"]')" = "unidentifiable,unidentifiable" ]
+printf '[scene]\nrate = 100 Hz\nduration = 20 s\n[gyro X]\nV = 0.3 deg/s 60 Hz\n' >"$T_DIR/alias.ini"
+"$BIN/gyro-sim" "$T_DIR/alias.ini" --out /dev/null 2>"$T_DIR/err"
+st=$?
+check "V above Nyquist: refused, exit 2 (got $st)" [ "$st" -eq 2 ]
+check "V above Nyquist: message names file:line and V" grep -q "alias.ini:5: V" "$T_DIR/err"
+"$A" --raw "$T_DIR/x.s16" --format s16 --rate 256 --unit LSB --lsb 0.07326 --terms N,V 2>/dev/null
+check "--terms with V but no --vib-hz: exit 2" [ $? -eq 2 ]
+
 summary test_cli
