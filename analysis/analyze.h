@@ -35,10 +35,10 @@
 #include "stationarity.h"
 #include "terms.h"
 
-#define ANALYZE_MAX_POINTS 128
+#define ANALYZE_MAX_POINTS           128
 #define ANALYZE_UNIDENTIFIABLE_RATIO 10.0
-#define ANALYZE_CURVE_CONFIDENCE 0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
-#define ANALYZE_AUTO_ALPHA 0.01           /* significance level of --fit auto's term test */
+#define ANALYZE_CURVE_CONFIDENCE     0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
+#define ANALYZE_AUTO_ALPHA           0.01     /* significance level of --fit auto's term test */
 
 enum verdict {
     VERDICT_NONE = 0, /* nothing to compare with */

@@ -31,7 +31,9 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
                                           const struct scene_gyro *g, unsigned i)
 {
     return (struct analyze_options){
-        .mask = g ? g->terms : opt->terms ? opt->terms : TERM_IEEE,
+        .mask = g            ? g->terms
+                : opt->terms ? opt->terms
+                             : TERM_IEEE,
         .fit = g || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,
@@ -57,8 +59,8 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
                               const struct stream_gyro *sg, const struct analyze_options *ao,
                               struct analyze_result *out, char *msg, size_t msgsz)
 {
-    struct analyze_record rec = {.counts = sg->counts, .n = sg->n, .lsb = g->lsb_dps,
-                                 .tau0 = sc->tau0_s};
+    struct analyze_record rec = {
+        .counts = sg->counts, .n = sg->n, .lsb = g->lsb_dps, .tau0 = sc->tau0_s};
     struct profile *p = NULL;
     char why[PROFILE_ERR_MAX];
     int err;
@@ -147,10 +149,9 @@ static void report_head(struct report *rep, const char *scene, const struct anal
     rep->drops = -1;
 }
 
-int analyzer_run_record(const char *name, const struct analyze_record *rec,
-                        const struct scene *sc, const struct scene_gyro *g,
-                        const struct analyzer_options *opt, struct analyzer_results *res,
-                        struct report *rep)
+int analyzer_run_record(const char *name, const struct analyze_record *rec, const struct scene *sc,
+                        const struct scene_gyro *g, const struct analyzer_options *opt,
+                        struct analyzer_results *res, struct report *rep)
 {
     struct analyze_options ao = options_for(opt, g, 0);
     struct report_gyro *rg = &rep->g[0];
