@@ -15,7 +15,12 @@
  *                   a record would
  *   pass            the effective truth lies in [lo, hi]
  *   fail            otherwise
- * The gyro's verdict is pass when every term passes, fail when any term fails, else
+ * G has two verdicts, one for sigma and one for its correlation time Tc (analyze_result.
+ * gm_tc, in s, interval from the same bootstrap with Tc re-estimated in every replica);
+ * both are unidentifiable when the fitted Tc lies outside the tau range of the fitted
+ * points (fit.h: only G^2/Tc or G^2 Tc shows there). V's verdict is on its peak amplitude;
+ * its frequency is known, not estimated.
+ * The gyro's verdict is pass when every term (and Tc) passes, fail when any fails, else
  * unidentifiable. Without injected values (a real sensor) there is no verdict.
  */
 #ifndef GB_ANALYZE_H
@@ -69,11 +74,14 @@ struct analyze_options {
                              rounded to the nearest m >= 1 and kept when m <= the stop */
     size_t ntaus;
     enum avar_estimator est;
-    double confidence;  /* of the coefficient intervals, e.g. 0.95 */
-    unsigned bootstrap; /* replicas, >= 20 */
-    uint64_t seed;      /* of the bootstrap */
-    unsigned filter_m;  /* device SENS_AVG M of the record */
-    int sat_counts;     /* device saturation, LSB */
+    double confidence;       /* of the coefficient intervals, e.g. 0.95 */
+    unsigned bootstrap;      /* replicas, >= 20 */
+    uint64_t seed;           /* of the bootstrap */
+    unsigned filter_m;       /* device SENS_AVG M of the record */
+    int sat_counts;          /* device saturation, LSB */
+    struct term_shape shape; /* vib_hz: V's frequency, known, required with V in mask;
+                                gm_tc_s: G's injected Tc for its verdict (0: none); the
+                                fit always estimates Tc */
 };
 
 /** One term's outcome. */
@@ -101,6 +109,8 @@ struct analyze_result {
     unsigned mask; /* the terms fitted (after --fit auto's selection) */
     struct fit_result fit;
     struct analyze_term term[TERM_COUNT];
+    struct analyze_term gm_tc; /* G's correlation time, s (present with G) */
+    double vib_hz;             /* V's (known) frequency, Hz, when V is fitted */
     uint64_t samples, missing;
     double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;

@@ -35,7 +35,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
     return (struct analyze_options){
         .mask = g && g->terms ? g->terms
                 : opt->terms  ? opt->terms
-                              : TERM_ALL,
+                              : TERM_IEEE,
         .fit = (g && g->terms) || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,
@@ -47,6 +47,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
         .filter_m = g ? g->filter_m : opt->filter_m,
         .sat_counts = g ? g->sat_counts : 8191,
+        .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
     };
 }
 

@@ -24,6 +24,7 @@ struct analyzer_options {
     uint64_t seed;      /* the run's seed (reported); the bootstrap derives its own */
     unsigned filter_m;  /* SENS_AVG M of a record without a scene gyro (--filter) */
     const char *source; /* "vcan0", "log:FILE" */
+    double vib_hz;      /* V's frequency, Hz, when there is no scene gyro (--vib-hz) */
 };
 
 /** Per-gyro results, caller-owned (large: keep it off the stack or static in main). */

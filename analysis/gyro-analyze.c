@@ -74,7 +74,10 @@ static void usage(FILE *f)
             "      --fit METHOD       scene (the scene's terms, NNLS; default), auto (terms kept\n"
             "                         by a significance test; default without a scene), slope\n"
             "                         (IEEE/MATLAB slope lines, for comparison)\n"
-            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default all)\n"
+            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default the\n"
+            "                         five N,K,B,R,Q); also G (Gauss-Markov: sigma deg/s, its\n"
+            "                         Tc in s fitted) and V (vibration: peak amplitude deg/s)\n"
+            "      --vib-hz HZ        V's known frequency for --terms with V\n"
             "  -r, --report FILE      write the JSON report there\n"
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
             "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
@@ -181,7 +184,8 @@ enum {
     OPT_PLOT,
     OPT_TYPICAL,
     OPT_FILTER,
-    OPT_JSON
+    OPT_JSON,
+    OPT_VIB_HZ
 };
 
 static int parse_terms(const char *s, unsigned *mask)
@@ -336,6 +340,8 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_JSON:
         cf->json_stdout = 1;
         return 0;
+    case OPT_VIB_HZ:
+        return parse_num(arg, 1e-300, 1e300, &cf->ao.vib_hz);
     default:
         return parse_input_opt(c, arg, cf);
     }
@@ -358,6 +364,10 @@ static int check_args(const struct config *cf, int extra)
     }
     if (cf->file && !(cf->rate_hz > 0.0)) {
         fprintf(stderr, "gyro-analyze: --csv/--raw need --rate HZ\n");
+        return -EINVAL;
+    }
+    if ((cf->ao.terms & TERM_BIT(TERM_V)) && !(cf->ao.vib_hz > 0.0)) {
+        fprintf(stderr, "gyro-analyze: --terms with V needs --vib-hz HZ (its known frequency)\n");
         return -EINVAL;
     }
     if (cf->file && cf->scene_path && !cf->gyro) {
@@ -401,6 +411,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"plot", required_argument, 0, OPT_PLOT},
                                          {"typical", required_argument, 0, OPT_TYPICAL},
                                          {"filter", required_argument, 0, OPT_FILTER},
+                                         {"vib-hz", required_argument, 0, OPT_VIB_HZ},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;

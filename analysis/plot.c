@@ -46,6 +46,10 @@ static int write_model(const char *path, const struct analyze_result *ar, double
 {
     double truth[TERM_COUNT] = {0};
     unsigned tmask = 0;
+    const struct term_shape fit_sh = {.gm_tc_s = ar->fit.gm_tc_s, .vib_hz = ar->vib_hz};
+    const struct term_shape truth_sh = {.gm_tc_s = ar->gm_tc.has_injected ? ar->gm_tc.effective
+                                                                          : ar->fit.gm_tc_s,
+                                        .vib_hz = ar->vib_hz};
     FILE *f = fopen(path, "w");
 
     if (!f)
@@ -66,15 +70,15 @@ static int write_model(const char *path, const struct analyze_result *ar, double
         if (m < 1)
             m = 1;
         fprintf(f, "%.10g %.10g", (double)m * tau0,
-                sqrt(model_avar(ar->fit.coef, ar->mask, m, tau0)));
+                sqrt(model_avar_sh(ar->fit.coef, ar->mask, m, tau0, &fit_sh)));
         for (int t = 0; t < TERM_COUNT; t++) {
             unsigned b = TERM_BIT(t);
             double v = (ar->mask & b) && ar->fit.coef[t] > 0
-                           ? sqrt(model_avar(ar->fit.coef, b, m, tau0))
+                           ? sqrt(model_avar_sh(ar->fit.coef, b, m, tau0, &fit_sh))
                            : NAN;
             fprintf(f, " %.10g", v);
         }
-        fprintf(f, " %.10g\n", tmask ? sqrt(model_avar(truth, tmask, m, tau0)) : NAN);
+        fprintf(f, " %.10g\n", tmask ? sqrt(model_avar_sh(truth, tmask, m, tau0, &truth_sh)) : NAN);
     }
     return close_checked(f);
 }
@@ -95,7 +99,9 @@ static int write_script(const char *path, const char *name, const struct analyze
 {
     static const char *const term_style[] = {"dt 2 lc rgb '#31a354'", "dt 4 lc rgb '#756bb1'",
                                              "dt 5 lc rgb '#d6616b'", "dt 6 lc rgb '#8c6d31'",
-                                             "dt 2 lc rgb '#636363'"};
+                                             "dt 2 lc rgb '#636363'", "dt 4 lc rgb '#e7298a'",
+                                             "dt 5 lc rgb '#1b9e77'"};
+    _Static_assert(sizeof term_style / sizeof term_style[0] == TERM_COUNT, "a style per term");
     FILE *f = fopen(path, "w");
     if (!f)
         return -errno;
