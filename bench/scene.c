@@ -22,6 +22,7 @@
 #include "scene.h"
 
 #include "frame.h"
+#include "readout.h"
 #include "units.h"
 
 #include <ini.h>
@@ -73,6 +74,7 @@ enum scene_key {
     SK_SEED,
     SK_END_ID,
     SK_BITRATE,
+    SK_READ_RATE,
     SK_COUNT
 };
 
@@ -418,6 +420,19 @@ static int sk_bitrate(struct parse_state *st, const struct key_def *k, const cha
     return 0;
 }
 
+/* The host read rate; checked against the internal rate in check_read_rate(). */
+static int sk_read_rate(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    double hz;
+
+    if (get_quantity(st, k, value, UNIT_FREQ, &hz))
+        return -EINVAL;
+    if (!(hz > 0.0 && hz <= MAX_RATE_HZ))
+        return fail(st, "%s = '%.40s': want > 0 and <= %g Hz", k->name, value, MAX_RATE_HZ);
+    st->sc->read_rate_hz = hz;
+    return 0;
+}
+
 /* ---- [gyro NAME] keys -------------------------------------------------------------- */
 
 static int gk_can_id(struct parse_state *st, const struct key_def *k, const char *value)
@@ -623,6 +638,7 @@ static const struct key_def scene_keys[SK_COUNT] = {
     [SK_SEED] = {"seed", sk_seed, 0},
     [SK_END_ID] = {"end_id", sk_end_id, 0},
     [SK_BITRATE] = {"bitrate", sk_bitrate, 0},
+    [SK_READ_RATE] = {"read_rate", sk_read_rate, 0},
 };
 
 static const struct key_def gyro_keys[GK_COUNT] = {
@@ -648,7 +664,8 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_GYRO_OFF] = {"gyro_off", gk_gyro_off, 0},
 };
 
-static const char scene_key_list[] = "name, rate, smpl_prd, duration, seed, end_id, bitrate";
+static const char scene_key_list[] =
+    "name, rate, smpl_prd, duration, seed, end_id, bitrate, read_rate";
 static const char gyro_key_list[] =
     "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, profile, b_generator, "
     "temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, gyro_off";
@@ -844,6 +861,35 @@ static int check_timing(struct parse_state *st)
     return 0;
 }
 
+/*
+ * The host reads (readout.h): read_rate defaults to the internal rate; r = rate / read_rate
+ * at most READOUT_MAX_RATIO, so that one read's sequence advance (floor(r) or ceil(r))
+ * stays below 256 and a wrap is never mistaken for a normal read; reads within MAX_SAMPLES.
+ */
+static int check_read_rate(struct parse_state *st)
+{
+    struct scene *sc = st->sc;
+    int line = st->scene_key_line[SK_READ_RATE];
+    double r;
+
+    if (!line)
+        sc->read_rate_hz = sc->rate_hz;
+    r = sc->rate_hz / sc->read_rate_hz;
+    if (!(r <= READOUT_MAX_RATIO))
+        return fail_at(st, line,
+                       "read_rate: %g Hz reads the %g Hz device every %.4g samples; want at most "
+                       "%g (the 8-bit sequence counter must not wrap within one read), i.e. "
+                       "read_rate >= %g Hz",
+                       sc->read_rate_hz, sc->rate_hz, r, READOUT_MAX_RATIO,
+                       sc->rate_hz / READOUT_MAX_RATIO);
+    sc->read_tau_s = 1.0 / sc->read_rate_hz;
+    if (!((double)sc->samples / r <= MAX_SAMPLES))
+        return fail_at(st, line, "read_rate: %g Hz gives %.4g reads; want at most %.0f",
+                       sc->read_rate_hz, (double)sc->samples / r, MAX_SAMPLES);
+    sc->reads = readout_reads(sc->rate_hz, sc->read_rate_hz, sc->samples);
+    return 0;
+}
+
 /* A temperature ramp must stay within TEMP_OUT up to the last sample (as sim/adis.c does it). */
 static int check_temp_ramps(struct parse_state *st)
 {
@@ -938,7 +984,7 @@ int scene_parse(const char *text, const char *origin, struct scene *sc, char *er
         st.failed = 0;
         fail_at(&st, ret, "syntax error: expected 'key = value' or '[section]'");
     }
-    if (!st.failed && check_timing(&st) == 0 && check_ids(&st) == 0)
+    if (!st.failed && check_timing(&st) == 0 && check_read_rate(&st) == 0 && check_ids(&st) == 0)
         check_temp_ramps(&st);
     if (st.failed) {
         copy_err(err, errsz, st.msg);
@@ -1030,6 +1076,21 @@ int scene_load(const char *path, struct scene *sc, char *err, size_t errsz)
     if (rc == 0)
         scene_set_origin(sc, path);
     return rc;
+}
+
+bool scene_decimates(const struct scene *sc)
+{
+    return sc->read_rate_hz > 0.0 && sc->read_rate_hz < sc->rate_hz;
+}
+
+double scene_record_tau0(const struct scene *sc)
+{
+    return scene_decimates(sc) ? sc->read_tau_s : sc->tau0_s;
+}
+
+uint64_t scene_record_len(const struct scene *sc)
+{
+    return scene_decimates(sc) ? sc->reads : sc->samples;
 }
 
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id)

@@ -12,6 +12,8 @@
  *   bitrate  = 500 kbit/s           ; CAN bit rate of the bus (default 500 kbit/s),
  *                                   ; 10 kbit/s..1 Mbit/s; gyro-sim checks the
  *                                   ; worst-case bus load against it (busload.h)
+ *   read_rate = 50 Hz               ; host read rate (default: rate); rate / read_rate
+ *                                   ; at most 128; above rate, reads repeat samples
  *
  *   [gyro X]                        ; one section per gyro, name after "gyro "
  *   can_id     = 0x250              ; default 0x250 + index
@@ -47,6 +49,14 @@
  * integer -2048..2047 LSB (signed decimal); gyro_scale an integer 0..0x0FFF (4095),
  * decimal or 0x hex, no unit; temperature_slope finite, and the temperature at the last
  * sample (temperature + slope (samples - 1) tau0) must fit TEMP_OUT like temperature.
+ *
+ * read_rate (bench/readout.h has the rule): read j at j / read_rate returns the newest
+ * internal sample K(j) = floor(j rate / read_rate), ND = 1 iff it is new since the previous
+ * read, the sequence counter stays the internal sample's. Frames go out at read_rate (one
+ * per read and gyro: the bus load and the pacing follow it). The analyzer's record is the
+ * reads at tau0 = 1 / read_rate when read_rate < rate, else the internal samples (the
+ * repeated ND = 0 reads dropped). reads = the number of reads that covers every internal
+ * sample (readout_reads()).
  *
  * Coefficients are written as their square roots with a unit (the paper's Table 1 gives
  * squares; config/seed-imu.ini shows both).
@@ -126,10 +136,13 @@ struct scene {
     uint64_t samples; /* per gyro: floor(duration_s / tau0_s + 0.5) */
     uint64_t seed;
     uint32_t end_id;
-    double bitrate_bps; /* CAN bit rate, bit/s (default 500e3) */
+    double bitrate_bps;  /* CAN bit rate, bit/s (default 500e3) */
+    double read_rate_hz; /* host read rate, Hz (default rate_hz) */
+    double read_tau_s;   /* 1 / read_rate_hz */
+    uint64_t reads;      /* host reads per gyro: frames sent (readout_reads(samples)) */
     size_t ngyros;
     struct scene_gyro gyro[SCENE_MAX_GYROS];
-    char origin[SCENE_ORIGIN_MAX]; /* the file (or origin) the scene came from */
+    char origin[SCENE_ORIGIN_MAX];   /* the file (or origin) the scene came from */
     char base_dir[SCENE_ORIGIN_MAX]; /* its directory: relative paths in the scene (profile
                                         files) are relative to it; "." for a bare name */
 };
@@ -146,7 +159,8 @@ struct scene {
  * of rate and smpl_prd (0..0xFF), not both; duration required, 16..1e9 samples; range
  * 80, 160 or 320 deg/s; saturation 1..8191 LSB; filter 0..7; at least one gyro, at most
  * SCENE_MAX_GYROS; unique gyro names and CAN ids; ids <= 0x7FF and != end_id; bitrate
- * 10 kbit/s..1 Mbit/s; profile at most SCENE_PROFILE_MAX - 1 characters; b_generator gm
+ * 10 kbit/s..1 Mbit/s; read_rate > 0 and <= 8192 Hz, rate / read_rate <= 128, at most
+ * 1e9 reads; profile at most SCENE_PROFILE_MAX - 1 characters; b_generator gm
  * or kasdin; the device error keys within the ranges above; no duplicated keys or
  * sections.
  */
@@ -158,6 +172,19 @@ int scene_load(const char *path, struct scene *sc, char *err, size_t errsz);
  * Return: 0, -EINVAL (content, or NULL @text/@sc) or -ENOMEM.
  */
 int scene_parse(const char *text, const char *origin, struct scene *sc, char *err, size_t errsz);
+
+/** scene_decimates() - true when the host reads slower than the internal rate (r > 1). */
+bool scene_decimates(const struct scene *sc);
+
+/**
+ * scene_record_tau0() - the sample period of the analyzer's record, s: read_tau_s when the
+ * scene decimates, else tau0_s (reads at or above the internal rate: one entry per
+ * internal sample).
+ */
+double scene_record_tau0(const struct scene *sc);
+
+/** scene_record_len() - entries of that record per gyro: reads or samples, as above. */
+uint64_t scene_record_len(const struct scene *sc);
 
 /** scene_find_gyro_name() - the gyro with this name, or NULL. */
 const struct scene_gyro *scene_find_gyro_name(const struct scene *sc, const char *name);

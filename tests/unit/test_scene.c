@@ -621,6 +621,39 @@ static void test_scene_parse_origin_default_name(void **state)
     assert_int_equal(scene_parse(NULL, "x", &sc, err, sizeof err), -EINVAL);
 }
 
+/* read_rate: default the internal rate; the paper's 256 SPS read at 50 Hz; faster reads;
+ * r > 128 refused with the line and the key. */
+static void test_scene_read_rate(void **state)
+{
+    struct scene sc;
+
+    (void)state;
+    expect_ok(HDR GX, &sc);
+    assert_true(sc.read_rate_hz == 256.0 && sc.reads == sc.samples && !scene_decimates(&sc));
+    assert_true(scene_record_tau0(&sc) == sc.tau0_s && scene_record_len(&sc) == sc.samples);
+    expect_ok("[scene]\nrate = 256 Hz\nread_rate = 50 Hz\nduration = 25 min\n" GX, &sc);
+    assert_int_equal(sc.samples, 384000);
+    assert_int_equal(sc.reads, 75000); /* 75000 * 5.12 = 384000: the last sample at read 74999 */
+    assert_true(scene_decimates(&sc));
+    assert_rel(scene_record_tau0(&sc), 0.02, 1e-15);
+    assert_int_equal(scene_record_len(&sc), 75000);
+    expect_ok("[scene]\nrate = 100 Hz\nread_rate = 200 Hz\nduration = 10 s\n" GX, &sc);
+    assert_int_equal(sc.samples, 1000);
+    assert_int_equal(sc.reads, 2000); /* every sample read twice: 0 0 1 1 ... 999 999 */
+    assert_false(scene_decimates(&sc));
+    assert_int_equal(scene_record_len(&sc), 1000);
+    expect_ok("[scene]\nrate = 256 Hz\nread_rate = 2 Hz\nduration = 10 s\n" GX, &sc);
+    assert_int_equal(sc.reads, 20); /* r = 128: allowed */
+
+    struct bad b[] = {
+        {"[scene]\nrate = 256 Hz\nread_rate = 1.99 Hz\nduration = 10 s\n" GX, 3, "read_rate"},
+        {"[scene]\nrate = 256 Hz\nread_rate = 0 Hz\nduration = 10 s\n" GX, 3, "read_rate"},
+        {"[scene]\nrate = 256 Hz\nread_rate = 50 deg\nduration = 10 s\n" GX, 3, "read_rate"},
+    };
+    for (size_t i = 0; i < sizeof b / sizeof b[0]; i++)
+        check_bad(i, &b[i]);
+}
+
 static void test_scene_find_gyro_by_can_id(void **state)
 {
     struct scene sc;
@@ -652,6 +685,7 @@ int main(void)
         cmocka_unit_test(test_scene_load_file_errors),
         cmocka_unit_test(test_scene_parse_origin_default_name),
         cmocka_unit_test(test_scene_find_gyro_by_can_id),
+        cmocka_unit_test(test_scene_read_rate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
