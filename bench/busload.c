@@ -126,12 +126,15 @@ int busload_scene(const struct scene *sc, double bitrate, struct busload_result 
     struct busload_result r;
     double max_rate;
 
-    if (!sc || !res || !good_rate(bitrate) || sc->ngyros == 0 || !good_rate(sc->rate_hz))
+    /* frames go out once per host read: the read rate (the internal rate when unset) */
+    double frame_hz = sc && sc->read_rate_hz > 0.0 ? sc->read_rate_hz : sc ? sc->rate_hz : 0.0;
+
+    if (!sc || !res || !good_rate(bitrate) || sc->ngyros == 0 || !good_rate(frame_hz))
         return -EINVAL;
     memset(&r, 0, sizeof r);
     r.bitrate_bps = bitrate;
     r.ngyros = sc->ngyros;
-    r.rate_hz = sc->rate_hz;
+    r.rate_hz = frame_hz;
     r.frame_bits = busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true);
     r.frames_per_s = (double)r.ngyros * r.rate_hz;
     r.bits_per_s = r.frames_per_s * (double)r.frame_bits;

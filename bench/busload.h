@@ -91,14 +91,15 @@ double busload_fd_frame_s(unsigned data_bytes, bool extended, bool worst_case, d
 struct busload_result {
     double bitrate_bps;  /* the bus analysed */
     size_t ngyros;       /* frames per sample period */
-    double rate_hz;      /* the scene's sample rate */
+    double rate_hz;      /* frames per second and gyro: the scene's read_rate (its sample
+                            rate unless read_rate is set: one frame per host read) */
     unsigned frame_bits; /* worst-case bits of one raw-mirror frame (135) */
     double frames_per_s; /* ngyros * rate_hz (the single end-of-run frame is left out) */
     double bits_per_s;   /* frames_per_s * frame_bits */
     double load;         /* bits_per_s / bitrate_bps: the worst-case load fraction */
     bool fits;           /* load <= BUSLOAD_LIMIT */
     /* What would fit: */
-    double max_rate_hz;     /* highest sample rate that fits ngyros gyros at bitrate_bps */
+    double max_rate_hz;     /* highest (read) rate that fits ngyros gyros at bitrate_bps */
     int max_smpl_prd;       /* the fastest SMPL_PRD whose rate (tau0 = t_B (N_S + 1), t_B =
                                1.953 ms, or 60.54 ms with bit 7) is <= max_rate_hz, i.e. the
                                nearest from below; -1 when even 0xFF is too fast */
@@ -109,7 +110,8 @@ struct busload_result {
 
 /**
  * busload_scene() - the worst-case budget of @sc on a classical CAN bus of @bitrate bit/s:
- * every gyro sends one 8-byte raw-mirror frame (11-bit id) per sample period.
+ * every gyro sends one 8-byte raw-mirror frame (11-bit id) per host read (per sample
+ * period when the scene has no read_rate).
  * Return: 0, or -EINVAL (NULL pointer, or @bitrate not finite and > 0; @res untouched).
  */
 int busload_scene(const struct scene *sc, double bitrate, struct busload_result *res);

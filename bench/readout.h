@@ -25,9 +25,10 @@
 uint64_t readout_sample(double int_hz, double read_hz, uint64_t j);
 
 /**
- * readout_reads() - the reads that cover @samples internal samples: the smallest j with
- * K(j) >= samples (so every internal sample 0..samples-1 is at or before a read).
- * r = 1: @samples; r = 5.12: ceil(samples / 5.12).
+ * readout_reads() - the reads of a record of @samples internal samples: those that return
+ * one of them, K(j) <= samples - 1; their count is the smallest j with K(j) >= samples.
+ * r = 1: @samples; r = 5.12: ceil(samples / 5.12) (the internal samples after the last
+ * read are never seen). r = 0.5: 2 samples.
  */
 uint64_t readout_reads(double int_hz, double read_hz, uint64_t samples);
 

@@ -55,8 +55,8 @@
  * read, the sequence counter stays the internal sample's. Frames go out at read_rate (one
  * per read and gyro: the bus load and the pacing follow it). The analyzer's record is the
  * reads at tau0 = 1 / read_rate when read_rate < rate, else the internal samples (the
- * repeated ND = 0 reads dropped). reads = the number of reads that covers every internal
- * sample (readout_reads()).
+ * repeated ND = 0 reads dropped). reads = the reads that return one of the record's
+ * samples (readout_reads(): 75000 for 25 min of 256 SPS read at 50 Hz).
  *
  * Coefficients are written as their square roots with a unit (the paper's Table 1 gives
  * squares; config/seed-imu.ini shows both).

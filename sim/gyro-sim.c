@@ -7,6 +7,10 @@
  * --bitrate (default: the scene's bitrate) and refuses a scene that does not fit (exit
  * 2, naming the scene, the load and what would fit); a log (--out) is never refused.
  *
+ * Frames go out at the scene's read_rate (one per read and gyro, readout.h); the log's
+ * timestamps and the pacing deadlines are the read instants k / read_rate; the end-of-run
+ * frame carries the number of reads.
+ *
  * Exit status: 0 done; 2 usage or scene error (a scene too heavy for the bus too);
  * 3 I/O or bus error.
  */
@@ -32,7 +36,8 @@
 
 #define SEND_TIMEOUT_MS 2000
 
-#define TRUTH_COLUMNS "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,input_dps,counts"
+#define TRUTH_COLUMNS                                                                              \
+    "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,input_dps,counts,sample,nd"
 #define TRUTH_HEADER TRUTH_COLUMNS "\n"
 
 static volatile sig_atomic_t stop_flag;
@@ -49,7 +54,7 @@ struct config {
     int has_seed, fast, quiet, no_end;
     double speed, t0;
     int has_t0;
-    double bitrate; /* bit/s; 0: the scene's */
+    double bitrate;    /* bit/s; 0: the scene's */
     const char *truth; /* --truth FILE */
 };
 
@@ -74,8 +79,10 @@ static void usage(FILE *f)
             "      --t0 SEC        log timestamps start here (default: now)\n"
             "      --log-iface N   interface name written in the log (default vcan0)\n"
             "      --no-end        do not send the end-of-run frame\n"
-            "      --truth FILE    per sample and gyro, the true rate and every injected\n"
-            "                      component (CSV: " TRUTH_COLUMNS ")\n"
+            "      --truth FILE    per read and gyro (k = read, t_s = k / read_rate; sample =\n"
+            "                      the internal sample it returned, nd = new data), the true\n"
+            "                      rate and every injected component of that sample\n"
+            "                      (CSV: " TRUTH_COLUMNS ")\n"
             "      --bitrate BPS   bus bit rate for the load check, bit/s or with a unit\n"
             "                      (500000, '500 kbit/s'; default: the scene's bitrate);\n"
             "                      a scene above 80 %% worst-case load is refused on a bus\n"
@@ -232,18 +239,19 @@ static int sink_put(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k
     return err;
 }
 
-
-/* One line per gyro of sample k into the --truth file. */
-static int truth_put(FILE *f, const struct scene *sc, const struct simrun *r, uint64_t k)
+/* One line per gyro of read k into the --truth file: the internal sample it returned. */
+static int truth_put(FILE *f, const struct scene *sc, const struct simrun *r, uint64_t k,
+                     const struct frame_raw *raw)
 {
     for (size_t i = 0; f && i < sc->ngyros; i++) {
         struct simrun_truth t;
         simrun_truth(r, i, &t);
-        fprintf(f, "%" PRIu64 ",%.9f,%s,%.10g,%.10g", k, (double)k * sc->tau0_s,
+        fprintf(f, "%" PRIu64 ",%.9f,%s,%.10g,%.10g", k, (double)k * sc->read_tau_s,
                 sc->gyro[i].name, t.true_dps, t.bias_dps);
         for (int j = 0; j < TERM_COUNT; j++)
             fprintf(f, ",%.10g", t.part[j]);
-        fprintf(f, ",%.10g,%d\n", t.input_dps, t.counts);
+        fprintf(f, ",%.10g,%d,%" PRIu64 ",%d\n", t.input_dps, t.counts, simrun_index(r) - 1,
+                (raw[i].gyro_out & FRAME_WORD_ND) != 0);
     }
     return f && ferror(f) ? -EIO : 0;
 }
@@ -267,23 +275,24 @@ static int run(const struct config *cf, const struct scene *sc, struct simrun *r
                struct pacing *pc, FILE *truth)
 {
     uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    struct frame_raw raw[SCENE_MAX_GYROS];
     int err = 0;
 
-    pacing_init(pc, sc->tau0_s / (cf->speed > 0 ? cf->speed : 1.0));
-    for (uint64_t k = 0; !stop_flag && simrun_step(r, out, NULL) == 0; k++) {
+    pacing_init(pc, sc->read_tau_s / (cf->speed > 0 ? cf->speed : 1.0)); /* one deadline per read */
+    for (uint64_t k = 0; !stop_flag && simrun_step(r, out, raw) == 0; k++) {
         if (!s->log && !cf->fast)
             while (pacing_wait(pc, k) == -EINTR && !stop_flag)
                 ;
         for (size_t i = 0; i < sc->ngyros && !err; i++)
             err = sink_put(s, sc->gyro[i].can_id, out[i], k);
         if (!err)
-            err = truth_put(truth, sc, r, k);
+            err = truth_put(truth, sc, r, k, raw);
         if (err)
             return err;
     }
     if (!cf->no_end) {
         simrun_end_frame(r, out[0]);
-        err = sink_put(s, sc->end_id, out[0], simrun_index(r));
+        err = sink_put(s, sc->end_id, out[0], simrun_reads(r));
     }
     return err;
 }
@@ -293,7 +302,7 @@ static int open_sink(const struct config *cf, const struct scene *sc, struct sin
     struct timespec now;
 
     *s = (struct sink){
-        .fd = -1, .tau0 = sc->tau0_s, .log_iface = cf->log_iface ? cf->log_iface : "vcan0"};
+        .fd = -1, .tau0 = sc->read_tau_s, .log_iface = cf->log_iface ? cf->log_iface : "vcan0"};
     if (cf->iface) {
         s->fd = cansock_open(cf->iface, 0, false);
         if (s->fd < 0) {
@@ -389,6 +398,9 @@ int main(int argc, char **argv)
                 cf.out    ? "log"
                 : cf.fast ? "fast"
                           : "paced");
+    if (!cf.quiet && sc.read_rate_hz != sc.rate_hz)
+        fprintf(stderr, "gyro-sim: host reads at %.6g Hz: %" PRIu64 " reads (frames) per gyro\n",
+                sc.read_rate_hz, sc.reads);
     if (!cf.quiet)
         fprintf(stderr, "gyro-sim: %s\n", busline);
     if (open_sink(&cf, &sc, &s)) {
@@ -410,9 +422,10 @@ int main(int argc, char **argv)
         cerr = -EIO;
     if (!cf.quiet)
         fprintf(stderr,
-                "gyro-sim: sent %" PRIu64 " frames (%" PRIu64 " samples per gyro), "
-                "%" PRIu64 " ENOBUFS retries%s\n",
-                s.frames, simrun_index(r), s.retries, stop_flag ? ", stopped by signal" : "");
+                "gyro-sim: sent %" PRIu64 " frames (%" PRIu64 " reads of %" PRIu64
+                " samples per gyro), %" PRIu64 " ENOBUFS retries%s\n",
+                s.frames, simrun_reads(r), simrun_index(r), s.retries,
+                stop_flag ? ", stopped by signal" : "");
     if (!cf.quiet && pc.count)
         fprintf(stderr,
                 "gyro-sim: pacing lateness over %" PRIu64 " deadlines (histogram bins of 9 %%): "

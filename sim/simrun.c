@@ -11,6 +11,7 @@
 #include "adis.h"
 #include "noise.h"
 #include "profile.h"
+#include "readout.h"
 
 struct simrun_gyro {
     struct noise *noise;
@@ -18,13 +19,15 @@ struct simrun_gyro {
     struct profile *profile;
     double block[SIMRUN_BLOCK];
     double *parts[TERM_COUNT]; /* per-term blocks, truth runs only */
-    size_t used; /* samples of block consumed; SIMRUN_BLOCK = empty */
+    size_t used;               /* samples of block consumed; SIMRUN_BLOCK = empty */
     struct simrun_truth last;
+    struct frame_raw cur; /* the device's output registers after the last internal sample */
 };
 
 struct simrun {
     const struct scene *sc;
-    uint64_t index;
+    uint64_t index; /* internal samples stepped */
+    uint64_t reads; /* host reads made (frames per gyro) */
     bool truth;
     struct simrun_gyro g[SCENE_MAX_GYROS];
 };
@@ -146,13 +149,11 @@ static void keep_truth(struct simrun_gyro *g, const struct scene_gyro *sg, doubl
     g->last.input_dps = input;
 }
 
-int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *raw)
+/* One internal sample of every gyro: the device stepped, its frame kept in g->cur. */
+static void sample_step(struct simrun *r)
 {
-    if (r->index >= r->sc->samples)
-        return -ENODATA;
     for (size_t i = 0; i < r->sc->ngyros; i++) {
         struct simrun_gyro *g = &r->g[i];
-        struct frame_raw f;
         if (g->used == SIMRUN_BLOCK) {
             noise_fill_parts(g->noise, g->block, r->truth ? g->parts : NULL, SIMRUN_BLOCK);
             g->used = 0;
@@ -162,14 +163,41 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
         if (r->truth)
             keep_truth(g, &r->sc->gyro[i], true_dps, input);
         g->used++;
-        adis_step(g->dev, input, &f);
-        /* The scene validated every id and field, so encoding cannot fail. */
-        (void)frame_raw_encode(r->sc->gyro[i].can_id, &f, out[i]);
-        if (raw)
-            raw[i] = f;
-        g->last.counts = frame_gyro_counts(f.gyro_out);
+        adis_step(g->dev, input, &g->cur);
+        g->last.counts = frame_gyro_counts(g->cur.gyro_out);
     }
     r->index++;
+}
+
+/*
+ * The next host read (readout.h): the internal samples up to K(j) are stepped, and the
+ * frame carries the newest; ND is cleared in both words when the read returns the sample
+ * the previous read returned (no internal sample stepped in between).
+ */
+int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *raw)
+{
+    const struct scene *sc = r->sc;
+    uint64_t reads = sc->reads ? sc->reads : sc->samples;
+    double read_hz = sc->read_rate_hz > 0.0 ? sc->read_rate_hz : sc->rate_hz;
+
+    if (r->reads >= reads)
+        return -ENODATA;
+    uint64_t k = readout_sample(sc->rate_hz, read_hz, r->reads);
+    bool fresh = r->index <= k;
+    while (r->index <= k)
+        sample_step(r);
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        struct frame_raw f = r->g[i].cur;
+        if (!fresh) {
+            f.gyro_out &= (uint16_t)~FRAME_WORD_ND;
+            f.temp_out &= (uint16_t)~FRAME_WORD_ND;
+        }
+        /* The scene validated every id and field, so encoding cannot fail. */
+        (void)frame_raw_encode(sc->gyro[i].can_id, &f, out[i]);
+        if (raw)
+            raw[i] = f;
+    }
+    r->reads++;
     return 0;
 }
 
@@ -186,11 +214,16 @@ uint64_t simrun_index(const struct simrun *r)
     return r->index;
 }
 
+uint64_t simrun_reads(const struct simrun *r)
+{
+    return r->reads;
+}
+
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC])
 {
     struct frame_end e = {
         .ngyros = (uint8_t)r->sc->ngyros,
-        .samples = r->index > UINT32_MAX ? UINT32_MAX : (uint32_t)r->index,
+        .samples = r->reads > UINT32_MAX ? UINT32_MAX : (uint32_t)r->reads, /* reads */
     };
     (void)frame_end_encode(r->sc->end_id, &e, out);
 }

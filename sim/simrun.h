@@ -2,6 +2,11 @@
  * simrun.h - one simulated run of a scene: per gyro a noise generator (noise.h) and a
  * device (adis.h), stepped sample by sample into encoded raw-mirror frames.
  *
+ * Host reads (bench/readout.h): simrun_step() is one read at the scene's read_rate. It
+ * steps the internal samples up to K(j) = floor(j rate / read_rate) and returns the
+ * newest: ND set iff that sample is new since the previous read, seq = the internal
+ * sample's counter. With read_rate = rate (the default) a read is a sample, as before.
+ *
  * Pure: no clock, no socket, no file. gyro-sim adds pacing and the output; tests step it
  * directly. The same scene and seed always give the same frames, byte for byte.
  */
@@ -21,11 +26,11 @@ struct simrun;
 
 /** What one gyro's sample was made of (for --truth files), deg/s. */
 struct simrun_truth {
-    double true_dps;          /* the profile's true rate at t_k = k tau0 */
-    double bias_dps;          /* the constant bias */
-    double part[TERM_COUNT];  /* each noise term's contribution (0 when absent) */
-    double input_dps;         /* their sum: the device's physical input */
-    int16_t counts;           /* GYRO_OUT data as sent */
+    double true_dps;         /* the profile's true rate at t_k = k tau0 */
+    double bias_dps;         /* the constant bias */
+    double part[TERM_COUNT]; /* each noise term's contribution (0 when absent) */
+    double input_dps;        /* their sum: the device's physical input */
+    int16_t counts;          /* GYRO_OUT data as sent */
 };
 
 /**
@@ -43,22 +48,30 @@ struct simrun *simrun_create(const struct scene *sc, uint64_t seed, bool truth, 
 void simrun_destroy(struct simrun *r);
 
 /**
- * simrun_step() - the next sample of every gyro: @out[i] gets gyro i's 8 payload bytes
+ * simrun_step() - the next host read of every gyro: @out[i] gets gyro i's 8 payload bytes
  * (its CAN id is sc->gyro[i].can_id). @raw (may be NULL) gets the decoded fields.
- * Return: 0, or -ENODATA once sc->samples samples have been produced.
+ * Return: 0, or -ENODATA once sc->reads reads have been made (the internal samples after
+ * the last read, if any, are not simulated).
  */
 int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *raw);
 
 /**
- * simrun_truth() - gyro @i's truth for the sample the last simrun_step() produced
+ * simrun_truth() - gyro @i's truth for the internal sample the last simrun_step() read
  * (requires a run created with truth; else the parts are 0). Return: 0 or -EINVAL.
  */
 int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 
-/** simrun_index() - samples produced so far (per gyro). */
+/** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 
-/** simrun_end_frame() - the end-of-run payload (id sc->end_id) for the samples produced. */
+/** simrun_reads() - host reads made so far (frames per gyro). */
+uint64_t simrun_reads(const struct simrun *r);
+
+/**
+ * simrun_end_frame() - the end-of-run payload (id sc->end_id): its count is the number of
+ * reads made (frames sent per gyro), which equals the internal samples when read_rate =
+ * rate.
+ */
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC]);
 
 #endif

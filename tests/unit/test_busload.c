@@ -231,6 +231,23 @@ static void test_busload_three_gyros_1khz_refused_500k(void **state)
     assert_rel(r.load, 0.405, TOL);
 }
 
+/* Frames go out per host read: three 1 kHz gyros read at 200 Hz load the bus 5x less. */
+static void test_busload_read_rate(void **state)
+{
+    struct busload_result r;
+    struct scene sc;
+
+    (void)state;
+    load_scene("[scene]\nrate = 1 kHz\nread_rate = 200 Hz\nduration = 100 s\n"
+               "[gyro A]\n[gyro B]\n[gyro C]\n",
+               &sc);
+    assert_int_equal(busload_scene(&sc, 500e3, &r), 0);
+    assert_rel(r.rate_hz, 200.0, TOL);
+    assert_rel(r.frames_per_s, 600.0, TOL);
+    assert_rel(r.load, 0.162, TOL); /* 600 * 135 / 500e3 */
+    assert_true(r.fits);
+}
+
 /* Exactly at the limit fits; one bit/s less does not. */
 static void test_busload_limit_boundary(void **state)
 {
@@ -344,6 +361,7 @@ int main(void)
         cmocka_unit_test(test_busload_fd_frame_rates),
         cmocka_unit_test(test_busload_quick_scene_fits_250k),
         cmocka_unit_test(test_busload_three_gyros_1khz_refused_500k),
+        cmocka_unit_test(test_busload_read_rate),
         cmocka_unit_test(test_busload_limit_boundary),
         cmocka_unit_test(test_busload_smpl_prd_suggestion),
         cmocka_unit_test(test_busload_bad_arguments),

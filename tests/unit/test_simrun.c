@@ -195,6 +195,83 @@ static void test_simrun_end_frame(void **state)
     simrun_destroy(r);
 }
 
+/*
+ * Host reads at @read_hz of a @rate_hz device (r = rate / read = @num / @den exactly): read
+ * j returns internal sample K(j) = floor(j num / den), computed here in integers. Its
+ * frame equals that sample's frame of the same scene read at the internal rate, except ND,
+ * which is set iff K(j) != K(j - 1); seq = K(j) mod 256; the run makes sc.reads reads and
+ * the end-of-run frame says so.
+ */
+static void check_reads(const char *rate, const char *read, uint64_t num, uint64_t den,
+                        uint64_t want_reads)
+{
+    char text[512];
+    struct scene full, sc;
+    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC], end[FRAME_DLC];
+    struct frame_raw raw[SCENE_MAX_GYROS];
+    struct frame_end e;
+    const char *gyros = "[gyro X]\nN = 0.5 deg/sqrt(s)\nK = 0.1 deg/s/sqrt(s)\n"
+                        "[gyro Y]\nfilter = 3\nN = 0.5 deg/sqrt(s)\n";
+
+    snprintf(text, sizeof text, "[scene]\nrate = %s\nduration = 10 s\n%s", rate, gyros);
+    parse(text, &full);
+    snprintf(text, sizeof text, "[scene]\nrate = %s\nread_rate = %s\nduration = 10 s\n%s", rate,
+             read, gyros);
+    parse(text, &sc);
+    assert_int_equal(sc.samples, full.samples);
+    assert_int_equal(sc.reads, want_reads);
+    uint8_t *ref = malloc(full.samples * full.ngyros * FRAME_DLC);
+    assert_non_null(ref);
+    struct simrun *r = create(&full, 5);
+    for (uint64_t k = 0; k < full.samples; k++) {
+        assert_int_equal(simrun_step(r, out, NULL), 0);
+        memcpy(ref + k * full.ngyros * FRAME_DLC, out, full.ngyros * FRAME_DLC);
+    }
+    simrun_destroy(r);
+    r = create(&sc, 5);
+    uint64_t prev = UINT64_MAX, fresh = 0;
+    for (uint64_t j = 0; j < sc.reads; j++) {
+        uint64_t k = j * num / den;
+        assert_int_equal(simrun_step(r, out, raw), 0);
+        assert_int_equal(simrun_reads(r), j + 1);
+        assert_int_equal(simrun_index(r), k + 1);
+        for (size_t i = 0; i < sc.ngyros; i++) {
+            struct frame_raw f;
+            assert_int_equal(frame_raw_decode(sc.gyro[i].can_id,
+                                              ref + (k * sc.ngyros + i) * FRAME_DLC, FRAME_DLC, &f),
+                             0);
+            bool nd = k != prev;
+            assert_int_equal(raw[i].seq, k % 256);
+            assert_int_equal(!!(raw[i].gyro_out & FRAME_WORD_ND), nd);
+            assert_int_equal(!!(raw[i].temp_out & FRAME_WORD_ND), nd);
+            assert_int_equal(raw[i].gyro_out | FRAME_WORD_ND, f.gyro_out);
+            assert_int_equal(raw[i].temp_out | FRAME_WORD_ND, f.temp_out);
+            assert_int_equal(raw[i].status, f.status);
+        }
+        fresh += k != prev;
+        prev = k;
+    }
+    assert_int_equal(simrun_step(r, out, NULL), -ENODATA);
+    /* the reads are those of the record's samples: the next one would be beyond it */
+    assert_true(prev < sc.samples && sc.reads * num / den >= sc.samples);
+    assert_int_equal(fresh, num >= den ? sc.reads : sc.samples);
+    simrun_end_frame(r, end);
+    assert_int_equal(frame_end_decode(sc.end_id, end, FRAME_DLC, &e), 0);
+    assert_int_equal(e.samples, sc.reads);
+    simrun_destroy(r);
+    free(ref);
+}
+
+/* r = 5.12 (the paper: 256 SPS read at 50 Hz), 2, 1 (the default) and 0.5 (reads repeat). */
+static void test_simrun_host_reads(void **state)
+{
+    (void)state;
+    check_reads("256 Hz", "50 Hz", 128, 25, 500);
+    check_reads("100 Hz", "50 Hz", 2, 1, 500);
+    check_reads("100 Hz", "100 Hz", 1, 1, 1000);
+    check_reads("100 Hz", "200 Hz", 1, 2, 2000);
+}
+
 /* Every sample of gyro @gi: counts @want, STATUS @status, EA iff STATUS, ND set. */
 static void expect_constant(const struct scene *sc, size_t gi, int want, uint8_t status)
 {
@@ -317,6 +394,7 @@ int main(void)
         cmocka_unit_test(test_simrun_frames_carry_own_id_crc),
         cmocka_unit_test(test_simrun_seq_counts_and_wraps),
         cmocka_unit_test(test_simrun_enodata_after_samples),
+        cmocka_unit_test(test_simrun_host_reads),
         cmocka_unit_test(test_simrun_end_frame),
         cmocka_unit_test(test_simrun_bias_only_exact_counts),
         cmocka_unit_test(test_simrun_no_terms_zero_counts),
