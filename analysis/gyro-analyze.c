@@ -388,9 +388,9 @@ static int open_stream(const struct scene *sc, struct stream *st)
     uint32_t ids[SCENE_MAX_GYROS];
     for (size_t i = 0; i < sc->ngyros; i++)
         ids[i] = sc->gyro[i].can_id;
-    int err = stream_init(st, ids, sc->ngyros, sc->end_id, sc->samples + 256);
+    int err = stream_init(st, ids, sc->ngyros, sc->end_id, scene_record_len(sc) + 256);
     st->seq_starts_at_zero = true;
-    return err;
+    return err ? err : stream_set_readout(st, sc->rate_hz, sc->read_rate_hz);
 }
 
 /* The report and the curves, to the files asked for. Return: 0, or -1 after a message. */
@@ -481,7 +481,7 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: cannot set up the stream\n", cf->scene_path);
         return 2;
     }
-    status = cf->iface ? capture_live(cf, &st, sc->samples, &drops) : read_log(cf, &st);
+    status = cf->iface ? capture_live(cf, &st, scene_record_len(sc), &drops) : read_log(cf, &st);
     if (status == SOURCE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)

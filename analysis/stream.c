@@ -5,10 +5,66 @@
 
 #include <errno.h>
 #include <linux/can.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "avar.h"
+#include "readout.h"
+
+int stream_set_readout(struct stream *s, double int_hz, double read_hz)
+{
+    if (!s || !(int_hz > 0.0) || !(read_hz > 0.0) || !isfinite(int_hz) || !isfinite(read_hz) ||
+        !(int_hz / read_hz <= READOUT_MAX_RATIO))
+        return -EINVAL;
+    s->int_rate_hz = int_hz;
+    s->read_rate_hz = read_hz;
+    return 0;
+}
+
+bool stream_decimates(const struct stream *s)
+{
+    return s->int_rate_hz > 0.0 && s->read_rate_hz < s->int_rate_hz;
+}
+
+uint64_t stream_expected_len(const struct stream *s, uint64_t reads)
+{
+    if (s->int_rate_hz <= 0.0 || stream_decimates(s) || reads == 0)
+        return reads;
+    return readout_sample(s->int_rate_hz, s->read_rate_hz, reads - 1) + 1;
+}
+
+/*
+ * Timeline positions from the last accepted read to a read with counter @seq in a
+ * decimated stream (one position per read): the first n >= 1 whose expected internal
+ * index K(j0 + n) is at least @seq's advance over K(j0) (mod 256: r <= 128 keeps one
+ * read's advance below 256). n - 1 reads were lost. An advance the read pattern does not
+ * produce (a sender out of phase) lands on the next read past it: counted lost, never
+ * interpolated. 0: the same counter again (a duplicate).
+ */
+static uint64_t decimated_advance(const struct stream *s, const struct stream_gyro *g, unsigned seq)
+{
+    double fi = s->int_rate_hz, fr = s->read_rate_hz;
+    uint64_t j0, k0, n = 1;
+    unsigned a;
+
+    if (g->last_seq < 0) {
+        uint64_t j = 0;
+        if (!s->seq_starts_at_zero)
+            return 1;
+        while (readout_sample(fi, fr, j) < seq) /* K(j) < 256 here: K mod 256 = K */
+            j++;
+        return j + 1;
+    }
+    j0 = g->n - 1;
+    k0 = readout_sample(fi, fr, j0);
+    a = (seq - (unsigned)g->last_seq) & 0xFFu;
+    if (a == 0)
+        return 0;
+    while (readout_sample(fi, fr, j0 + n) - k0 < a)
+        n++;
+    return n;
+}
 
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
                 uint64_t max_samples)
@@ -77,11 +133,18 @@ static int timeline_push(struct stream *s, struct stream_gyro *g, int16_t v, uin
 
 static int feed_sample(struct stream *s, struct stream_gyro *g, const struct frame_raw *f)
 {
-    unsigned first_gap = s->seq_starts_at_zero ? f->seq + 1u : 1u;
-    unsigned gap = g->last_seq < 0 ? first_gap : (unsigned)((f->seq - g->last_seq) & 0xFF);
+    uint64_t first_gap = s->seq_starts_at_zero ? f->seq + 1u : 1u;
+    uint64_t gap = g->last_seq < 0 ? first_gap : (unsigned)((f->seq - g->last_seq) & 0xFF);
+    bool nd = (f->gyro_out & FRAME_WORD_ND) != 0;
     int16_t v = frame_gyro_counts(f->gyro_out);
     int err;
 
+    if (stream_decimates(s))
+        gap = decimated_advance(s, g, f->seq);
+    if (gap == 0 && !nd && !stream_decimates(s)) {
+        g->stale++; /* a host read faster than the device: the same sample again, dropped */
+        return 0;
+    }
     if (gap == 0) {
         g->duplicates++;
         return 0;
@@ -100,7 +163,7 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     g->frames++;
     g->status_seen |= f->status;
     g->last_temp = frame_temp_counts(f->temp_out);
-    if (!(f->gyro_out & FRAME_WORD_ND))
+    if (!nd)
         g->stale++;
     if (f->status & FRAME_ST_OVER_RANGE) {
         g->saturated++;
@@ -170,10 +233,11 @@ int stream_finish(struct stream *s)
 {
     if (!s->ended)
         return 0;
+    uint64_t want = stream_expected_len(s, s->end.samples);
     for (size_t i = 0; i < s->ngyros; i++) {
         struct stream_gyro *g = &s->g[i];
-        if (g->n < s->end.samples) {
-            uint64_t k = s->end.samples - g->n;
+        if (g->n < want) {
+            uint64_t k = want - g->n;
             g->lost += k;
             int err = timeline_push(s, g, AVAR_MISSING, k);
             if (err)

@@ -12,6 +12,16 @@
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
  *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored.
+ * Host reads (bench/readout.h; stream_set_readout()): a host that reads the device at
+ * f_read != f_int. Decimated (f_read < f_int): one timeline position per read, at
+ * tau0 = 1 / f_read; read j is expected to carry internal sample K(j) = floor(j r), so a
+ * counter advance beyond that of the next read means lost reads: the first n with
+ * K(j0 + n) - K(j0) >= the advance (mod 256) places the frame, n - 1 reads lost (r <= 128
+ * keeps one read's advance below 256; more than about 255 / r reads lost in a row wrap
+ * and are caught only by the end-of-run count). Reads at or above f_int: one position per
+ * internal sample as above; a frame with ND = 0 and the previous counter is the same
+ * sample read again: counted in stale and dropped (with ND = 1 it is a duplicate). The
+ * end-of-run frame counts reads; stream_expected_len() turns that into positions.
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
  * Memory: 2 bytes per sample and gyro, grown geometrically, bounded by max_samples (a
@@ -36,15 +46,16 @@ struct stream_gyro {
     uint64_t lost;       /* samples missing (sequence gaps, end-of-run shortfall) */
     uint64_t duplicates; /* repeated sequence numbers, dropped */
     uint64_t crc_errors;
-    uint64_t bad_frames; /* wrong length, invalid fields */
-    uint64_t saturated;  /* over-range samples (stored as missing) */
-    uint64_t stale;      /* frames with ND = 0 (kept: the host read a repeated sample) */
-    int last_seq;        /* -1 before the first frame */
+    uint64_t bad_frames;           /* wrong length, invalid fields */
+    uint64_t saturated;            /* over-range samples (stored as missing) */
+    uint64_t stale;                /* frames with ND = 0: repeated reads of one sample (dropped), or
+                                      the first read of a sample whose ND = 1 read was lost (kept) */
+    int last_seq;                  /* -1 before the first frame */
     unsigned range_code, filter_m; /* from the first valid frame */
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
     struct timespec first_ts, last_ts;
-    int16_t *counts;     /* the timeline: GYRO_OUT counts or AVAR_MISSING */
+    int16_t *counts; /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
 };
 
@@ -53,14 +64,16 @@ struct stream {
     size_t ngyros;
     struct stream_gyro g[STREAM_MAX_GYROS];
     uint32_t end_id;
-    uint64_t max_samples;   /* per gyro */
+    uint64_t max_samples;    /* per gyro */
     bool seq_starts_at_zero; /* the sender's first counter value is 0 (gyro-sim): a first
                                 frame with counter c means c samples lost before it */
-    uint64_t foreign;       /* data frames with an id that is not ours */
-    uint64_t error_frames;  /* CAN error frames */
+    uint64_t foreign;        /* data frames with an id that is not ours */
+    uint64_t error_frames;   /* CAN error frames */
     uint64_t remote_frames;
-    uint64_t overflow;      /* samples refused because max_samples was reached */
-    bool ended;             /* an end-of-run frame arrived */
+    uint64_t overflow;   /* samples refused because max_samples was reached */
+    double int_rate_hz;  /* device internal rate, Hz; 0: reads = samples (the default) */
+    double read_rate_hz; /* host read rate, Hz (stream_set_readout()) */
+    bool ended;          /* an end-of-run frame arrived */
     struct frame_end end;
 };
 
@@ -90,6 +103,22 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
  * Return: 0, or -ENOMEM.
  */
 int stream_finish(struct stream *s);
+
+/**
+ * stream_set_readout() - the host read @read_hz Hz a device sampling at @int_hz Hz
+ * (call after stream_init(), before the first frame). Return: 0, or -EINVAL (a rate not
+ * finite and > 0, or int_hz / read_hz > READOUT_MAX_RATIO).
+ */
+int stream_set_readout(struct stream *s, double int_hz, double read_hz);
+
+/** stream_decimates() - true when the host reads slower than the device samples. */
+bool stream_decimates(const struct stream *s);
+
+/**
+ * stream_expected_len() - timeline positions of @reads host reads: @reads when decimated
+ * or without a readout, else the internal samples they returned, K(reads - 1) + 1.
+ */
+uint64_t stream_expected_len(const struct stream *s, uint64_t reads);
 
 /** stream_complete() - true when every gyro has reached @samples timeline positions. */
 bool stream_complete(const struct stream *s, uint64_t samples);

@@ -550,6 +550,104 @@ static void test_stream_values_exact(void **state)
     stream_free(&s);
 }
 
+/* Read j of a 256 SPS device read at 50 Hz carries internal sample j * 128 / 25 (r = 5.12). */
+static uint8_t paper_seq(uint64_t j)
+{
+    return (uint8_t)((j * 128 / 25) & 0xFFu);
+}
+
+/*
+ * A decimated stream (r = 5.12): one timeline position per read; a missing read, a gap
+ * across the counter's wrap (K 250 -> 261), a long gap of 45 reads (advance 230 < 256),
+ * and the tail found by the end-of-run frame's read count. Each read's counts value is
+ * its read index, so the position of every sample is checked.
+ */
+static void test_stream_decimated_reads_loss(void **state)
+{
+    struct stream s;
+    const uint64_t reads = 400;
+    bool sent[400];
+
+    (void)state;
+    init2(&s);
+    s.seq_starts_at_zero = true;
+    assert_int_equal(stream_set_readout(&s, 256.0, 50.0), 0);
+    assert_true(stream_decimates(&s));
+    for (uint64_t j = 0; j < reads; j++)
+        sent[j] = true;
+    sent[0] = sent[1] = false; /* the first two: found from the first counter (K(2) = 10) */
+    sent[10] = false;          /* one read: advance 10 or 11 instead of 5 or 6 */
+    for (uint64_t j = 48; j <= 50; j++)
+        sent[j] = false; /* K(47) = 240 -> K(51) = 261: across the wrap */
+    for (uint64_t j = 100; j < 145; j++)
+        sent[j] = false; /* 45 reads: K(99) = 506 -> K(145) = 742, advance 236 */
+    for (uint64_t j = 390; j < reads; j++)
+        sent[j] = false; /* the tail: only the end-of-run count sees it */
+    uint64_t want_lost = 0;
+    for (uint64_t j = 0; j < reads; j++) {
+        if (sent[j])
+            feed_sample(&s, GX, (int)j, paper_seq(j));
+        want_lost += !sent[j];
+    }
+    /* the same counter again is a duplicate */
+    feed_sample(&s, GY, 1, paper_seq(0));
+    feed_sample(&s, GY, 2, paper_seq(0));
+    assert_int_equal(s.g[1].duplicates, 1);
+    assert_int_equal(s.g[1].n, 1);
+    feed_end(&s, 2, (uint32_t)reads);
+    assert_int_equal(stream_finish(&s), 0);
+    const struct stream_gyro *g = &s.g[0];
+    assert_int_equal(g->n, reads);
+    assert_int_equal(g->lost, want_lost);
+    assert_int_equal(g->frames, reads - want_lost);
+    assert_int_equal(g->duplicates, 0);
+    for (uint64_t j = 0; j < reads; j++)
+        assert_int_equal(g->counts[j], sent[j] ? (int)j : AVAR_MISSING);
+    stream_free(&s);
+}
+
+/*
+ * Reads twice as fast as the device (r = 0.5): ND = 0 repeats of a sample are dropped
+ * (stale), the timeline is per internal sample; a lost ND = 1 read leaves its ND = 0 twin,
+ * which is kept; the end-of-run frame's 2 S reads mean S positions.
+ */
+static void test_stream_fast_reads_drop_repeats(void **state)
+{
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+    const uint64_t samples = 300;
+
+    (void)state;
+    init2(&s);
+    s.seq_starts_at_zero = true;
+    assert_int_equal(stream_set_readout(&s, 100.0, 200.0), 0);
+    assert_false(stream_decimates(&s));
+    for (uint64_t j = 0; j < 2 * samples; j++) {
+        uint64_t k = j / 2;
+        bool nd = j % 2 == 0;
+        if (j == 20 || (j >= 100 && j < 104) || j >= 2 * samples - 10)
+            continue; /* ND = 1 read of sample 10 lost; samples 50, 51 lost; the tail */
+        mk_raw(GX, (int)k, (uint8_t)(k & 0xFFu), 0, nd, b);
+        assert_int_equal(stream_feed(&s, GX, b, FRAME_DLC, NULL), 0);
+    }
+    feed_end(&s, 2, (uint32_t)(2 * samples));
+    assert_int_equal(stream_finish(&s), 0);
+    const struct stream_gyro *g = &s.g[0];
+    assert_int_equal(stream_expected_len(&s, 2 * samples), samples);
+    assert_int_equal(g->n, samples);
+    assert_int_equal(g->duplicates, 0);
+    assert_int_equal(g->lost, 2 + 5);
+    assert_int_equal(g->frames, samples - 7);
+    assert_int_equal(g->stale, (samples - 8) + 1); /* dropped repeats + the kept twin */
+    for (uint64_t k = 0; k < samples; k++)
+        assert_int_equal(g->counts[k],
+                         (k == 50 || k == 51 || k >= samples - 5) ? AVAR_MISSING : (int)k);
+    assert_int_equal(stream_set_readout(&s, 256.0, 1.99), -EINVAL); /* r > 128 */
+    assert_int_equal(stream_set_readout(&s, 256.0, 2.0), 0);
+    assert_int_equal(stream_set_readout(&s, 0.0, 2.0), -EINVAL);
+    stream_free(&s);
+}
+
 /* A local 64-bit LCG (Knuth's MMIX constants); the high bits are used. */
 static uint64_t lcg_state;
 
@@ -636,6 +734,8 @@ int main(void)
         cmocka_unit_test(test_stream_gap_stores_missing),
         cmocka_unit_test(test_stream_wrap_and_gap_across_wrap),
         cmocka_unit_test(test_stream_duplicates_dropped),
+        cmocka_unit_test(test_stream_decimated_reads_loss),
+        cmocka_unit_test(test_stream_fast_reads_drop_repeats),
         cmocka_unit_test(test_stream_seq_starts_at_zero),
         cmocka_unit_test(test_stream_over_range_saturated_missing),
         cmocka_unit_test(test_stream_nd_clear_is_stale_but_kept),
