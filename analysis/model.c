@@ -7,8 +7,12 @@
  */
 #include "model.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
+
+#include "readout.h"
 
 /* B: e(m), the exact AVAR excess of the sim/noise.c generator over 2 ln2/pi at m = 1..4
  * (J -> infinity; model.h), computed in long double as
@@ -72,23 +76,33 @@ int model_alpha(const double coef[TERM_COUNT], unsigned mask, uint64_t m, double
     return best < 0 ? 0 : term_alpha[best];
 }
 
-double model_filter_s1(unsigned filter_m)
+/* The autocorrelation acf[l] = sum_i h_i h_{i+l}, l = 0..n-1, of the SENS_AVG filter M
+ * (the cascade of two L-tap boxcars: a triangle of n = 2L - 1 taps, sum 1); returns n. */
+static size_t filter_acf(unsigned filter_m, double acf[MODEL_FILTER_TAPS])
 {
-    double h[2 * 128], s1 = 0.0;
-    size_t L, n;
+    double h[MODEL_FILTER_TAPS];
+    size_t L = (size_t)1 << filter_m, n = 2 * L - 1;
 
-    if (filter_m > 7)
-        return NAN;
-    L = (size_t)1 << filter_m;
-    n = 2 * L - 1; /* the cascade of two L-tap boxcars: a triangle, sum 1 */
     for (size_t i = 0; i < n; i++)
         h[i] = (double)(i < L ? i + 1 : n - i) / (double)(L * L);
-    for (size_t l = 1; l < n; l++) {
+    for (size_t l = 0; l < n; l++) {
         double r = 0.0;
         for (size_t i = 0; i + l < n; i++)
             r += h[i] * h[i + l];
-        s1 += 2.0 * (double)l * r; /* lags +l and -l */
+        acf[l] = r;
     }
+    return n;
+}
+
+double model_filter_s1(unsigned filter_m)
+{
+    double acf[MODEL_FILTER_TAPS], s1 = 0.0;
+
+    if (filter_m > 7)
+        return NAN;
+    size_t n = filter_acf(filter_m, acf);
+    for (size_t l = 1; l < n; l++)
+        s1 += 2.0 * (double)l * acf[l]; /* lags +l and -l */
     return s1;
 }
 
@@ -108,4 +122,114 @@ double model_basis_filtered(enum term t, uint64_t m, double tau0, unsigned filte
     if (t == TERM_N)
         b *= 1.0 - 3.0 * model_filter_s1(filter_m) / (2.0 * (double)m);
     return b;
+}
+
+/* ---- host reads ---------------------------------------------------------------------- */
+
+/* The filter's autocorrelation at any lag (0 beyond its span). */
+static double acf_at(const double *acf, size_t n, int64_t d)
+{
+    uint64_t a = d < 0 ? (uint64_t)(-d) : (uint64_t)d;
+    return a < n ? acf[a] : 0.0;
+}
+
+/* Lag covariance of the filtered rate of each term's internal-rate input, at lag d in
+ * internal samples, per unit coefficient^2 times tau_int (N) or tau_int^2 (Q): white
+ * input: acf(d); Q (the difference of a white angle error): 2 acf(d) - acf(d-1) - acf(d+1). */
+static double lag_cov(int q, const double *acf, size_t n, int64_t d)
+{
+    if (!q)
+        return acf_at(acf, n, d);
+    return 2.0 * acf_at(acf, n, d) - acf_at(acf, n, d - 1) - acf_at(acf, n, d + 1);
+}
+
+/* The read pattern's period in reads (K(P) = P r exactly), or 0 when none <= the cap. */
+static uint64_t read_period(double int_hz, double read_hz)
+{
+    for (uint64_t p = 1; p <= MODEL_DECIM_PERIOD_MAX; p++) {
+        long double x = (long double)p * (long double)int_hz / (long double)read_hz;
+        if (x == floorl(x))
+            return p;
+    }
+    return 0;
+}
+
+int model_decim_init(struct model_decim *d, double int_hz, double read_hz, unsigned filter_m)
+{
+    double acf[MODEL_FILTER_TAPS];
+
+    if (!d || !(int_hz > 0.0) || !(read_hz > 0.0) || !isfinite(int_hz) || !isfinite(read_hz) ||
+        read_hz > int_hz || int_hz / read_hz > READOUT_MAX_RATIO || filter_m > 7)
+        return -EINVAL;
+    memset(d, 0, sizeof *d);
+    d->int_hz = int_hz;
+    d->read_hz = read_hz;
+    d->filter_m = filter_m;
+    size_t n = filter_acf(filter_m, acf);
+    uint64_t period = read_period(int_hz, read_hz);
+    d->exact = period != 0;
+    d->positions = period ? period : MODEL_DECIM_PERIOD_MAX;
+    /* reads k apart are >= k internal samples apart (r >= 1): nothing beyond lag n + 1 */
+    d->nlag = n + 2 < MODEL_DECIM_LAGS ? n + 2 : MODEL_DECIM_LAGS;
+    for (int q = 0; q < 2; q++) {
+        double *rho = q ? d->rho_q : d->rho_n;
+        for (size_t k = 0; k < d->nlag; k++) {
+            long double sum = 0.0L;
+            for (uint64_t j = 0; j < d->positions; j++) {
+                uint64_t a = readout_sample(int_hz, read_hz, j);
+                uint64_t b = readout_sample(int_hz, read_hz, j + k);
+                sum += lag_cov(q, acf, n, (int64_t)(b - a));
+            }
+            rho[k] = (double)(sum / (long double)d->positions);
+        }
+    }
+    d->s_n = d->rho_n[0];
+    for (size_t k = 1; k < d->nlag; k++)
+        d->s_n += 2.0 * d->rho_n[k];
+    return 0;
+}
+
+/* (1/(2 m^2)) [2 m rho(0) + 2 sum_{k=1}^{2m-1} w(k) rho(k)], w(k) = 2 max(m - k, 0) -
+ * min(k, 2m - k): E[D^2] / (2 m^2) of the +-1 cluster kernel over reads of covariance rho. */
+static double cluster_avar(const double *rho, size_t nlag, uint64_t m)
+{
+    long double sum = 2.0L * (long double)m * rho[0];
+    for (uint64_t k = 1; k < nlag && k < 2 * m; k++) {
+        int64_t w = 2 * (k < m ? (int64_t)(m - k) : 0) - (int64_t)(k < 2 * m - k ? k : 2 * m - k);
+        sum += 2.0L * (long double)w * rho[k];
+    }
+    return (double)(sum / (2.0L * (long double)m * (long double)m));
+}
+
+double model_decim_white(const struct model_decim *d, uint64_t m)
+{
+    if (!d || m == 0)
+        return NAN;
+    return cluster_avar(d->rho_n, d->nlag, m);
+}
+
+double model_decim_n_gain(const struct model_decim *d)
+{
+    return d->int_hz / d->read_hz * d->s_n;
+}
+
+double model_basis_decim(enum term t, uint64_t m, double tau0, const struct model_decim *d)
+{
+    if (!d || m == 0 || !(tau0 > 0.0) || !isfinite(tau0))
+        return NAN;
+    switch (t) {
+    case TERM_N: /* per unit N_read^2 = N^2 r s: -> 1/tau at large m */
+        return cluster_avar(d->rho_n, d->nlag, m) / (tau0 * d->s_n);
+    case TERM_Q: /* per unit Q^2: the covariances are per Q^2 / tau_int^2 */
+        return cluster_avar(d->rho_q, d->nlag, m) * d->int_hz * d->int_hz;
+    case TERM_B: { /* the generator's excess at the same tau in internal samples */
+        double mi = nearbyint((double)m * d->int_hz / d->read_hz);
+        return model_basis(TERM_B, mi < 1.0 ? 1u : (uint64_t)mi, 1.0 / d->int_hz);
+    }
+    case TERM_K:
+    case TERM_R:
+        return model_basis(t, m, tau0);
+    default:
+        return NAN;
+    }
 }

@@ -52,9 +52,15 @@
 #ifndef GB_MODEL_H
 #define GB_MODEL_H
 
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "terms.h"
+
+#define MODEL_FILTER_TAPS      255u /* the SENS_AVG cascade at M = 7: 2 * 128 - 1 taps */
+#define MODEL_DECIM_LAGS       (MODEL_FILTER_TAPS + 2u)
+#define MODEL_DECIM_PERIOD_MAX 10000u /* read positions averaged when no period is found */
 
 /** model_basis() - AVAR per unit squared coefficient; NaN for a bad term, m == 0 or tau0 <= 0. */
 double model_basis(enum term t, uint64_t m, double tau0);
@@ -92,5 +98,75 @@ uint64_t model_filter_m_min(unsigned filter_m);
  * the filter's cut-off) and keep their basis. NaN for m below the minimum.
  */
 double model_basis_filtered(enum term t, uint64_t m, double tau0, unsigned filter_m);
+
+/*
+ * Host reads (bench/readout.h): a record of reads at f_read of a device sampling at f_int,
+ * r = f_int / f_read >= 1; read j returns internal sample K(j) = floor(j r) of the
+ * SENS_AVG-filtered output (kernel h, autocorrelation a(l) = sum_i h_i h_{i+l}, sum 1).
+ *
+ * White rate noise of per-sample variance s_w^2 = N^2 / tau_int: reads j and j + k have
+ * covariance s_w^2 a(K(j+k) - K(j)); it depends on j when r is not an integer, and the
+ * overlapping estimator averages over positions, so the model uses the position average
+ *   rho(k) = mean_j a(K(j+k) - K(j))          (per unit s_w^2)
+ * and AVAR(m) = s_w^2 (1/(2 m^2)) [2 m rho(0) + 2 sum_{k=1}^{2m-1} w(k) rho(k)],
+ * w(k) = 2 max(m - k, 0) - min(k, 2m - k) (E[D^2] of the +-1 cluster kernel c: sum over
+ * pairs c_i c_l rho(|i - l|), and sum_i c_i c_{i+k} = w(k)). Exact for every m when r is
+ * an integer, and for non-integer r the expectation averaged over a whole period of the
+ * read pattern (25 reads at r = 5.12; when no period <= MODEL_DECIM_PERIOD_MAX exists,
+ * that many positions: exact = false). Without a filter rho = (1, 0, ...): the reads are
+ * white with the per-sample variance, the aliased level N_read^2 = N^2 r. With one,
+ * reads overlap when the filter spans more than floor(r) samples (2L - 1 > floor(r)).
+ * (The cascade's a(l) is used, not the single boxcar's max(0, L - l) / L^2.)
+ *
+ * Convention (read rate): the N the record shows is its long-tau white level,
+ *   N_read^2 = N^2 r s,  s = rho(0) + 2 sum_{k>=1} rho(k)
+ * (AVAR -> N_read^2 / tau at tau >> the filter; s = 1 at r = 1: the filter keeps the
+ * level; s = rho(0) = sum h^2 without overlap: N_read^2 = s_int^2 tau_read, s_int^2 the
+ * filtered per-sample variance). model_basis_decim(N) is AVAR per unit N_read^2.
+ * Rounding adds lsb^2 / 12 per read, white: N_eff^2 = N_read^2 + lsb^2 tau_read / 12.
+ *
+ * The other terms, by what their internal-rate AVAR becomes at tau = m tau_read:
+ *   Q  the difference of a white angle error: covariance 2a(d) - a(d-1) - a(d+1) per
+ *      Q^2 / tau_int^2, the same position average (exact like N). Decimation does not
+ *      telescope the angle differences: Q's 3 Q^2 / tau^2 turns into white aliasing,
+ *      ~ 2 Q^2 r / (tau_int tau) without a filter, and N and Q can no longer be told apart;
+ *   K  a sampled random walk is one at the read rate: (2m^2 + 1) tau_read / (6m), exact for
+ *      integer r without a filter (the filter changes it below its span only);
+ *   R  the ramp: tau^2 / 2 (for non-integer r the cluster sums jitter by <= 1 sample in
+ *      m r: relative 1 / (m r), not modelled);
+ *   B  the generator's excess e(m') at the same tau in internal samples, m' = round(m r)
+ *      (its slow processes are sampled as they are; its fastest, correlation time
+ *      tau_int, aliases into white: B^2 ln10/pi per read at most, not modelled).
+ */
+struct model_decim {
+    double int_hz, read_hz; /* internal and read rates, Hz; read_hz <= int_hz */
+    unsigned filter_m;
+    uint64_t positions;             /* read positions averaged (the period when exact) */
+    bool exact;                     /* positions is a whole period of the read pattern */
+    size_t nlag;                    /* rho_*[k] for k < nlag; 0 beyond */
+    double rho_n[MODEL_DECIM_LAGS]; /* white input: rho(k) per unit s_w^2 */
+    double rho_q[MODEL_DECIM_LAGS]; /* Q input, per unit Q^2 / tau_int^2 */
+    double s_n;                     /* rho_n(0) + 2 sum rho_n(k) */
+};
+
+/**
+ * model_decim_init() - the read structure of @int_hz read at @read_hz (read_hz <= int_hz,
+ * ratio <= READOUT_MAX_RATIO) through filter M. Costs nlag x positions x 2 K(j) pairs
+ * (<= 257 x 10^4). Return: 0 or -EINVAL.
+ */
+int model_decim_init(struct model_decim *d, double int_hz, double read_hz, unsigned filter_m);
+
+/** model_decim_white() - AVAR(m) of the reads per unit s_w^2 (the bracket above). */
+double model_decim_white(const struct model_decim *d, uint64_t m);
+
+/** model_decim_n_gain() - N_read^2 / N^2 = r s. */
+double model_decim_n_gain(const struct model_decim *d);
+
+/**
+ * model_basis_decim() - model_basis() of a read record (tau0 = 1 / read_hz): N per unit
+ * N_read^2, the others per unit coefficient^2, as above. NaN for m == 0, a bad term or
+ * tau0.
+ */
+double model_basis_decim(enum term t, uint64_t m, double tau0, const struct model_decim *d);
 
 #endif

@@ -4,6 +4,7 @@
  */
 #include "testutil.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +12,10 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "edf.h"
 #include "model.h"
+#include "scene.h"
+#include "simrun.h"
 #include "terms.h"
 
 /* One CSV process mapped onto a term: coefficient^2 as a function of tau0. */
@@ -251,15 +255,126 @@ static void test_model_filtered_white_exact(void **state)
     assert_rel(model_basis_filtered(TERM_N, 3, 0.5, 0), model_basis(TERM_N, 3, 0.5), 1e-15);
 }
 
+/* Reads at the internal rate: the read model is the filtered white basis (m >= its
+ * minimum), with s = 1; integer r without a filter: white reads, N_read^2 = N^2 r. */
+static void test_decim_consistent_limits(void **state)
+{
+    struct model_decim d;
+
+    (void)state;
+    for (unsigned fm = 0; fm <= 3; fm++) {
+        assert_int_equal(model_decim_init(&d, 256.0, 256.0, fm), 0);
+        assert_true(d.exact && d.positions == 1);
+        assert_rel(model_decim_n_gain(&d), 1.0, 1e-14);
+        for (uint64_t m = model_filter_m_min(fm); m < 40; m++)
+            assert_rel(model_basis_decim(TERM_N, m, 1.0 / 256, &d),
+                       model_basis_filtered(TERM_N, m, 1.0 / 256, fm), 1e-12);
+    }
+    assert_int_equal(model_decim_init(&d, 100.0, 50.0, 0), 0);
+    assert_rel(model_decim_n_gain(&d), 2.0, 1e-15);
+    for (uint64_t m = 1; m < 50; m++)
+        assert_rel(model_basis_decim(TERM_N, m, 0.02, &d), model_basis(TERM_N, m, 0.02), 1e-14);
+    /* Q without a filter, r = 2: white reads of variance 2 Q^2 / tau_int^2 */
+    for (uint64_t m = 1; m < 50; m++)
+        assert_rel(model_basis_decim(TERM_Q, m, 0.02, &d), 2.0 * 100.0 * 100.0 / (double)m, 1e-14);
+    assert_int_equal(model_decim_init(&d, 256.0, 50.0, 0), 0);
+    assert_true(d.exact);
+    assert_int_equal(d.positions, 25);
+    assert_int_equal(model_decim_init(&d, 256.0, 1.99, 0), -EINVAL); /* r > 128 */
+    assert_int_equal(model_decim_init(&d, 50.0, 256.0, 0), -EINVAL); /* not decimating */
+}
+
+/*
+ * The read basis against the simulator itself: gyro-sim's run (noise generator, SENS_AVG
+ * filter, rounding, reads at 50 Hz of 256 SPS, r = 5.12) over 200 seeds of 2000 reads; the
+ * mean overlapping AVAR of the counts at m = 1..8 reads must match
+ *   N^2 / tau_int * model_decim_white(m) + lsb^2 / (12 m)        (rounding: white per read)
+ * within 4 sigma, sigma = AVAR sqrt(2 / (EDF R)), EDF of white noise (Greenhall-Riley) at
+ * the record's length, R = 200 runs: ~0.8 % at m = 1. M = 0: aliasing, N_read^2 = 5.12 N^2;
+ * M = 3 (15 taps > 5 samples): consecutive reads overlap. For M = 3 the same check
+ * rejects the model without the lag terms (rho(0)/m, no overlap) by more than 10 sigma.
+ */
+static void decim_vs_simulation(unsigned fm)
+{
+    enum { RUNS = 200 };
+    static const uint64_t ms[] = {1, 2, 3, 4, 6, 8};
+    const size_t nm = sizeof ms / sizeof ms[0];
+    char text[256], err[SCENE_ERR_MAX];
+    struct scene sc;
+    struct model_decim d;
+    double mean[8] = {0};
+    const double n_coef = 0.25; /* ~54 LSB per sample before the filter: dithered */
+
+    snprintf(text, sizeof text,
+             "[scene]\nrate = 256 Hz\nread_rate = 50 Hz\nduration = 40 s\n"
+             "[gyro X]\nfilter = %u\nN = %g deg/sqrt(s)\n",
+             fm, n_coef);
+    assert_int_equal(scene_parse(text, "decim.ini", &sc, err, sizeof err), 0);
+    assert_int_equal(sc.reads, 2000);
+    double *y = malloc(sc.reads * sizeof *y);
+    assert_non_null(y);
+    for (unsigned seed = 1; seed <= RUNS; seed++) {
+        struct simrun *r = simrun_create(&sc, seed, false, NULL, 0);
+        uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+        struct frame_raw raw[SCENE_MAX_GYROS];
+        assert_non_null(r);
+        for (uint64_t j = 0; j < sc.reads; j++) {
+            assert_int_equal(simrun_step(r, out, raw), 0);
+            y[j] = frame_gyro_counts(raw[0].gyro_out) * sc.gyro[0].lsb_dps;
+        }
+        simrun_destroy(r);
+        for (size_t i = 0; i < nm; i++)
+            mean[i] += test_avar_textbook(y, sc.reads, ms[i]) / RUNS;
+    }
+    free(y);
+    assert_int_equal(model_decim_init(&d, 256.0, 50.0, fm), 0);
+    double s2 = n_coef * n_coef * 256.0, q = sc.gyro[0].lsb_dps * sc.gyro[0].lsb_dps / 12.0;
+    for (size_t i = 0; i < nm; i++) {
+        double want = s2 * model_decim_white(&d, ms[i]) + q / (double)ms[i];
+        double edf = edf_avar(0, ms[i], sc.reads + 1, AVAR_OVERLAPPING);
+        double sigma = want * sqrt(2.0 / (edf * RUNS));
+        if (fabs(mean[i] - want) > 4.0 * sigma) {
+            print_error("M = %u, m = %llu: simulated %.6g, model %.6g, sigma %.3g\n", fm,
+                        (unsigned long long)ms[i], mean[i], want, sigma);
+            fail();
+        }
+        if (fm == 3) {
+            double no_overlap = s2 * d.rho_n[0] / (double)ms[i] + q / (double)ms[i];
+            assert_true(fabs(mean[i] - no_overlap) > 10.0 * sigma);
+        }
+    }
+    /* the convention: at r = 5.12 without a filter N_read^2 / N^2 = r exactly */
+    if (fm == 0)
+        assert_rel(model_decim_n_gain(&d), 5.12, 1e-14);
+}
+
+static void test_decim_white_vs_simulation_m0(void **state)
+{
+    (void)state;
+    decim_vs_simulation(0);
+}
+
+static void test_decim_white_vs_simulation_m3(void **state)
+{
+    (void)state;
+    decim_vs_simulation(3);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_closed_form_csv),    cmocka_unit_test(test_basis_values),
-        cmocka_unit_test(test_basis_bad_args),     cmocka_unit_test(test_model_avar_sum),
-        cmocka_unit_test(test_alpha_crossover_nk), cmocka_unit_test(test_alpha_five_terms),
+        cmocka_unit_test(test_closed_form_csv),
+        cmocka_unit_test(test_basis_values),
+        cmocka_unit_test(test_basis_bad_args),
+        cmocka_unit_test(test_model_avar_sum),
+        cmocka_unit_test(test_alpha_crossover_nk),
+        cmocka_unit_test(test_alpha_five_terms),
         cmocka_unit_test(test_b_small_m),
         cmocka_unit_test(test_model_filtered_white_exact),
+        cmocka_unit_test(test_decim_consistent_limits),
+        cmocka_unit_test(test_decim_white_vs_simulation_m0),
+        cmocka_unit_test(test_decim_white_vs_simulation_m3),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
