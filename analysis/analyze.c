@@ -30,7 +30,12 @@ const char *verdict_name(enum verdict v)
 
 double analyze_effective_n(double n_injected, double lsb, double tau0)
 {
-    return sqrt(n_injected * n_injected + lsb * lsb * tau0 / 12.0);
+    return analyze_effective_n_reads(n_injected, 1.0, lsb, tau0);
+}
+
+double analyze_effective_n_reads(double n_injected, double n_gain, double lsb, double tau0)
+{
+    return sqrt(n_injected * n_injected * n_gain + lsb * lsb * tau0 / 12.0);
 }
 
 /* Mean rate (deg/s) of the samples present, and how many there are. */
@@ -85,8 +90,9 @@ static void judge(struct analyze_result *res, const double *injected,
         at->has_injected = injected != NULL;
         if (injected) {
             at->injected = injected[t];
-            at->effective = t == TERM_N ? analyze_effective_n(injected[t], lsb, r->tau0)
-                                        : injected[t];
+            at->effective = t == TERM_N
+                                ? analyze_effective_n_reads(injected[t], res->n_gain, lsb, r->tau0)
+                                : injected[t];
         }
         at->verdict = term_verdict(at);
         at->record_needed_s = record_needed(at, r);
@@ -94,7 +100,7 @@ static void judge(struct analyze_result *res, const double *injected,
         any_fail = any_fail || at->verdict == VERDICT_FAIL;
         all_pass = all_pass && at->verdict == VERDICT_PASS;
     }
-    res->verdict = !any        ? VERDICT_NONE
+    res->verdict = !any       ? VERDICT_NONE
                    : any_fail ? VERDICT_FAIL
                    : all_pass ? VERDICT_PASS
                               : VERDICT_UNIDENTIFIABLE;
@@ -135,8 +141,7 @@ static int cmp_u64(const void *a, const void *b)
 }
 
 /* An explicit tau list as cluster sizes: rounded, within [1, m_max], sorted, unique. */
-static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max,
-                            uint64_t *m)
+static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max, uint64_t *m)
 {
     size_t k = 0;
     for (size_t i = 0; i < nt && k < ANALYZE_MAX_POINTS; i++) {
@@ -152,8 +157,19 @@ static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t
     return u;
 }
 
+/* Points left out below the filter's span: 4 * 2^M samples, in reads for a read record. */
+static uint64_t filter_m_min(const struct analyze_options *opt, const struct model_decim *dm)
+{
+    if (!opt->filter_m)
+        return 0;
+    if (!dm)
+        return 4u << opt->filter_m;
+    return (uint64_t)ceil((double)(4u << opt->filter_m) * dm->read_hz / dm->int_hz);
+}
+
 static int estimate(const struct analyze_record *r, const struct analyze_options *opt,
-                    struct analyze_result *res, struct fit_options *fo, uint64_t *m)
+                    const struct model_decim *dm, struct analyze_result *res,
+                    struct fit_options *fo, uint64_t *m)
 {
     uint64_t m_max = avar_default_m_max(r->n, opt->est);
     size_t nm = opt->ntaus ? explicit_grid(opt->taus_s, opt->ntaus, r->tau0, m_max, m)
@@ -172,8 +188,9 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .mask = opt->mask,
         .n_samples = r->n,
         .est = opt->est,
-        .m_min = opt->filter_m ? 4u << opt->filter_m : 0,
+        .m_min = filter_m_min(opt, dm),
         .filter_m = opt->filter_m,
+        .decim = dm,
     };
     err = fit_curve(opt, r, res, fo);
     res->mask = fo->mask;
@@ -204,11 +221,20 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
                      double lo[TERM_COUNT], double hi[TERM_COUNT])
 {
     struct bootstrap_setup bs = {
-        .pattern = r->counts, .rate_pattern = r->counts ? NULL : r->rate, .n = r->n,
-        .lsb = r->lsb, .sat_counts = opt->sat_counts, .tau0 = r->tau0,
-        .mean_dps = res->mean_dps, .m = m, .nm = res->npts, .fit = *fo,
+        .pattern = r->counts,
+        .rate_pattern = r->counts ? NULL : r->rate,
+        .n = r->n,
+        .lsb = r->lsb,
+        .sat_counts = opt->sat_counts,
+        .tau0 = r->tau0,
+        .mean_dps = res->mean_dps,
+        .m = m,
+        .nm = res->npts,
+        .fit = *fo,
         .method = opt->fit == ANALYZE_FIT_SLOPE ? BOOTSTRAP_SLOPE : BOOTSTRAP_NNLS,
-        .reps = opt->bootstrap, .confidence = opt->confidence, .seed = opt->seed,
+        .reps = opt->bootstrap,
+        .confidence = opt->confidence,
+        .seed = opt->seed,
     };
     return bootstrap_intervals(&bs, res->fit.coef, lo, hi);
 }
@@ -228,8 +254,8 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
 
 static bool record_valid(const struct analyze_record *r)
 {
-    return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
-           r->tau0 > 0.0 && isfinite(r->tau0);
+    return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) && r->tau0 > 0.0 &&
+           isfinite(r->tau0);
 }
 
 int analyze_record(const struct analyze_record *r, const struct analyze_options *opt,
@@ -249,7 +275,13 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     res->missing = r->n - used;
     if (used < 16)
         return -EDOM;
-    err = estimate(r, opt, res, &fo, m);
+    struct model_decim dm;
+    double read_hz = opt->read_rate_hz > 0.0 ? opt->read_rate_hz : 1.0 / r->tau0;
+    bool reads = opt->int_rate_hz > read_hz;
+    if (reads && model_decim_init(&dm, opt->int_rate_hz, read_hz, opt->filter_m) != 0)
+        return -EINVAL;
+    res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
+    err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
     if (err)
         return err;
     curve_bars(r, opt, res);

@@ -9,6 +9,13 @@
  * dithered by >= ~0.5 LSB of noise). The other terms' effective values are the injected
  * ones. With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
  *
+ * Host reads (opt->int_rate_hz > 1 / tau0: the device sampled faster than the record):
+ * the basis is model_basis_decim() and N is reported at the read rate (model.h):
+ * N_eff^2 = N^2 r s + lsb^2 tau_read / 12, r = f_int / f_read, s the filter's overlap
+ * factor (r s = 5.12 without a filter: aliasing). Points with m < 4 * 2^M / r reads are
+ * left out with a filter. K, B, R keep their injected values (model.h says why); Q
+ * aliases into white at the read rate and is not separable from N there.
+ *
  * Verdict per term (an interval at the chosen confidence, default 95 %):
  *   unidentifiable  hi / lo > ANALYZE_UNIDENTIFIABLE_RATIO (the record cannot pin the
  *                   term down to within a factor of 10); record_needed_s says how long
@@ -30,10 +37,10 @@
 #include "stationarity.h"
 #include "terms.h"
 
-#define ANALYZE_MAX_POINTS 128
+#define ANALYZE_MAX_POINTS           128
 #define ANALYZE_UNIDENTIFIABLE_RATIO 10.0
-#define ANALYZE_CURVE_CONFIDENCE 0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
-#define ANALYZE_AUTO_ALPHA 0.01           /* significance level of --fit auto's term test */
+#define ANALYZE_CURVE_CONFIDENCE     0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
+#define ANALYZE_AUTO_ALPHA           0.01     /* significance level of --fit auto's term test */
 
 enum verdict {
     VERDICT_NONE = 0, /* nothing to compare with */
@@ -54,26 +61,30 @@ struct analyze_record {
     const int16_t *counts; /* counts, AVAR_MISSING = lost; or NULL and: */
     const double *rate;    /* rates in deg/s, NaN = lost */
     size_t n;
-    double lsb;            /* deg/s per count (counts records); for rate records the data's
-                              resolution when known (it enters N_eff), else 0 */
-    double tau0;           /* s */
+    double lsb;  /* deg/s per count (counts records); for rate records the data's
+                    resolution when known (it enters N_eff), else 0 */
+    double tau0; /* s */
 };
 
 /** How to analyze. */
 struct analyze_options {
-    unsigned mask;          /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
+    unsigned mask; /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
     enum analyze_fit fit;
     enum avar_grid_kind grid;
-    unsigned per_decade;    /* for AVAR_GRID_PER_DECADE */
-    const double *taus_s;   /* an explicit grid instead (ntaus > 0): tau values in s, each
-                               rounded to the nearest m >= 1 and kept when m <= the stop */
+    unsigned per_decade;  /* for AVAR_GRID_PER_DECADE */
+    const double *taus_s; /* an explicit grid instead (ntaus > 0): tau values in s, each
+                             rounded to the nearest m >= 1 and kept when m <= the stop */
     size_t ntaus;
     enum avar_estimator est;
-    double confidence;      /* of the coefficient intervals, e.g. 0.95 */
-    unsigned bootstrap;     /* replicas, >= 20 */
-    uint64_t seed;          /* of the bootstrap */
-    unsigned filter_m;      /* device SENS_AVG M of the record */
-    int sat_counts;         /* device saturation, LSB */
+    double confidence;   /* of the coefficient intervals, e.g. 0.95 */
+    unsigned bootstrap;  /* replicas, >= 20 */
+    uint64_t seed;       /* of the bootstrap */
+    unsigned filter_m;   /* device SENS_AVG M of the record */
+    int sat_counts;      /* device saturation, LSB */
+    double int_rate_hz;  /* a record of host reads slower than the device: its internal
+                            rate, Hz; 0: the record is at the internal rate */
+    double read_rate_hz; /* its read rate exactly as the scene gives it (the K(j) of
+                            readout.h must match the sender's); 0: 1 / tau0 */
 };
 
 /** One term's outcome. */
@@ -98,13 +109,14 @@ struct analyze_result {
     double edf[ANALYZE_MAX_POINTS];    /* Greenhall-Riley EDF, noise type from the fitted model */
     double dev_lo[ANALYZE_MAX_POINTS]; /* ANALYZE_CURVE_CONFIDENCE bounds of the DEVIATION, deg/s */
     double dev_hi[ANALYZE_MAX_POINTS];
-    unsigned mask;          /* the terms fitted (after --fit auto's selection) */
+    unsigned mask; /* the terms fitted (after --fit auto's selection) */
     struct fit_result fit;
     struct analyze_term term[TERM_COUNT];
     uint64_t samples, missing;
-    double mean_dps;        /* mean rate of the samples used, deg/s */
+    double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
-    bool has_stationarity;  /* counts records: the paper's stationarity analysis */
+    double n_gain;         /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
+    bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 
@@ -113,6 +125,12 @@ const char *verdict_name(enum verdict v);
 
 /** analyze_effective_n() - N_eff as above, deg/sqrt(s). */
 double analyze_effective_n(double n_injected, double lsb, double tau0);
+
+/**
+ * analyze_effective_n_reads() - N_eff of a read record: sqrt(N^2 n_gain + lsb^2 tau0 / 12),
+ * tau0 the read period, n_gain = model_decim_n_gain() (1: the plain N_eff).
+ */
+double analyze_effective_n_reads(double n_injected, double n_gain, double lsb, double tau0);
 
 /**
  * analyze_record() - the whole analysis of one record (counts or rates).

@@ -10,6 +10,7 @@
 
 #include "noise.h"
 #include "profile.h"
+#include "readout.h"
 
 static const char *analyze_error(int err)
 {
@@ -28,10 +29,16 @@ static const char *analyze_error(int err)
 /* The per-record options: the shared ones, the terms and device of scene gyro @g (index
  * @i), or for a record without a scene gyro, opt->terms with --fit auto by default. */
 static struct analyze_options options_for(const struct analyzer_options *opt,
-                                          const struct scene_gyro *g, unsigned i)
+                                          const struct scene *sc, const struct scene_gyro *g,
+                                          unsigned i)
 {
+    bool reads = g && sc && scene_decimates(sc); /* a record of host reads (readout.h) */
     return (struct analyze_options){
-        .mask = g ? g->terms : opt->terms ? opt->terms : TERM_ALL,
+        .int_rate_hz = reads ? sc->rate_hz : 0.0,
+        .read_rate_hz = reads ? sc->read_rate_hz : 0.0,
+        .mask = g            ? g->terms
+                : opt->terms ? opt->terms
+                             : TERM_ALL,
         .fit = g || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,
@@ -46,6 +53,12 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
     };
 }
 
+/* The internal sample of record entry @k: K(k) for a record of host reads, else k. */
+static uint64_t record_sample(const struct scene *sc, uint64_t k)
+{
+    return scene_decimates(sc) ? readout_sample(sc->rate_hz, sc->read_rate_hz, k) : k;
+}
+
 /*
  * One scene gyro's record. Without a true-rate profile: the exact counts. With one, the
  * profile is taken out first: rates c_k lsb - profile(k tau0) (deg/s, lost samples NaN),
@@ -56,8 +69,8 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
                               const struct stream_gyro *sg, const struct analyze_options *ao,
                               struct analyze_result *out, char *msg, size_t msgsz)
 {
-    struct analyze_record rec = {.counts = sg->counts, .n = sg->n, .lsb = g->lsb_dps,
-                                 .tau0 = sc->tau0_s};
+    struct analyze_record rec = {
+        .counts = sg->counts, .n = sg->n, .lsb = g->lsb_dps, .tau0 = scene_record_tau0(sc)};
     struct profile *p = NULL;
     char why[PROFILE_ERR_MAX];
     int err;
@@ -73,10 +86,11 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
         profile_destroy(p);
         return -ENOMEM;
     }
-    for (size_t k = 0; k < sg->n; k++)
-        rate[k] = sg->counts[k] == AVAR_MISSING
-                      ? NAN
-                      : sg->counts[k] * g->lsb_dps - profile_sample(p, k, sc->tau0_s);
+    for (size_t k = 0; k < sg->n; k++) /* entry k: read k (internal sample K(k)) or sample k */
+        rate[k] =
+            sg->counts[k] == AVAR_MISSING
+                ? NAN
+                : sg->counts[k] * g->lsb_dps - profile_sample(p, record_sample(sc, k), sc->tau0_s);
     rec.counts = NULL;
     rec.rate = rate;
     err = analyze_record(&rec, ao, g->coef, out);
@@ -90,11 +104,11 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
                      struct report_gyro *rg)
 {
     const struct scene_gyro *g = &sc->gyro[i];
-    struct analyze_options ao = options_for(opt, g, (unsigned)i);
+    struct analyze_options ao = options_for(opt, sc, g, (unsigned)i);
 
     rg->name = g->name;
     rg->sg = sg;
-    rg->tau0 = sc->tau0_s;
+    rg->tau0 = scene_record_tau0(sc);
     rg->lsb = g->lsb_dps;
     if (sg->n == 0) {
         snprintf(res->error[i], sizeof res->error[i], "no frames received");
@@ -146,12 +160,11 @@ static void report_head(struct report *rep, const char *scene, const struct anal
     rep->drops = -1;
 }
 
-int analyzer_run_record(const char *name, const struct analyze_record *rec,
-                        const struct scene *sc, const struct scene_gyro *g,
-                        const struct analyzer_options *opt, struct analyzer_results *res,
-                        struct report *rep)
+int analyzer_run_record(const char *name, const struct analyze_record *rec, const struct scene *sc,
+                        const struct scene_gyro *g, const struct analyzer_options *opt,
+                        struct analyzer_results *res, struct report *rep)
 {
-    struct analyze_options ao = options_for(opt, g, 0);
+    struct analyze_options ao = options_for(opt, sc, g, 0);
     struct report_gyro *rg = &rep->g[0];
 
     report_head(rep, sc && g ? sc->name : "(none)", opt);

@@ -12,6 +12,7 @@
 
 #include "adis.h"
 #include "noise.h"
+#include "readout.h"
 #include "slope.h"
 
 #define BOOT_BLOCK 65536 /* samples generated at a time for a counts replica */
@@ -45,15 +46,60 @@ static int device_counts(struct adis *dev, double rate, int *over)
 }
 
 /*
+ * A record of host reads (s->fit.decim): the replica is simulated at the internal rate,
+ * block by block into @blk (BOOT_BLOCK), through the device (filter and rounding) for a
+ * counts record, and read at K(j) as gyro-sim reads it (readout.h); a rate record takes
+ * the internal rates as they are. Into @c (counts) or @rate (n reads).
+ */
+static int replica_reads(const struct bootstrap_setup *s, struct noise *g, int16_t *c, double *rate,
+                         double *blk)
+{
+    const struct model_decim *d = s->fit.decim;
+    struct adis *dev = s->pattern && s->fit.filter_m ? filtered_device(s) : NULL;
+    size_t used = BOOT_BLOCK;
+    uint64_t k = 0;
+    double x = 0.0;
+    int v = 0, over = 0;
+
+    if (s->pattern && s->fit.filter_m && !dev)
+        return -errno;
+    for (size_t j = 0; j < s->n; j++) {
+        for (uint64_t want = readout_sample(d->int_hz, d->read_hz, j); k <= want; k++) {
+            if (used == BOOT_BLOCK) {
+                noise_fill(g, blk, BOOT_BLOCK);
+                used = 0;
+            }
+            x = blk[used++];
+            if (s->pattern)
+                v = dev ? device_counts(dev, x, &over)
+                        : adis_quantize(x, s->lsb, s->sat_counts, &over);
+        }
+        if (s->pattern)
+            c[j] = (s->pattern[j] == AVAR_MISSING || over) ? AVAR_MISSING : (int16_t)v;
+        else
+            rate[j] = isnan(s->rate_pattern[j]) ? NAN : x;
+    }
+    adis_destroy(dev);
+    return 0;
+}
+
+/*
  * The replica's Allan variance. A counts record is generated block by block and rounded
  * into @c (2 bytes per sample: the replica never holds its rates); a rate record needs
  * the whole rate array (8 bytes per sample).
  */
-static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_t *c,
-                        double *rate, struct avar_point *pts)
+static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_t *c, double *rate,
+                        double *blk, struct avar_point *pts)
 {
     int over;
 
+    if (s->fit.decim) {
+        int err = replica_reads(s, g, c, rate, blk);
+        if (err)
+            return err;
+        return s->pattern ? avar_counts(c, s->n, s->lsb, s->tau0, s->fit.est, s->m, s->nm, pts)
+                          : avar_rate(rate, s->n, s->tau0, s->fit.est, s->m, s->nm, pts);
+    }
     if (!s->pattern) {
         noise_fill(g, rate, s->n);
         for (size_t i = 0; i < s->n; i++)
@@ -79,7 +125,8 @@ static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_
 
 /* One replica: simulate the fitted model, estimate it the original way into @out. */
 static int replica(const struct bootstrap_setup *s, const struct noise_params *np, unsigned rep,
-                   int16_t *c, double *rate, struct avar_point *pts, struct fit_result *out)
+                   int16_t *c, double *rate, double *blk, struct avar_point *pts,
+                   struct fit_result *out)
 {
     struct noise *g = noise_create(np, s->seed, rep);
     unsigned found;
@@ -87,7 +134,7 @@ static int replica(const struct bootstrap_setup *s, const struct noise_params *n
 
     if (!g)
         return -errno;
-    err = replica_avar(s, g, c, rate, pts);
+    err = replica_avar(s, g, c, rate, blk, pts);
     noise_destroy(g);
     if (err)
         return err;
@@ -105,8 +152,8 @@ static int replica(const struct bootstrap_setup *s, const struct noise_params *n
  * gsl_stats_quantile_from_sorted_data, type 7) lies inside it and shrinks the coverage of
  * a conf interval to conf (n - 1) / (n + 1): 93.1 % instead of 95 % with 100 replicas,
  * 94.1 % with 200 (quick scene, 1000 seeds, 100 replicas: N 93.1-93.3 %, K 93.5-94.2 %;
- * with this rank N 95.0-95.1 %, K 95.1-95.6 %). When (n + 1) p < 1 the nominal level cannot be reached (the extreme
- * replica is used): that needs n >= 2 / (1 - conf) - 1 replicas, 79 at 95 %.
+ * with this rank N 95.0-95.1 %, K 95.1-95.6 %). When (n + 1) p < 1 the nominal level cannot be
+ * reached (the extreme replica is used): that needs n >= 2 / (1 - conf) - 1 replicas, 79 at 95 %.
  */
 static double quantile(double *v, size_t n, double p)
 {
@@ -155,10 +202,12 @@ static void term_interval(double c_hat, double *samples, size_t n, double conf, 
 static double simulated_n(const struct bootstrap_setup *s, double n_hat)
 {
     double q2 = s->lsb * s->lsb * s->tau0 / 12.0, n2 = n_hat * n_hat;
+    /* a read record's N is at the read rate (model.h): the internal N is N_read / sqrt(r s) */
+    double gain = s->fit.decim ? model_decim_n_gain(s->fit.decim) : 1.0;
 
     if (!s->pattern || !(q2 > 0.0) || !isfinite(q2))
-        return n_hat;
-    return sqrt(n2 - q2 > 0.75 * n2 ? n2 - q2 : 0.75 * n2);
+        return n_hat / sqrt(gain);
+    return sqrt((n2 - q2 > 0.75 * n2 ? n2 - q2 : 0.75 * n2) / gain);
 }
 
 static void model_params(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
@@ -167,6 +216,11 @@ static void model_params(const struct bootstrap_setup *s, const double coef[TERM
     memset(np, 0, sizeof *np);
     np->tau0_s = s->tau0;
     np->record_samples = s->n;
+    if (s->fit.decim) { /* simulated at the internal rate, then read (replica_reads) */
+        np->tau0_s = 1.0 / s->fit.decim->int_hz;
+        np->record_samples =
+            readout_sample(s->fit.decim->int_hz, s->fit.decim->read_hz, s->n - 1) + 1;
+    }
     np->has_bias = true;
     np->bias_dps = s->mean_dps;
     for (int t = 0; t < TERM_COUNT; t++) {
@@ -184,22 +238,24 @@ static int run_replicas(const struct bootstrap_setup *s, const struct noise_para
     size_t nrate = s->pattern ? (s->n < BOOT_BLOCK ? s->n : BOOT_BLOCK) : s->n;
     double *rate = malloc(nrate * sizeof *rate);
     struct avar_point *pts = malloc(s->nm * sizeof *pts);
+    double *blk = s->fit.decim ? malloc(BOOT_BLOCK * sizeof *blk) : NULL;
     int err = 0;
 
     *good = 0;
-    if ((s->pattern && !c) || !rate || !pts) {
+    if ((s->pattern && !c) || !rate || !pts || (s->fit.decim && !blk)) {
         err = -ENOMEM;
         goto out;
     }
     for (unsigned rep = 0; rep < s->reps; rep++) {
         struct fit_result fr;
-        if (replica(s, np, rep, c, rate, pts, &fr) < 0)
+        if (replica(s, np, rep, c, rate, blk, pts, &fr) < 0)
             continue;
         for (int t = 0; t < TERM_COUNT; t++)
             est[t][*good] = fr.coef[t];
         (*good)++;
     }
 out:
+    free(blk);
     free(pts);
     free(rate);
     free(c);
@@ -215,8 +271,7 @@ int bootstrap_intervals(const struct bootstrap_setup *s, const double coef[TERM_
     int err = 0;
 
     if (!s || !coef || !lo || !hi || (!s->pattern == !s->rate_pattern) || s->n == 0 || !s->m ||
-        s->nm == 0 ||
-        s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
+        s->nm == 0 || s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
         return -EINVAL;
     for (int t = 0; t < TERM_COUNT; t++) {
         est[t] = malloc(s->reps * sizeof *est[t]);

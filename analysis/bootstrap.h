@@ -15,7 +15,12 @@
  * rank (B + 1) p among the B replicas (exact for exchangeable replicas; at least 79
  * replicas reach 95 %), and a counts record's N is simulated without the rounding noise
  * it already contains (N_sim^2 = N_hat^2 - lsb^2 tau0 / 12). Measured coverage: README.
- * Cost: reps x (generation + AVAR + fit) of the record; reps = 200 is the default.
+ * A record of host reads (fit.decim, model.h) is re-simulated as gyro-sim makes it: at the
+ * internal rate (tau_int, K(n - 1) + 1 samples), through the device, read at K(j)
+ * (readout.h); its fitted N, at the read rate, becomes N_int = N_sim / sqrt(r s) (after
+ * the rounding correction with tau_read); K, B, R, Q are internal-rate coefficients.
+ * Cost: reps x (generation + AVAR + fit) of the record; reps = 200 is the default (r
+ * times the generation for a read record).
  * Memory beyond the record: 2 bytes per sample for a counts record (the replica is
  * generated in blocks and rounded into counts at once), 8 bytes per sample for a rate
  * record.
@@ -38,19 +43,19 @@ enum bootstrap_method {
 
 /** What to re-simulate and how. */
 struct bootstrap_setup {
-    const int16_t *pattern;  /* a counts record (only its AVAR_MISSING positions are used), or */
+    const int16_t *pattern;     /* a counts record (only its AVAR_MISSING positions are used), or */
     const double *rate_pattern; /* a rate record (only its NaN positions are used); n long */
     size_t n;
-    double lsb;              /* deg/s per count (counts records only) */
+    double lsb; /* deg/s per count (counts records only) */
     int sat_counts;
     double tau0;
-    double mean_dps;         /* measured mean rate, used as constant bias */
-    const uint64_t *m;       /* the tau grid of the original estimate */
+    double mean_dps;   /* measured mean rate, used as constant bias */
+    const uint64_t *m; /* the tau grid of the original estimate */
     size_t nm;
-    struct fit_options fit;  /* the original fit's options */
+    struct fit_options fit; /* the original fit's options */
     enum bootstrap_method method;
-    unsigned reps;           /* replicas (>= 20) */
-    double confidence;       /* (0, 1), e.g. 0.95 */
+    unsigned reps;     /* replicas (>= 20) */
+    double confidence; /* (0, 1), e.g. 0.95 */
     uint64_t seed;
 };
 

@@ -62,7 +62,7 @@ struct fit_work {
 /* The smallest m used: the caller's m_min, and where the filtered basis is exact. */
 static uint64_t eff_m_min(const struct fit_options *opt)
 {
-    uint64_t f = opt->filter_m ? model_filter_m_min(opt->filter_m) : 0;
+    uint64_t f = opt->filter_m && !opt->decim ? model_filter_m_min(opt->filter_m) : 0;
     return opt->m_min > f ? opt->m_min : f;
 }
 
@@ -134,7 +134,9 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
         wk->row[wk->n] = (struct fit_row){pts[i].m, pts[i].avar, EDF_NONE, 0.0};
         for (size_t j = 0; j < wk->p; j++)
             wk->basis[wk->n * wk->p + j] =
-                model_basis_filtered((enum term)wk->term[j], pts[i].m, tau0, opt->filter_m);
+                opt->decim
+                    ? model_basis_decim((enum term)wk->term[j], pts[i].m, tau0, opt->decim)
+                    : model_basis_filtered((enum term)wk->term[j], pts[i].m, tau0, opt->filter_m);
         wk->n++;
     }
     return 0;

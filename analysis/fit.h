@@ -17,6 +17,7 @@
 #include <stdint.h>
 
 #include "avar.h"
+#include "model.h"
 #include "terms.h"
 
 /** Fit options. */
@@ -25,12 +26,15 @@ struct fit_options {
     uint64_t n_samples; /* record length in samples, for the EDF (phase points = n + 1);
                            0 or too small: the least length the cluster counts imply */
     enum avar_estimator est;
-    uint64_t m_min;      /* points with m < m_min are left out (e.g. filter span); 0 = none */
-    unsigned filter_m;   /* the record went through the SENS_AVG filter M (0..7): the basis
-                            is model_basis_filtered(); m_min must then be at least
-                            model_filter_m_min(M) (smaller points are left out) */
-    unsigned iterations; /* reweighting passes after the first solve (0 -> 4); stops
-                            early once no x_t moves by more than 1e-12 relative */
+    uint64_t m_min;    /* points with m < m_min are left out (e.g. filter span); 0 = none */
+    unsigned filter_m; /* the record went through the SENS_AVG filter M (0..7): the basis
+                          is model_basis_filtered(); m_min must then be at least
+                          model_filter_m_min(M) (smaller points are left out) */
+    const struct model_decim *decim; /* a record of host reads (model.h): the basis is
+                            model_basis_decim() (N in the read-rate convention) and only
+                            m_min applies; NULL: one entry per internal sample */
+    unsigned iterations;             /* reweighting passes after the first solve (0 -> 4); stops
+                                        early once no x_t moves by more than 1e-12 relative */
 };
 
 /** Fit result. */

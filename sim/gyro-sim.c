@@ -218,10 +218,13 @@ static int sink_log(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k
 {
     struct canlog_frame f = {.kind = CANLOG_DATA, .can_id = id, .len = FRAME_DLC};
     char line[CANLOG_LINE_MAX];
-    long double t = (long double)s->t0 + (long double)k * (long double)s->tau0;
+    /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
+     * must not print as .039999 */
+    uint64_t us = (uint64_t)floorl(
+        ((long double)s->t0 + (long double)k * (long double)s->tau0) * 1e6L + 1e-3L);
 
-    f.sec = (uint64_t)floorl(t);
-    f.nsec = (uint32_t)((t - floorl(t)) * 1e6L) * 1000u;
+    f.sec = us / 1000000u;
+    f.nsec = (uint32_t)(us % 1000000u) * 1000u;
     snprintf(f.iface, sizeof f.iface, "%s", s->log_iface);
     memcpy(f.data, data, FRAME_DLC);
     int n = canlog_format(&f, line, sizeof line);
