@@ -94,6 +94,19 @@ check "seed-imu: three gyros reported" [ "$(json "$T_DIR/seed.json" 'len(r["gyro
 check "seed-imu: every gyro analyzed, 75000 samples each" \
   [ "$(json "$T_DIR/seed.json" 'all(g.get("samples") == 75000 and g["error"] is None for g in r["gyros"])')" = True ]
 
+# 5b. Host reads over the bus: a 256 SPS gyro (SENS_AVG M = 2) read at 50 Hz for 2 min:
+#     6000 frames per gyro on vcan, none lost, the read-rate check passes (seed 1).
+printf '[scene]\nrate = 256 Hz\nread_rate = 50 Hz\nduration = 2 min\n[gyro X]\nfilter = 2\nN = 0.05 deg/sqrt(s)\nK = 0.1 deg/s/sqrt(s)\n' >"$T_DIR/reads.ini"
+"$BIN/gyro-bench" run "$T_DIR/reads.ini" --iface "$IF" --speed "$SPEED" --bootstrap 100 \
+  --report "$T_DIR/reads.json" >"$T_DIR/reads.txt" 2>&1
+st=$?
+cat "$T_DIR/reads.txt"
+check "read at 50 Hz over $IF: exit 0 (got $st)" [ "$st" -eq 0 ]
+check "read at 50 Hz: 6000 reads received, none lost, tau0 20 ms" \
+  [ "$(json "$T_DIR/reads.json" '(lambda g: g["frames"] == 6000 and g["lost_samples"] == 0 and g["samples"] == 6000 and abs(g["tau0_s"] - 0.02) < 1e-15)(r["gyros"][0])')" = True ]
+check "read at 50 Hz: end-of-run frame counts the 6000 reads" \
+  [ "$(json "$T_DIR/reads.json" 'r["bus"]["end_samples"]')" -eq 6000 ]
+
 # 6. Bad input: a dead interface and a broken scene.
 "$BIN/gyro-analyze" --scene config/quick.ini --iface nosuch0 --quiet 2>"$T_DIR/err.txt"
 st=$?

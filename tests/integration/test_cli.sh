@@ -134,4 +134,38 @@ for p in arw-only datasheet; do
   check "preset $p.ini passes its own check (seed 1)" [ $? -eq 0 ]
 done
 
+# Host reads (read_rate): the paper's 256 SPS part read at 50 Hz for 25 min passes on the
+# log path; its N is judged at the read rate (aliasing and the filter's overlap). Lost
+# reads in the log are counted exactly (never interpolated), across the counter's wrap.
+"$BIN/gyro-sim" config/paper-50hz.ini --out "$T_DIR/paper.log" --t0 1000 --quiet
+check "paper-50hz: 75001 reads + end of run" [ "$(wc -l <"$T_DIR/paper.log")" -eq 75002 ]
+check "paper-50hz: read instants 20 ms apart" [ "$(sed -n 3p "$T_DIR/paper.log" | cut -c1-19)" = "(0000001000.040000)" ]
+"$A" --scene config/paper-50hz.ini --log "$T_DIR/paper.log" --bootstrap 100 \
+  --report "$T_DIR/paper.json" --quiet
+check "paper-50hz (seed 1): N and B pass at the read rate, exit 0 (got $?)" [ $? -eq 0 ]
+check "paper-50hz: 75001 reads at tau0 = 20 ms, N_eff = N sqrt(gain + rounding) with gain > 1" \
+  [ "$(json "$T_DIR/paper.json" '(lambda g: g["samples"] == 75001 and abs(g["tau0_s"] - 0.02) < 1e-15 and g["n_gain"] > 1.02 and g["terms"]["N"]["effective"] > 0.0567)(r["gyros"][0])')" = True ]
+# drop read 10 and reads 48..50 (internal samples 245..261: across the 255 -> 0 wrap)
+awk 'NR != 11 && (NR < 49 || NR > 51)' "$T_DIR/paper.log" >"$T_DIR/paper-lost.log"
+"$A" --scene config/paper-50hz.ini --log "$T_DIR/paper-lost.log" --bootstrap 100 \
+  --report "$T_DIR/paper-lost.json" --quiet
+check "paper-50hz with 4 reads removed: lost 4, frames 74997, timeline still 75001" \
+  [ "$(json "$T_DIR/paper-lost.json" '(lambda g: g["lost_samples"] == 4 and g["frames"] == 74997 and g["samples"] == 75001 and g["missing_samples"] == 4)(r["gyros"][0])')" = True ]
+# reads twice as fast as the device: the repeats (ND = 0) are dropped, the record is the
+# internal samples, the same numbers as reading at the internal rate
+printf '[scene]\nrate = 256 Hz\nread_rate = 512 Hz\nduration = 2 min\n[gyro X]\nN = 0.05 deg/sqrt(s)\nK = 0.1 deg/s/sqrt(s)\n' >"$T_DIR/fastread.ini"
+printf '[scene]\nrate = 256 Hz\nduration = 2 min\n[gyro X]\nN = 0.05 deg/sqrt(s)\nK = 0.1 deg/s/sqrt(s)\n' >"$T_DIR/sameread.ini"
+"$BIN/gyro-sim" "$T_DIR/fastread.ini" --out "$T_DIR/fastread.log" --quiet
+"$BIN/gyro-sim" "$T_DIR/sameread.ini" --out "$T_DIR/sameread.log" --quiet
+check "read at 512 Hz: 61440 frames + end of run" [ "$(wc -l <"$T_DIR/fastread.log")" -eq 61441 ]
+"$A" --scene "$T_DIR/fastread.ini" --log "$T_DIR/fastread.log" --bootstrap 100 --report "$T_DIR/fastread.json" --quiet
+check "read at 512 Hz: passes (exit $?)" [ $? -eq 0 ]
+"$A" --scene "$T_DIR/sameread.ini" --log "$T_DIR/sameread.log" --bootstrap 100 --report "$T_DIR/sameread.json" --quiet
+check "read at 512 Hz: the AVAR of the 30720 internal samples, as read at 256 Hz" \
+  [ "$(python3 -c 'import json,sys; a=json.load(open(sys.argv[1]))["gyros"][0]; b=json.load(open(sys.argv[2]))["gyros"][0]; print(a["avar"]==b["avar"] and a["samples"]==30720 and a["duplicates"]==0)' "$T_DIR/fastread.json" "$T_DIR/sameread.json")" = True ]
+printf '[scene]\nrate = 256 Hz\nread_rate = 1 Hz\nduration = 1 min\n[gyro X]\n' >"$T_DIR/r256.ini"
+"$BIN/gyro-sim" "$T_DIR/r256.ini" --out /dev/null 2>"$T_DIR/err"
+check "read_rate 1 Hz of 256 Hz (r = 256 > 128): exit 2 (got $?)" [ $? -eq 2 ]
+check "r > 128: message names file, line 3 and the key" grep -q "r256.ini:3: read_rate" "$T_DIR/err"
+
 summary test_cli
