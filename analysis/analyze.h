@@ -9,6 +9,13 @@
  * dithered by >= ~0.5 LSB of noise). The other terms' effective values are the injected
  * ones. With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
  *
+ * Host reads (opt->int_rate_hz > 1 / tau0: the device sampled faster than the record):
+ * the basis is model_basis_decim() and N is reported at the read rate (model.h):
+ * N_eff^2 = N^2 r s + lsb^2 tau_read / 12, r = f_int / f_read, s the filter's overlap
+ * factor (r s = 5.12 without a filter: aliasing). Points with m < 4 * 2^M / r reads are
+ * left out with a filter. K, B, R keep their injected values (model.h says why); Q
+ * aliases into white at the read rate and is not separable from N there.
+ *
  * Verdict per term (an interval at the chosen confidence, default 95 %):
  *   unidentifiable  hi / lo > ANALYZE_UNIDENTIFIABLE_RATIO (the record cannot pin the
  *                   term down to within a factor of 10); record_needed_s says how long
@@ -82,6 +89,10 @@ struct analyze_options {
     struct term_shape shape; /* vib_hz: V's frequency, known, required with V in mask;
                                 gm_tc_s: G's injected Tc for its verdict (0: none); the
                                 fit always estimates Tc */
+    double int_rate_hz;      /* a record of host reads slower than the device: its internal
+                                rate, Hz; 0: the record is at the internal rate */
+    double read_rate_hz;     /* its read rate exactly as the scene gives it (the K(j) of
+                                readout.h must match the sender's); 0: 1 / tau0 */
 };
 
 /** One term's outcome. */
@@ -114,6 +125,7 @@ struct analyze_result {
     uint64_t samples, missing;
     double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
+    double n_gain;         /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
     bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
@@ -123,6 +135,12 @@ const char *verdict_name(enum verdict v);
 
 /** analyze_effective_n() - N_eff as above, deg/sqrt(s). */
 double analyze_effective_n(double n_injected, double lsb, double tau0);
+
+/**
+ * analyze_effective_n_reads() - N_eff of a read record: sqrt(N^2 n_gain + lsb^2 tau0 / 12),
+ * tau0 the read period, n_gain = model_decim_n_gain() (1: the plain N_eff).
+ */
+double analyze_effective_n_reads(double n_injected, double n_gain, double lsb, double tau0);
 
 /**
  * analyze_record() - the whole analysis of one record (counts or rates).

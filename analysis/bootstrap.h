@@ -15,7 +15,12 @@
  * rank (B + 1) p among the B replicas (exact for exchangeable replicas; at least 79
  * replicas reach 95 %), and a counts record's N is simulated without the rounding noise
  * it already contains (N_sim^2 = N_hat^2 - lsb^2 tau0 / 12). Measured coverage: README.
- * Cost: reps x (generation + AVAR + fit) of the record; reps = 200 is the default.
+ * A record of host reads (fit.decim, model.h) is re-simulated as gyro-sim makes it: at the
+ * internal rate (tau_int, K(n - 1) + 1 samples), through the device, read at K(j)
+ * (readout.h); its fitted N, at the read rate, becomes N_int = N_sim / sqrt(r s) (after
+ * the rounding correction with tau_read); K, B, R, Q are internal-rate coefficients.
+ * Cost: reps x (generation + AVAR + fit) of the record; reps = 200 is the default (r
+ * times the generation for a read record).
  * Memory beyond the record: 2 bytes per sample for a counts record (the replica is
  * generated in blocks and rounded into counts at once), 8 bytes per sample for a rate
  * record.

@@ -28,6 +28,7 @@
 #include <stdint.h>
 
 #include "avar.h"
+#include "model.h"
 #include "terms.h"
 
 /** Fit options. */
@@ -36,14 +37,19 @@ struct fit_options {
     uint64_t n_samples; /* record length in samples, for the EDF (phase points = n + 1);
                            0 or too small: the least length the cluster counts imply */
     enum avar_estimator est;
-    uint64_t m_min;          /* points with m < m_min are left out (e.g. filter span); 0 = none */
-    unsigned filter_m;       /* the record went through the SENS_AVG filter M (0..7): the basis
-                                is model_basis_filtered(); m_min must then be at least
-                                model_filter_m_min(M) (smaller points are left out) */
-    unsigned iterations;     /* reweighting passes after the first solve (0 -> 4); stops
-                                early once no x_t moves by more than 1e-12 relative */
-    struct term_shape shape; /* V: vib_hz, required (> 0) with V in the mask; G: gm_tc_s > 0
-                                fixes Tc, 0 profiles it (above) */
+    uint64_t m_min;    /* points with m < m_min are left out (e.g. filter span); 0 = none */
+    unsigned filter_m; /* the record went through the SENS_AVG filter M (0..7): the basis
+                          is model_basis_filtered(); m_min must then be at least
+                          model_filter_m_min(M) (smaller points are left out) */
+    const struct model_decim *decim; /* a record of host reads (model.h): the basis is
+                                        model_basis_decim() (N in the read-rate convention)
+                                        and only m_min applies; G and V keep
+                                        model_basis_filtered_sh() at the read tau0 (exact
+                                        for integer r); NULL: one entry per internal sample */
+    unsigned iterations;             /* reweighting passes after the first solve (0 -> 4); stops
+                                        early once no x_t moves by more than 1e-12 relative */
+    struct term_shape shape;         /* V: vib_hz, required (> 0) with V in the mask; G: gm_tc_s > 0
+                                        fixes Tc, 0 profiles it (above) */
 };
 
 #define FIT_TC_PER_DECADE 8

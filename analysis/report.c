@@ -94,6 +94,11 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     if (g->lsb > 0.0)
         fprintf(f, ", LSB %.5g deg/s", g->lsb);
     fprintf(f, "\n");
+    if (g->ar->n_gain != 1.0 && g->ar->term[TERM_N].present)
+        fprintf(f,
+                "    host reads: N at the read rate, effective N^2 = N^2 x %.5g + LSB^2 tau0/12 "
+                "(aliasing and filter overlap, analysis/model.h)\n",
+                g->ar->n_gain);
     fprintf(f, "    %-2s %-11s %-11s %-11s %-24s %-15s %s\n", "", "injected", "effective",
             "estimate", "interval", "verdict", "unit");
     for (int t = 0; t < TERM_COUNT; t++)
@@ -262,6 +267,7 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "samples", json_integer((json_int_t)g->ar->samples));
     json_object_set_new(o, "missing_samples", json_integer((json_int_t)g->ar->missing));
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
+    json_object_set_new(o, "n_gain", json_real(g->ar->n_gain)); /* N_eff^2 / N^2 before rounding */
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
     json_t *terms = json_object();
     for (int t = 0; t < TERM_COUNT; t++)
