@@ -37,6 +37,16 @@ static struct adis *filtered_device(const struct bootstrap_setup *s)
     return NULL;
 }
 
+/* A neutral device whose only use is its SENS_AVG filter of 2^M taps (adis_filter_rate). */
+static struct adis *rate_filter(unsigned filter_m)
+{
+    struct adis_config ac = {.range_code = FRAME_RANGE_320,
+                             .sat_counts = 8191, /* no saturation: only the filter is used */
+                             .filter_m = filter_m,
+                             .temp_c = 25.0};
+    return adis_create(&ac);
+}
+
 static int device_counts(struct adis *dev, double rate, int *over)
 {
     struct frame_raw f;
@@ -101,10 +111,18 @@ static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_
                           : avar_rate(rate, s->n, s->tau0, s->fit.est, s->m, s->nm, pts);
     }
     if (!s->pattern) {
+        /* a filtered rate record: the replica goes through the same SENS_AVG filter */
+        struct adis *flt = s->fit.filter_m ? rate_filter(s->fit.filter_m) : NULL;
+        if (s->fit.filter_m && !flt)
+            return -ENOMEM;
         noise_fill(g, rate, s->n);
-        for (size_t i = 0; i < s->n; i++)
+        for (size_t i = 0; i < s->n; i++) {
+            if (flt)
+                rate[i] = adis_filter_rate(flt, rate[i]);
             if (isnan(s->rate_pattern[i]))
                 rate[i] = NAN;
+        }
+        adis_destroy(flt);
         return avar_rate(rate, s->n, s->tau0, s->fit.est, s->m, s->nm, pts);
     }
     struct adis *dev = s->fit.filter_m ? filtered_device(s) : NULL;

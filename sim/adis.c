@@ -245,6 +245,22 @@ static double registers(const struct adis *d, double y)
     return y;
 }
 
+/* The SENS_AVG cascade on one sensor-rate sample (primed by the first). */
+static double filter_push(struct adis *d, double w)
+{
+    if (!d->primed) {
+        boxcar_prime(&d->stage[0], w);
+        boxcar_prime(&d->stage[1], w);
+        d->primed = true;
+    }
+    return boxcar_push(&d->stage[1], boxcar_push(&d->stage[0], w));
+}
+
+double adis_filter_rate(struct adis *d, double rate_dps)
+{
+    return d ? filter_push(d, sensor_rate(d, rate_dps)) : NAN;
+}
+
 void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
 {
     double w, y;
@@ -254,12 +270,7 @@ void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
     if (!d || !out)
         return;
     w = sensor_rate(d, rate_dps);
-    if (!d->primed) {
-        boxcar_prime(&d->stage[0], w);
-        boxcar_prime(&d->stage[1], w);
-        d->primed = true;
-    }
-    y = registers(d, boxcar_push(&d->stage[1], boxcar_push(&d->stage[0], w)));
+    y = registers(d, filter_push(d, w));
     counts = adis_quantize(y, d->lsb, d->cfg.sat_counts, &over);
     out->status = over ? (uint8_t)FRAME_ST_OVER_RANGE : (uint8_t)0;
     ea = out->status != 0;

@@ -118,6 +118,14 @@ double adis_lsb(const struct adis *d);
 void adis_step(struct adis *d, double rate_dps, struct frame_raw *out);
 
 /**
+ * adis_filter_rate() - steps 0-1 of adis_step() (the error model and the SENS_AVG filter)
+ * without the registers, rounding or flags: the filtered rate in deg/s, for simulating a
+ * record that was filtered but is known only as rates. Shares the filter state with
+ * adis_step() (use one or the other on a device). NaN for NULL.
+ */
+double adis_filter_rate(struct adis *d, double rate_dps);
+
+/**
  * adis_quantize() - steps 2-3 alone (no filter, no state): counts for a rate; sets
  * *over_range (if not NULL) to 1 when saturated, else 0. For the analyzer's
  * re-simulation. @lsb > 0 expected (0 or a quotient that overflows saturates);

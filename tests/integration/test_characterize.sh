@@ -69,6 +69,22 @@ assert [(p["m"], p["avar"]) for p in a["avar"]] == [(p["m"], p["avar"]) for p in
 for t in a["terms"]:
     assert abs(a["terms"][t]["estimate"] / b["terms"][t]["estimate"] - 1) < 1e-9, t
 PY
+# The same part as rates in deg/s: the replicas go through the same filter, so the
+# intervals match the counts path (they did not: unfiltered replicas put N's interval
+# below its own estimate).
+python3 -c 'import sys; [print("%.5f" % (int(l.split(",")[1]) * 0.07326)) for l in open(sys.argv[1]) if l[0].isdigit()]' \
+  "$T_DIR/part.csv" >"$T_DIR/rates.csv"
+"$A" --csv "$T_DIR/rates.csv" --rate "$CSV_RATE" --unit deg/s --filter 2 --report "$T_DIR/r.json" --quiet
+check "CSV of rates with --filter 2: exit 0" [ $? -eq 0 ]
+check "rates path: each estimate inside its interval; N's interval within 1 % of the counts path's" \
+  python3 - "$T_DIR/r.json" "$T_DIR/csv.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p))["gyros"][0]["terms"] for p in sys.argv[1:3])
+for t in a:
+    assert a[t]["ci"][0] <= a[t]["estimate"] <= a[t]["ci"][1], (t, a[t])
+for k in (0, 1):
+    assert abs(a["N"]["ci"][k] / b["N"]["ci"][k] - 1) < 0.01, (a["N"], b["N"])
+PY
 "$A" --csv "$T_DIR/part.csv" --column 2 --rate 256 --unit LSB --lsb 0.07326 --filter 2 \
   --typical config/datasheet.ini:Z --report "$T_DIR/t.json" --quiet
 check "--typical SCENE:GYRO names its source" \

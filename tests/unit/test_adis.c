@@ -749,9 +749,33 @@ static void test_create_rejects_error_model(void **state)
     adis_destroy(make_cfg(&c));
 }
 
+/* adis_filter_rate(): the filter alone. M = 0 passes rates through exactly; M = 2 is the
+ * cascade of two 4-tap means (a unit step reaches 1 after 2 * 4 - 1 = 7 samples, with the
+ * triangular weights 1, 3, 6, 10, 13, 15, 16 / 16 on the way). */
+static void test_adis_filter_rate(void **state)
+{
+    struct adis_config c0 = {.range_code = FRAME_RANGE_320, .sat_counts = 8191, .temp_c = 25.0};
+    struct adis_config c2 = c0;
+    (void)state;
+    c2.filter_m = 2;
+    struct adis *d0 = adis_create(&c0), *d2 = adis_create(&c2);
+    assert_non_null(d0);
+    assert_non_null(d2);
+    assert_true(adis_filter_rate(d0, 1.2345) == 1.2345);
+    assert_true(adis_filter_rate(d0, -7.5) == -7.5);
+    static const double step[] = {1, 3, 6, 10, 13, 15, 16, 16, 16};
+    assert_true(adis_filter_rate(d2, 0.0) == 0.0);
+    for (size_t k = 0; k < sizeof step / sizeof step[0]; k++)
+        assert_rel(adis_filter_rate(d2, 16.0), step[k], 1e-15);
+    assert_true(isnan(adis_filter_rate(NULL, 1.0)));
+    adis_destroy(d0);
+    adis_destroy(d2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_adis_filter_rate),
         cmocka_unit_test(test_quantize_ties_to_even),
         cmocka_unit_test(test_quantize_saturation),
         cmocka_unit_test(test_every_range),
