@@ -23,8 +23,8 @@ static void count(const struct report *r, struct tally *t)
             t->tests++, t->errors++;
             continue;
         }
-        for (int k = 0; k < TERM_COUNT; k++) {
-            const struct analyze_term *at = &ar->term[k];
+        for (int k = 0; k <= TERM_COUNT; k++) {
+            const struct analyze_term *at = k < TERM_COUNT ? &ar->term[k] : &ar->gm_tc;
             if (!at->present)
                 continue;
             t->tests++;
@@ -74,10 +74,15 @@ static int properties(xmlTextWriterPtr w, const struct report *r)
 }
 
 /* The failure (or skipped) element of one term, with its numbers in the message. */
-static int term_outcome(xmlTextWriterPtr w, enum term k, const struct analyze_term *at,
+/* What a testcase is about: a term, or G's correlation time. */
+struct subject {
+    const char *name, *describe, *unit;
+};
+
+static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const struct analyze_term *at,
                         double confidence)
 {
-    const char *unit = term_unit(k), *name = term_name(k);
+    const char *unit = sj->unit, *name = sj->name;
     char msg[512];
 
     if (at->verdict == VERDICT_PASS)
@@ -112,13 +117,13 @@ static int term_outcome(xmlTextWriterPtr w, enum term k, const struct analyze_te
 }
 
 /* Every term's numbers as the testcase's system-out, pass or not. */
-static int term_numbers(xmlTextWriterPtr w, enum term k, const struct analyze_term *at,
+static int term_numbers(xmlTextWriterPtr w, const struct subject *sj, const struct analyze_term *at,
                         double confidence)
 {
     char msg[512];
-    int n = snprintf(msg, sizeof msg, "%s (%s): estimate %.6g %s, %.0f %% interval [%.6g, %.6g]",
-                     term_name(k), term_describe(k), at->estimate, term_unit(k), 100 * confidence,
-                     at->lo, at->hi);
+    int n =
+        snprintf(msg, sizeof msg, "%s (%s): estimate %.6g %s, %.0f %% interval [%.6g, %.6g]",
+                 sj->name, sj->describe, at->estimate, sj->unit, 100 * confidence, at->lo, at->hi);
     if (at->has_injected)
         snprintf(msg + n, sizeof msg - (size_t)n, ", injected %.6g, effective truth %.6g; %s",
                  at->injected, at->effective, verdict_name(at->verdict));
@@ -150,13 +155,17 @@ static int gyro_cases(xmlTextWriterPtr w, const struct report *r, const struct r
                    ? -1
                    : 0;
     }
-    for (int k = 0; k < TERM_COUNT; k++) {
-        const struct analyze_term *at = &g->ar->term[k];
+    for (int k = 0; k <= TERM_COUNT; k++) {
+        /* k == TERM_COUNT: G's correlation time, a testcase "Tc" of its own */
+        const struct analyze_term *at = k < TERM_COUNT ? &g->ar->term[k] : &g->ar->gm_tc;
+        const struct subject sj =
+            k < TERM_COUNT ? (struct subject){term_name((enum term)k), term_describe((enum term)k),
+                                              term_unit((enum term)k)}
+                           : (struct subject){"Tc", "G's correlation time", "s"};
         if (!at->present)
             continue;
-        if (testcase_start(w, cls, term_name((enum term)k)) < 0 ||
-            term_outcome(w, (enum term)k, at, r->confidence) < 0 ||
-            term_numbers(w, (enum term)k, at, r->confidence) < 0 || xmlTextWriterEndElement(w) < 0)
+        if (testcase_start(w, cls, sj.name) < 0 || term_outcome(w, &sj, at, r->confidence) < 0 ||
+            term_numbers(w, &sj, at, r->confidence) < 0 || xmlTextWriterEndElement(w) < 0)
             return -1;
     }
     return 0;

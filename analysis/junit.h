@@ -18,7 +18,8 @@
  *
  * A fail and an unidentifiable term are failures (type "fail" / "unidentifiable"), as
  * they are exit 1; a term without an injected value (characterization) is skipped; a gyro
- * whose analysis failed is one testcase "analysis" with an error. Every number carries
+ * whose analysis failed is one testcase "analysis" with an error; G's correlation time is a
+ * testcase "Tc" of its own. Every number carries
  * its unit. Written with libxml2's text writer (escaping is the library's job), to
  * PATH.tmp and renamed. tests/data/junit.xsd is the schema the tests validate against.
  */
