@@ -76,7 +76,8 @@ static void judge(struct analyze_result *res, const double *injected,
                   const struct analyze_record *r, unsigned mask)
 {
     bool any_fail = false, all_pass = true, any = false;
-    double lsb = r->lsb; /* counts, or a rate record with a known resolution */
+    /* counts, or a rate record with a known resolution; both roundings when re-quantized */
+    double lsb = hypot(r->lsb, r->device_lsb);
 
     for (int t = 0; t < TERM_COUNT; t++) {
         struct analyze_term *at = &res->term[t];
@@ -207,6 +208,7 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .pattern = r->counts, .rate_pattern = r->counts ? NULL : r->rate, .n = r->n,
         .lsb = r->lsb, .sat_counts = opt->sat_counts, .tau0 = r->tau0,
         .mean_dps = res->mean_dps, .m = m, .nm = res->npts, .fit = *fo,
+        .device_lsb = r->device_lsb,
         .method = opt->fit == ANALYZE_FIT_SLOPE ? BOOTSTRAP_SLOPE : BOOTSTRAP_NNLS,
         .reps = opt->bootstrap, .confidence = opt->confidence, .seed = opt->seed,
     };
@@ -229,6 +231,7 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
 static bool record_valid(const struct analyze_record *r)
 {
     return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
+           r->device_lsb >= 0.0 && isfinite(r->device_lsb) &&
            r->tau0 > 0.0 && isfinite(r->tau0);
 }
 

@@ -7,7 +7,11 @@
  * rate to counts adds white rate noise of variance lsb^2/12 per sample, so the N the
  * record can show is N_eff = sqrt(N^2 + lsb^2 tau0 / 12) (valid when the signal is
  * dithered by >= ~0.5 LSB of noise). The other terms' effective values are the injected
- * ones. With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
+ * ones. A record re-quantized once more (J1939 ARI: the device's 14-bit counts to deg/s,
+ * then to 1/128 deg/s, analyze_record.device_lsb) carries both rounding noises, of
+ * independent errors when dithered: N_eff = sqrt(N^2 + (lsb_dev^2 + lsb^2) tau0 / 12),
+ * and its bootstrap replicas go through the device and the J1939 quantizer (bootstrap.h).
+ * With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
  *
  * Verdict per term (an interval at the chosen confidence, default 95 %):
  *   unidentifiable  hi / lo > ANALYZE_UNIDENTIFIABLE_RATIO (the record cannot pin the
@@ -57,6 +61,9 @@ struct analyze_record {
     double lsb;            /* deg/s per count (counts records); for rate records the data's
                               resolution when known (it enters N_eff), else 0 */
     double tau0;           /* s */
+    double device_lsb;     /* counts re-quantized from a device's (J1939 ARI: device counts
+                              x device LSB rounded to lsb = 1/128 deg/s): the device's LSB,
+                              deg/s; 0 = the counts are the device's own */
 };
 
 /** How to analyze. */

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "j1939.h"
 #include "noise.h"
 #include "profile.h"
 
@@ -46,6 +47,15 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
     };
 }
 
+/* The record's LSB: the device's, or for J1939 ARI 1/128 deg/s re-quantized from it. */
+static void record_lsb(const struct scene_gyro *g, double *lsb, double *device_lsb)
+{
+    bool ari = g->format == SCENE_FMT_J1939;
+
+    *lsb = ari ? J1939_RATE_LSB_DPS : g->lsb_dps;
+    *device_lsb = ari ? g->lsb_dps : 0.0;
+}
+
 /*
  * One scene gyro's record. Without a true-rate profile: the exact counts. With one, the
  * profile is taken out first: rates c_k lsb - profile(k tau0) (deg/s, lost samples NaN),
@@ -56,12 +66,12 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
                               const struct stream_gyro *sg, const struct analyze_options *ao,
                               struct analyze_result *out, char *msg, size_t msgsz)
 {
-    struct analyze_record rec = {.counts = sg->counts, .n = sg->n, .lsb = g->lsb_dps,
-                                 .tau0 = sc->tau0_s};
+    struct analyze_record rec = {.counts = sg->counts, .n = sg->n, .tau0 = sc->tau0_s};
     struct profile *p = NULL;
     char why[PROFILE_ERR_MAX];
     int err;
 
+    record_lsb(g, &rec.lsb, &rec.device_lsb);
     if (!g->profile[0])
         return analyze_record(&rec, ao, g->coef, out);
     if (profile_parse(g->profile, sc->base_dir, &p, why, sizeof why) != 0) {
@@ -76,7 +86,7 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
     for (size_t k = 0; k < sg->n; k++)
         rate[k] = sg->counts[k] == AVAR_MISSING
                       ? NAN
-                      : sg->counts[k] * g->lsb_dps - profile_sample(p, k, sc->tau0_s);
+                      : sg->counts[k] * rec.lsb - profile_sample(p, k, sc->tau0_s);
     rec.counts = NULL;
     rec.rate = rate;
     err = analyze_record(&rec, ao, g->coef, out);
@@ -95,7 +105,8 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
     rg->name = g->name;
     rg->sg = sg;
     rg->tau0 = sc->tau0_s;
-    rg->lsb = g->lsb_dps;
+    double dev_lsb;
+    record_lsb(g, &rg->lsb, &dev_lsb);
     if (sg->n == 0) {
         snprintf(res->error[i], sizeof res->error[i], "no frames received");
         rg->error = res->error[i];

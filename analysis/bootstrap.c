@@ -11,6 +11,7 @@
 #include <gsl/gsl_sort.h>
 
 #include "adis.h"
+#include "j1939.h"
 #include "noise.h"
 #include "slope.h"
 
@@ -23,8 +24,10 @@
  */
 static struct adis *filtered_device(const struct bootstrap_setup *s)
 {
+    double lsb = s->device_lsb > 0.0 ? s->device_lsb : s->lsb;
+
     for (unsigned code = 1; code <= 4; code <<= 1) {
-        if (frame_range_lsb(code) == s->lsb) {
+        if (frame_range_lsb(code) == lsb) {
             struct adis_config ac = {.range_code = code,
                                      .sat_counts = s->sat_counts,
                                      .filter_m = s->fit.filter_m,
@@ -42,6 +45,17 @@ static int device_counts(struct adis *dev, double rate, int *over)
     adis_step(dev, rate, &f);
     *over = (f.status & FRAME_ST_OVER_RANGE) != 0;
     return frame_gyro_counts(f.gyro_out);
+}
+
+/* Device counts @v as the J1939 ARI encoder sends them: 1/128 deg/s counts; beyond
+ * +-250 deg/s clamped with FOM 2, which the stream stores as missing (*over). */
+static int ari_requantize(int v, double device_lsb, int *over)
+{
+    double dps = v * device_lsb;
+
+    if (fabs(dps) > J1939_RATE_CLAMP_DPS)
+        *over = 1;
+    return j1939_rate_counts(j1939_rate_raw(dps));
 }
 
 /*
@@ -68,8 +82,11 @@ static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_
         size_t k = s->n - i0 < BOOT_BLOCK ? s->n - i0 : BOOT_BLOCK;
         noise_fill(g, rate, k);
         for (size_t i = 0; i < k; i++) {
+            double dlsb = s->device_lsb > 0.0 ? s->device_lsb : s->lsb;
             int v = dev ? device_counts(dev, rate[i], &over)
-                        : adis_quantize(rate[i], s->lsb, s->sat_counts, &over);
+                        : adis_quantize(rate[i], dlsb, s->sat_counts, &over);
+            if (s->device_lsb > 0.0)
+                v = ari_requantize(v, s->device_lsb, &over);
             c[i0 + i] = (s->pattern[i0 + i] == AVAR_MISSING || over) ? AVAR_MISSING : (int16_t)v;
         }
     }
@@ -154,7 +171,8 @@ static void term_interval(double c_hat, double *samples, size_t n, double conf, 
  */
 static double simulated_n(const struct bootstrap_setup *s, double n_hat)
 {
-    double q2 = s->lsb * s->lsb * s->tau0 / 12.0, n2 = n_hat * n_hat;
+    double q2 = (s->lsb * s->lsb + s->device_lsb * s->device_lsb) * s->tau0 / 12.0;
+    double n2 = n_hat * n_hat;
 
     if (!s->pattern || !(q2 > 0.0) || !isfinite(q2))
         return n_hat;

@@ -14,7 +14,8 @@
  * positive). A coefficient fitted as 0 gets [0, q_{(1+conf)/2}(c*)]. Quantiles are taken at
  * rank (B + 1) p among the B replicas (exact for exchangeable replicas; at least 79
  * replicas reach 95 %), and a counts record's N is simulated without the rounding noise
- * it already contains (N_sim^2 = N_hat^2 - lsb^2 tau0 / 12). Measured coverage: README.
+ * it already contains (N_sim^2 = N_hat^2 - lsb^2 tau0 / 12; a re-quantized record, with
+ * device_lsb: - (lsb^2 + device_lsb^2) tau0 / 12). Measured coverage: README.
  * Cost: reps x (generation + AVAR + fit) of the record; reps = 200 is the default.
  * Memory beyond the record: 2 bytes per sample for a counts record (the replica is
  * generated in blocks and rounded into counts at once), 8 bytes per sample for a rate
@@ -42,6 +43,9 @@ struct bootstrap_setup {
     const double *rate_pattern; /* a rate record (only its NaN positions are used); n long */
     size_t n;
     double lsb;              /* deg/s per count (counts records only) */
+    double device_lsb;       /* > 0: a J1939 ARI record (lsb 1/128 deg/s) of a device of
+                                this LSB: replicas are rounded by the device, then by the
+                                ARI encoder (over +-250 deg/s: missing, as FOM 2) */
     int sat_counts;
     double tau0;
     double mean_dps;         /* measured mean rate, used as constant bias */

@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <math.h>
 #include <getopt.h>
+#include <linux/can.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +22,7 @@
 #include "cansock.h"
 #include "capture.h"
 #include "input.h"
+#include "j1939.h"
 #include "logread.h"
 #include "scene.h"
 #include "stream.h"
@@ -49,6 +51,8 @@ struct config {
     int ready_fd;
     int idle_ms, start_ms, rcvbuf;
     int quiet;
+    double speed; /* the sender's pace (gyro-sim --speed): ARI period tau0 / speed */
+    int fast;     /* the sender was unpaced: no ARI loss detection by time */
     struct analyzer_options ao;
 };
 
@@ -83,6 +87,11 @@ static void usage(FILE *f)
             "      --start-timeout SEC  give up when no frame comes (default 30)\n"
             "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
             "      --ready-fd FD      write one byte to FD once the socket is bound\n"
+            "      --speed X          the sender paced at X times real time (gyro-sim --speed;\n"
+            "                         default 1): J1939 ARI losses are receive-time gaps of\n"
+            "                         more than 1.5 periods of tau0 / X\n"
+            "      --fast             the sender was unpaced (gyro-sim --fast): ARI losses only\n"
+            "                         from the end-of-run frame's count\n"
             "  -q, --quiet            no table on stdout\n"
             "  -h, --help, --version\n"
             "exit: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene error, 3 I/O or bus\n"
@@ -145,7 +154,7 @@ static int parse_num(const char *s, double lo, double hi, double *v)
 
 enum { OPT_SEED = 256, OPT_GRID, OPT_EST, OPT_CONF, OPT_BOOT, OPT_IDLE, OPT_START, OPT_RCVBUF,
        OPT_READY, OPT_VERSION, OPT_CSV, OPT_RAW, OPT_FORMAT, OPT_RATE, OPT_UNIT, OPT_LSB,
-       OPT_COLUMN, OPT_GYRO, OPT_FIT, OPT_TERMS, OPT_AVAR_OUT };
+       OPT_COLUMN, OPT_GYRO, OPT_FIT, OPT_TERMS, OPT_AVAR_OUT, OPT_SPEED, OPT_FAST };
 
 static int parse_terms(const char *s, unsigned *mask)
 {
@@ -253,6 +262,8 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_FIT: return parse_fit(arg, &cf->ao.fit);
     case OPT_TERMS: return parse_terms(arg, &cf->ao.terms);
     case OPT_AVAR_OUT: cf->avar_out = arg; return 0;
+    case OPT_SPEED: return parse_num(arg, 1e-3, 1e6, &cf->speed);
+    case OPT_FAST: cf->fast = 1; return 0;
     default: return parse_input_opt(c, arg, cf);
     }
 }
@@ -303,6 +314,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
         {"column", required_argument, 0, OPT_COLUMN}, {"gyro", required_argument, 0, OPT_GYRO},
         {"fit", required_argument, 0, OPT_FIT}, {"terms", required_argument, 0, OPT_TERMS},
         {"avar-out", required_argument, 0, OPT_AVAR_OUT},
+        {"speed", required_argument, 0, OPT_SPEED}, {"fast", no_argument, 0, OPT_FAST},
         {"version", no_argument, 0, OPT_VERSION}, {0, 0, 0, 0}};
     int c;
 
@@ -383,13 +395,22 @@ static int read_log(struct config *cf, struct stream *st)
     return 0;
 }
 
-static int open_stream(const struct scene *sc, struct stream *st)
+/* Raw gyros by their 11-bit id, J1939 gyros by their ARI id and axis. */
+static int open_stream(const struct config *cf, const struct scene *sc, struct stream *st)
 {
     uint32_t ids[SCENE_MAX_GYROS];
-    for (size_t i = 0; i < sc->ngyros; i++)
-        ids[i] = sc->gyro[i].can_id;
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        ids[i] = g->format == SCENE_FMT_J1939
+                     ? CAN_EFF_FLAG | j1939_id(g->j1939_priority, J1939_PGN_ARI, g->j1939_sa)
+                     : g->can_id;
+    }
     int err = stream_init(st, ids, sc->ngyros, sc->end_id, sc->samples + 256);
+    for (size_t i = 0; i < sc->ngyros && !err; i++)
+        if (sc->gyro[i].format == SCENE_FMT_J1939)
+            err = stream_set_ari(st, i, sc->gyro[i].j1939_axis);
     st->seq_starts_at_zero = true;
+    st->ari_period_s = cf->fast ? 0.0 : sc->tau0_s / cf->speed;
     return err;
 }
 
@@ -477,7 +498,7 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
     int64_t drops = -1;
     int status;
 
-    if (open_stream(sc, &st)) {
+    if (open_stream(cf, sc, &st)) {
         fprintf(stderr, "gyro-analyze: %s: cannot set up the stream\n", cf->scene_path);
         return 2;
     }
@@ -495,6 +516,7 @@ int main(int argc, char **argv)
     static struct scene sc;
     struct config cf = {.ready_fd = -1, .idle_ms = 5000, .start_ms = 30000,
                         .rcvbuf = 8 << 20,
+                        .speed = 1.0,
                         .ao = {.confidence = 0.95, .bootstrap = 200}};
     char err[SCENE_ERR_MAX];
 

@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <jansson.h>
+#include <linux/can.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -52,10 +53,28 @@ static void text_stationarity(FILE *f, const struct analyze_result *ar)
         fprintf(f, "      %s\n", s->reason);
 }
 
+static const char *const ari_axis_name[3] = {"pitch", "roll", "yaw"};
+
+/* The ARI line of a J1939 gyro: axis, late frames, losses found by time, FOMs seen. */
+static void text_ari(FILE *f, const struct stream_gyro *s)
+{
+    fprintf(f, "    J1939 ARI %s, id 0x%08X: lost by receive time %llu, late frames %llu, FOM seen",
+            ari_axis_name[s->ari_axis % 3], (unsigned)(s->can_id & CAN_EFF_MASK),
+            (unsigned long long)s->lost_by_time, (unsigned long long)s->late);
+    for (unsigned k = 0; k < 4; k++)
+        if (s->fom_seen & (1u << k))
+            fprintf(f, " %u", k);
+    fputc('\n', f);
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
-    if (s)
+    if (s && s->ari)
+        fprintf(f, "gyro %s  J1939 ARI  frames %llu  lost %llu  bad frames %llu  saturated %llu\n",
+                g->name, (unsigned long long)s->frames, (unsigned long long)s->lost,
+                (unsigned long long)s->bad_frames, (unsigned long long)s->saturated);
+    else if (s)
         fprintf(f, "gyro %s  id 0x%03X  frames %llu  lost %llu  crc errors %llu  duplicates %llu  "
                    "saturated %llu\n",
                 g->name, s->can_id, (unsigned long long)s->frames, (unsigned long long)s->lost,
@@ -63,6 +82,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                 (unsigned long long)s->saturated);
     else
         fprintf(f, "gyro %s\n", g->name);
+    if (s && s->ari)
+        text_ari(f, s);
     if (!g->ar) {
         fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
         return;
@@ -189,6 +210,14 @@ static json_t *json_counters(const struct report_gyro *g)
 static json_t *json_gyro(const struct report_gyro *g)
 {
     json_t *o = json_counters(g);
+    if (g->sg && g->sg->ari) {
+        json_object_set_new(o, "can_id", json_integer((json_int_t)(g->sg->can_id & CAN_EFF_MASK)));
+        json_object_set_new(
+            o, "j1939",
+            json_pack("{s:s,s:I,s:I,s:I}", "axis", ari_axis_name[g->sg->ari_axis % 3],
+                      "lost_by_time", (json_int_t)g->sg->lost_by_time, "late_frames",
+                      (json_int_t)g->sg->late, "fom_seen", (json_int_t)g->sg->fom_seen));
+    }
     json_object_set_new(o, "tau0_s", json_real(g->tau0));
     json_object_set_new(o, "lsb_dps", json_real(g->lsb));
     json_object_set_new(o, "error", g->error ? json_string(g->error) : json_null());

@@ -5,10 +5,22 @@
 
 #include <errno.h>
 #include <linux/can.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "avar.h"
+#include "j1939.h"
+
+static bool ari_id(uint32_t id, unsigned *sa)
+{
+    struct j1939_idf f;
+
+    if (!(id & CAN_EFF_FLAG) || j1939_id_parse(id & CAN_EFF_MASK, &f) || f.pgn != J1939_PGN_ARI)
+        return false;
+    *sa = f.sa;
+    return true;
+}
 
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
                 uint64_t max_samples)
@@ -18,9 +30,12 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
         return -EINVAL;
     memset(s, 0, sizeof *s);
     for (size_t i = 0; i < nids; i++) {
-        if (ids[i] > CAN_SFF_MASK || ids[i] == end_id)
+        bool eff = (ids[i] & CAN_EFF_FLAG) != 0;
+        unsigned sa;
+        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0 || !ari_id(ids[i], &sa)
+                : ids[i] > CAN_SFF_MASK || ids[i] == end_id)
             return -EINVAL;
-        for (size_t j = 0; j < i; j++)
+        for (size_t j = 0; j < i && !eff; j++)
             if (ids[j] == ids[i])
                 return -EINVAL;
         s->g[i].can_id = ids[i];
@@ -43,10 +58,25 @@ void stream_free(struct stream *s)
     }
 }
 
+int stream_set_ari(struct stream *s, size_t i, unsigned axis)
+{
+    unsigned sa, sa2;
+
+    if (!s || i >= s->ngyros || axis > J1939_YAW || !ari_id(s->g[i].can_id, &sa))
+        return -EINVAL;
+    for (size_t j = 0; j < s->ngyros; j++)
+        if (j != i && s->g[j].ari && s->g[j].ari_axis == axis && ari_id(s->g[j].can_id, &sa2) &&
+            sa2 == sa)
+            return -EINVAL;
+    s->g[i].ari = true;
+    s->g[i].ari_axis = axis;
+    return 0;
+}
+
 int stream_gyro_index(const struct stream *s, uint32_t id)
 {
     for (size_t i = 0; i < s->ngyros; i++)
-        if (s->g[i].can_id == id)
+        if (!s->g[i].ari && s->g[i].can_id == id)
             return (int)i;
     return -1;
 }
@@ -109,6 +139,100 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     return timeline_push(s, g, v, 1);
 }
 
+static double ts_diff(const struct timespec *a, const struct timespec *b)
+{
+    return (double)(a->tv_sec - b->tv_sec) + 1e-9 * (double)(a->tv_nsec - b->tv_nsec);
+}
+
+/* A late ARI frame after a gap: the last sample moves to the first missing slot. */
+static void ari_reclaim(struct stream_gyro *g, int16_t v)
+{
+    g->counts[g->n - 1 - g->pending] = g->counts[g->n - 1];
+    g->counts[g->n - 1] = v;
+    g->pending--;
+    g->lost--;
+    g->lost_by_time--;
+    g->late++;
+    g->frames++;
+}
+
+/* One ARI sample of gyro @g, received at @ts (may be NULL); see stream.h. */
+static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j1939_ari *a,
+                      const uint8_t *data, const struct timespec *ts)
+{
+    unsigned ax = g->ari_axis;
+    uint16_t raw = (uint16_t)(data[2 * ax] | (data[2 * ax + 1] << 8));
+    int16_t v = a->has[ax] ? j1939_rate_counts(raw) : AVAR_MISSING;
+    uint64_t gap = 1;
+    double p = s->ari_period_s;
+
+    if (ts && p > 0.0 && g->frames > 0) {
+        double dt = ts_diff(ts, &g->last_ts);
+        if (dt < 0.5 * p && g->pending && g->n > g->pending) {
+            g->last_ts = *ts;
+            g->fom_seen |= 1u << a->fom[ax];
+            ari_reclaim(g, a->fom[ax] == J1939_FOM_ERROR ? AVAR_MISSING : v);
+            g->saturated += a->has[ax] && a->fom[ax] == J1939_FOM_ERROR;
+            g->bad_frames += !a->has[ax] && a->fom[ax] == J1939_FOM_NA;
+            return 0;
+        }
+        g->pending = 0;
+        if (dt > 1.5 * p)
+            gap = (uint64_t)floor(dt / p + 0.5);
+    }
+    if (ts) {
+        if (g->frames == 0)
+            g->first_ts = *ts;
+        g->last_ts = *ts;
+    }
+    if (gap > 1) {
+        int err = timeline_push(s, g, AVAR_MISSING, gap - 1);
+        if (err)
+            return err;
+        g->lost += gap - 1;
+        g->lost_by_time += gap - 1;
+        g->pending = gap - 1;
+    }
+    g->frames++;
+    g->fom_seen |= 1u << a->fom[ax];
+    if (a->fom[ax] == J1939_FOM_ERROR) {
+        g->saturated++;
+        v = AVAR_MISSING;
+    } else if (!a->has[ax]) {
+        g->bad_frames++;
+    }
+    return timeline_push(s, g, v, 1);
+}
+
+/* A 29-bit frame: an ARI of our source addresses, or foreign. */
+static int feed_ari(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                    const struct timespec *ts)
+{
+    struct j1939_ari a;
+    unsigned sa, gsa;
+    bool ours = false;
+    int bad = 1, err = 0;
+
+    if (!ari_id(can_id, &sa)) {
+        s->foreign++;
+        return 0;
+    }
+    if (data)
+        bad = j1939_ari_decode(data, len, &a);
+    for (size_t i = 0; i < s->ngyros && !err; i++) {
+        struct stream_gyro *g = &s->g[i];
+        if (!g->ari || !ari_id(g->can_id, &gsa) || gsa != sa)
+            continue;
+        ours = true;
+        if (bad)
+            g->bad_frames++;
+        else
+            err = ari_sample(s, g, &a, data, ts);
+    }
+    s->foreign += !ours;
+    return err;
+}
+
 static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t len)
 {
     struct frame_end e;
@@ -135,10 +259,8 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         s->remote_frames++;
         return 0;
     }
-    if (can_id & CAN_EFF_FLAG) {
-        s->foreign++;
-        return 0;
-    }
+    if (can_id & CAN_EFF_FLAG)
+        return feed_ari(s, can_id, data, len, ts);
     if (can_id == s->end_id) {
         feed_end(s, can_id, data, len);
         return 0;

@@ -11,7 +11,24 @@
  *   - the same id with a bad CRC: crc_errors; with a wrong length or invalid fields:
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
+ *   - a J1939 ARI (29-bit id, PGN 61482) from the source address of a gyro set with
+ *     stream_set_ari(): a sample of that gyro's axis, in counts of 1/128 deg/s
+ *     (j1939_rate_counts(): raw - 32000), whatever the priority. ARI has no sequence
+ *     counter: positions come from receive times (below) and the end-of-run count.
+ *     FOM 2 (error, over-range) or an error indicator: saturated, stored as missing;
+ *     not available (FOM 3): bad_frames, stored as missing (the position is known);
+ *     FOM 1: kept (fom_seen says so); a length other than 8: bad_frames, no position.
  *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored.
+ *
+ * ARI losses by receive time, when ari_period_s > 0 (the sender's period: tau0 / speed;
+ * 0 for an unpaced sender, whose times say nothing): a receive-time gap dt > 1.5
+ * periods puts round(dt / period) - 1 missing samples before the frame (lost,
+ * lost_by_time). A paced sender with absolute deadlines (gyro-sim) catches up after a
+ * stall with frames back to back: each frame that follows such a gap within 0.5 period
+ * of the previous one is a late sample, not a new position: it takes back one missing
+ * slot (late; lost and lost_by_time go down by one), the samples since the gap moving
+ * up one place - no value is ever invented. A gap of < 1.5 periods is never a loss.
+ * Without receive times (ts NULL) only the end-of-run count finds losses.
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
  * Memory: 2 bytes per sample and gyro, grown geometrically, bounded by max_samples (a
@@ -43,6 +60,12 @@ struct stream_gyro {
     unsigned range_code, filter_m; /* from the first valid frame */
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
+    bool ari;                      /* a J1939 ARI axis (stream_set_ari()) */
+    unsigned ari_axis;             /* J1939_PITCH/ROLL/YAW */
+    unsigned fom_seen;             /* ARI: OR of 1 << FOM of the samples */
+    uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
+    uint64_t late;                 /* ARI: late frames that took a missing slot back */
+    uint64_t pending;              /* ARI: missing slots of the last gap, reclaimable */
     struct timespec first_ts, last_ts;
     int16_t *counts;     /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
@@ -54,6 +77,7 @@ struct stream {
     struct stream_gyro g[STREAM_MAX_GYROS];
     uint32_t end_id;
     uint64_t max_samples;   /* per gyro */
+    double ari_period_s;     /* ARI sender's period, s; 0: no loss detection by time */
     bool seq_starts_at_zero; /* the sender's first counter value is 0 (gyro-sim): a first
                                 frame with counter c means c samples lost before it */
     uint64_t foreign;       /* data frames with an id that is not ours */
@@ -65,11 +89,22 @@ struct stream {
 };
 
 /**
- * stream_init() - an empty stream for the gyros with these CAN ids (11-bit, distinct).
+ * stream_init() - an empty stream for the gyros with these CAN ids: 11-bit ids (raw
+ * mirror, distinct, not end_id), or J1939 ARI ids (29-bit, PGN 61482) with CAN_EFF_FLAG
+ * set (several gyros share one; stream_set_ari() then names each one's axis).
  * Return: 0, or -EINVAL (too many gyros, bad or duplicated id, max_samples 0).
  */
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
                 uint64_t max_samples);
+
+/**
+ * stream_set_ari() - gyro @i (initialised with the 29-bit ARI id CAN_EFF_FLAG |
+ * j1939_id(priority, J1939_PGN_ARI, sa)) is the @axis (J1939_PITCH/ROLL/YAW) of the ARI
+ * from that source address. Its timeline holds counts of 1/128 deg/s.
+ * Return: 0, or -EINVAL (@i out of range, not an ARI id, axis > 2, or another gyro
+ * already has this source address and axis).
+ */
+int stream_set_ari(struct stream *s, size_t i, unsigned axis);
 
 /** stream_free() - release the timelines; the counters stay readable. NULL does nothing. */
 void stream_free(struct stream *s);

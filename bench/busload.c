@@ -97,9 +97,24 @@ double busload_fd_frame_s(unsigned data_bytes, bool extended, bool worst_case, d
 }
 
 /* The one rule: worst-case load fraction of @n frames of @bits at @rate on @bitrate. */
-static double load_of(size_t n, double rate, unsigned bits, double bitrate)
+/* @bits: the worst-case bits of one sample period's frames. */
+static double load_of(double bits, double rate, double bitrate)
 {
-    return (double)n * rate * (double)bits / bitrate;
+    return rate * bits / bitrate;
+}
+
+/* The frames of one sample period: raw-mirror frames (11-bit) and J1939 ARI (29-bit). */
+static void period_frames(const struct scene *sc, struct busload_result *r)
+{
+    struct scene_ari ari[SCENE_MAX_GYROS];
+    size_t nraw = 0;
+
+    for (size_t i = 0; i < sc->ngyros; i++)
+        nraw += sc->gyro[i].format == SCENE_FMT_RAW;
+    r->frames_per_period = nraw + scene_ari_messages(sc, ari);
+    r->period_bits = (double)nraw * (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true) +
+                     (double)(r->frames_per_period - nraw) *
+                         (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, true, true);
 }
 
 /* The SMPL_PRD value with the highest rate whose load fits; -1 if none. */
@@ -111,8 +126,7 @@ static int fastest_smpl_prd(const struct busload_result *r, double *hz)
     for (unsigned v = 0; v < 2u * SMPL_NS_COUNT; v++) {
         double tb = (v & SMPL_TB_BIT) ? SMPL_TB_SLOW_S : SMPL_TB_FAST_S;
         double rate = 1.0 / (tb * (double)((v & (SMPL_NS_COUNT - 1u)) + 1u));
-        if (load_of(r->ngyros, rate, r->frame_bits, r->bitrate_bps) <= BUSLOAD_LIMIT &&
-            rate > *hz) {
+        if (load_of(r->period_bits, rate, r->bitrate_bps) <= BUSLOAD_LIMIT && rate > *hz) {
             best = (int)v;
             *hz = rate;
         }
@@ -133,18 +147,19 @@ int busload_scene(const struct scene *sc, double bitrate, struct busload_result 
     r.ngyros = sc->ngyros;
     r.rate_hz = sc->rate_hz;
     r.frame_bits = busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true);
-    r.frames_per_s = (double)r.ngyros * r.rate_hz;
-    r.bits_per_s = r.frames_per_s * (double)r.frame_bits;
-    r.load = load_of(r.ngyros, r.rate_hz, r.frame_bits, bitrate);
+    period_frames(sc, &r);
+    r.frames_per_s = (double)r.frames_per_period * r.rate_hz;
+    r.bits_per_s = r.period_bits * r.rate_hz;
+    r.load = load_of(r.period_bits, r.rate_hz, bitrate);
     r.fits = r.load <= BUSLOAD_LIMIT;
     /* the highest rate that fits, nudged down until the rule itself agrees */
-    max_rate = BUSLOAD_LIMIT * bitrate / ((double)r.ngyros * (double)r.frame_bits);
-    while (max_rate > 0.0 && load_of(r.ngyros, max_rate, r.frame_bits, bitrate) > BUSLOAD_LIMIT)
+    max_rate = BUSLOAD_LIMIT * bitrate / r.period_bits;
+    while (max_rate > 0.0 && load_of(r.period_bits, max_rate, bitrate) > BUSLOAD_LIMIT)
         max_rate = nextafter(max_rate, 0.0);
     r.max_rate_hz = max_rate;
     r.max_smpl_prd = fastest_smpl_prd(&r, &r.max_smpl_prd_hz);
     for (size_t i = 0; i < sizeof std_rates / sizeof std_rates[0]; i++)
-        if (load_of(r.ngyros, r.rate_hz, r.frame_bits, std_rates[i]) <= BUSLOAD_LIMIT) {
+        if (load_of(r.period_bits, r.rate_hz, std_rates[i]) <= BUSLOAD_LIMIT) {
             r.min_bitrate_bps = std_rates[i];
             break;
         }

@@ -89,14 +89,17 @@ double busload_fd_frame_s(unsigned data_bytes, bool extended, bool worst_case, d
 
 /** The budget of a scene on a bus, worst case. */
 struct busload_result {
-    double bitrate_bps;  /* the bus analysed */
-    size_t ngyros;       /* frames per sample period */
-    double rate_hz;      /* the scene's sample rate */
-    unsigned frame_bits; /* worst-case bits of one raw-mirror frame (135) */
-    double frames_per_s; /* ngyros * rate_hz (the single end-of-run frame is left out) */
-    double bits_per_s;   /* frames_per_s * frame_bits */
-    double load;         /* bits_per_s / bitrate_bps: the worst-case load fraction */
-    bool fits;           /* load <= BUSLOAD_LIMIT */
+    double bitrate_bps;       /* the bus analysed */
+    size_t ngyros;            /* gyros of the scene */
+    double rate_hz;           /* the scene's sample rate */
+    unsigned frame_bits;      /* worst-case bits of one raw-mirror frame (135) */
+    size_t frames_per_period; /* frames per sample period: one per raw gyro, one per J1939
+                                 ARI message (source address) */
+    double period_bits;       /* their worst-case bits: 135 per raw frame, 160 per ARI (29-bit) */
+    double frames_per_s;      /* frames_per_period * rate_hz (the end-of-run frame left out) */
+    double bits_per_s;        /* period_bits * rate_hz */
+    double load;              /* bits_per_s / bitrate_bps: the worst-case load fraction */
+    bool fits;                /* load <= BUSLOAD_LIMIT */
     /* What would fit: */
     double max_rate_hz;     /* highest sample rate that fits ngyros gyros at bitrate_bps */
     int max_smpl_prd;       /* the fastest SMPL_PRD whose rate (tau0 = t_B (N_S + 1), t_B =
@@ -109,7 +112,8 @@ struct busload_result {
 
 /**
  * busload_scene() - the worst-case budget of @sc on a classical CAN bus of @bitrate bit/s:
- * every gyro sends one 8-byte raw-mirror frame (11-bit id) per sample period.
+ * every raw-format gyro sends one 8-byte raw-mirror frame (11-bit id) per sample period,
+ * every J1939 source address one 8-byte ARI (29-bit id, 160 bits worst case).
  * Return: 0, or -EINVAL (NULL pointer, or @bitrate not finite and > 0; @res untouched).
  */
 int busload_scene(const struct scene *sc, double bitrate, struct busload_result *res);

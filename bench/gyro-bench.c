@@ -161,6 +161,8 @@ static pid_t start_analyzer(const struct config *cf, const char *dir)
     push(argv, &n, "--seed", cf->seed);
     push(argv, &n, "--bootstrap", cf->bootstrap);
     push(argv, &n, "--ready-fd", fdarg);
+    push(argv, &n, "--speed", cf->speed);
+    push(argv, &n, cf->fast ? "--fast" : NULL, "");
     push(argv, &n, cf->quiet ? "--quiet" : NULL, "");
     argv[n] = NULL;
     pid_t pid = spawn(path, argv, p[0]);

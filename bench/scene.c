@@ -22,6 +22,7 @@
 #include "scene.h"
 
 #include "frame.h"
+#include "j1939.h"
 #include "units.h"
 
 #include <ini.h>
@@ -61,7 +62,8 @@
 #define ASYMMETRY_MAX      0.5     /* |asymmetry| < 50 % */
 #define NONLINEARITY_MAX   0.1     /* 0..10 %FS */
 #define TEMPCO_MAX         1.0     /* |tempco| < 1 deg/s/degC */
-#define ERR_UNIT_MAX       24      /* longest normalised unit text read by error_units */
+#define J1939_DEFAULT_SA   0x80u
+#define ERR_UNIT_MAX       24 /* longest normalised unit text read by error_units */
 
 enum section_kind { SECT_NONE, SECT_SCENE, SECT_GYRO };
 
@@ -97,6 +99,10 @@ enum gyro_key {
     GK_NONLINEARITY,
     GK_GYRO_SCALE,
     GK_GYRO_OFF,
+    GK_FORMAT,
+    GK_J1939_AXIS,
+    GK_J1939_SA,
+    GK_J1939_PRIORITY,
     GK_COUNT
 };
 
@@ -615,6 +621,49 @@ static int gk_gyro_off(struct parse_state *st, const struct key_def *k, const ch
     return 0;
 }
 
+/* ---- output format keys ----------------------------------------------------------- */
+
+#define J1939_SA_MAX   0xFDu /* 0xFE null address, 0xFF global: not a source */
+#define J1939_PRIO_MAX 7u
+
+static int gk_format(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    if (strcmp(value, "raw") == 0)
+        st->g->format = SCENE_FMT_RAW;
+    else if (strcmp(value, "j1939") == 0)
+        st->g->format = SCENE_FMT_J1939;
+    else
+        return fail(st, "%s = '%.40s': want raw or j1939", k->name, value);
+    return 0;
+}
+
+static int gk_j1939_axis(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    static const char *const names[3] = {
+        [J1939_PITCH] = "pitch", [J1939_ROLL] = "roll", [J1939_YAW] = "yaw"};
+    for (unsigned a = 0; a < 3; a++)
+        if (strcmp(value, names[a]) == 0) {
+            st->g->j1939_axis = a;
+            return 0;
+        }
+    return fail(st, "%s = '%.40s': want pitch, roll or yaw", k->name, value);
+}
+
+/* j1939_sa and j1939_priority: integers within their field. */
+static int gk_j1939_uint(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    unsigned long long v = 0;
+    bool sa = k->arg == GK_J1939_SA;
+
+    if (get_uint(st, k, value, sa ? J1939_SA_MAX : J1939_PRIO_MAX, &v))
+        return -EINVAL;
+    if (sa)
+        st->g->j1939_sa = (unsigned)v;
+    else
+        st->g->j1939_priority = (unsigned)v;
+    return 0;
+}
+
 static const struct key_def scene_keys[SK_COUNT] = {
     [SK_NAME] = {"name", sk_name, 0},
     [SK_RATE] = {"rate", sk_rate, 0},
@@ -646,12 +695,17 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_NONLINEARITY] = {"nonlinearity", gk_nonlinearity, 0},
     [GK_GYRO_SCALE] = {"gyro_scale", gk_gyro_scale, 0},
     [GK_GYRO_OFF] = {"gyro_off", gk_gyro_off, 0},
+    [GK_FORMAT] = {"format", gk_format, 0},
+    [GK_J1939_AXIS] = {"j1939_axis", gk_j1939_axis, 0},
+    [GK_J1939_SA] = {"j1939_sa", gk_j1939_uint, GK_J1939_SA},
+    [GK_J1939_PRIORITY] = {"j1939_priority", gk_j1939_uint, GK_J1939_PRIORITY},
 };
 
 static const char scene_key_list[] = "name, rate, smpl_prd, duration, seed, end_id, bitrate";
 static const char gyro_key_list[] =
     "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, profile, b_generator, "
-    "temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, gyro_off";
+    "temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, gyro_off, "
+    "format, j1939_axis, j1939_sa, j1939_priority";
 
 /* ---- sections ---------------------------------------------------------------------- */
 
@@ -675,6 +729,8 @@ static void gyro_defaults(struct scene_gyro *g, size_t index, int line)
     g->sat_counts = DEFAULT_SAT_COUNTS;
     g->temp_c = DEFAULT_TEMP_C;
     g->gyro_scale = GYRO_SCALE_DEFAULT;
+    g->j1939_sa = J1939_DEFAULT_SA;
+    g->j1939_priority = J1939_ARI_PRIORITY;
     g->line = line;
 }
 
@@ -874,15 +930,91 @@ static int check_ids(struct parse_state *st)
     for (size_t i = 0; i < sc->ngyros; i++) {
         const struct scene_gyro *g = &sc->gyro[i];
         int line = st->gyro_key_line[i][GK_CAN_ID] ? st->gyro_key_line[i][GK_CAN_ID] : g->line;
+        if (g->format != SCENE_FMT_RAW)
+            continue;
         if (g->can_id == sc->end_id)
             return fail_at(st, line, "can_id: 0x%03X of [gyro %s] equals end_id",
                            (unsigned)g->can_id, g->name);
         for (size_t j = 0; j < i; j++)
-            if (sc->gyro[j].can_id == g->can_id)
+            if (sc->gyro[j].format == SCENE_FMT_RAW && sc->gyro[j].can_id == g->can_id)
                 return fail_at(st, line, "can_id: 0x%03X of [gyro %s] is already used by [gyro %s]",
                                (unsigned)g->can_id, g->name, sc->gyro[j].name);
     }
     return 0;
+}
+
+/* The j1939_* keys of gyro @i given without format = j1939: the line of the first, or 0. */
+static int stray_j1939_key(const struct parse_state *st, size_t i)
+{
+    static const enum gyro_key keys[] = {GK_J1939_AXIS, GK_J1939_SA, GK_J1939_PRIORITY};
+    for (size_t j = 0; j < sizeof keys / sizeof keys[0]; j++)
+        if (st->gyro_key_line[i][keys[j]])
+            return st->gyro_key_line[i][keys[j]];
+    return 0;
+}
+
+/* format = j1939: an axis, no can_id, one gyro per SA and axis, one priority per SA. */
+static int check_formats(struct parse_state *st)
+{
+    const struct scene *sc = st->sc;
+
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        const int *kl = st->gyro_key_line[i];
+        int stray = stray_j1939_key(st, i);
+        if (g->format != SCENE_FMT_J1939) {
+            if (stray)
+                return fail_at(st, stray, "[gyro %s]: j1939_* keys need format = j1939", g->name);
+            continue;
+        }
+        if (kl[GK_CAN_ID])
+            return fail_at(st, kl[GK_CAN_ID],
+                           "can_id: [gyro %s] has format = j1939, whose id is j1939_priority << 26 "
+                           "| 61482 << 8 | j1939_sa; leave can_id out",
+                           g->name);
+        if (!kl[GK_J1939_AXIS])
+            return fail_at(st, kl[GK_FORMAT],
+                           "[gyro %s]: format = j1939 needs j1939_axis "
+                           "(pitch, roll or yaw)",
+                           g->name);
+        for (size_t j = 0; j < i; j++) {
+            const struct scene_gyro *o = &sc->gyro[j];
+            if (o->format != SCENE_FMT_J1939 || o->j1939_sa != g->j1939_sa)
+                continue;
+            if (o->j1939_axis == g->j1939_axis)
+                return fail_at(st, kl[GK_J1939_AXIS],
+                               "j1939_axis: [gyro %s] and [gyro %s] both send this axis from "
+                               "j1939_sa 0x%02X",
+                               g->name, o->name, g->j1939_sa);
+            if (o->j1939_priority != g->j1939_priority)
+                return fail_at(st, kl[GK_J1939_PRIORITY] ? kl[GK_J1939_PRIORITY] : g->line,
+                               "j1939_priority: %u for [gyro %s] but %u for [gyro %s], which "
+                               "shares its ARI message (j1939_sa 0x%02X)",
+                               g->j1939_priority, g->name, o->j1939_priority, o->name, g->j1939_sa);
+        }
+    }
+    return 0;
+}
+
+size_t scene_ari_messages(const struct scene *sc, struct scene_ari *msg)
+{
+    size_t n = 0;
+
+    for (size_t i = 0; sc && msg && i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        size_t k = 0;
+        if (g->format != SCENE_FMT_J1939)
+            continue;
+        while (k < n && msg[k].sa != g->j1939_sa)
+            k++;
+        if (k == n) {
+            msg[n] = (struct scene_ari){
+                .sa = g->j1939_sa, .priority = g->j1939_priority, .gyro = {-1, -1, -1}};
+            n++;
+        }
+        msg[k].gyro[g->j1939_axis] = (int)i;
+    }
+    return n;
 }
 
 /* ---- entry points ------------------------------------------------------------------ */
@@ -938,7 +1070,7 @@ int scene_parse(const char *text, const char *origin, struct scene *sc, char *er
         st.failed = 0;
         fail_at(&st, ret, "syntax error: expected 'key = value' or '[section]'");
     }
-    if (!st.failed && check_timing(&st) == 0 && check_ids(&st) == 0)
+    if (!st.failed && check_timing(&st) == 0 && check_formats(&st) == 0 && check_ids(&st) == 0)
         check_temp_ramps(&st);
     if (st.failed) {
         copy_err(err, errsz, st.msg);
@@ -1035,7 +1167,7 @@ int scene_load(const char *path, struct scene *sc, char *err, size_t errsz)
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id)
 {
     for (size_t i = 0; sc && i < sc->ngyros; i++)
-        if (sc->gyro[i].can_id == can_id)
+        if (sc->gyro[i].format == SCENE_FMT_RAW && sc->gyro[i].can_id == can_id)
             return &sc->gyro[i];
     return NULL;
 }

@@ -36,6 +36,17 @@
  *   nonlinearity = 0.1 %FS          ; largest deviation from the best-fit line, of FS
  *   gyro_scale   = 0x0800           ; GYRO_SCALE register, 0x0800 = x1.0 (default)
  *   gyro_off     = 12 LSB           ; GYRO_OFF register, 0.018315 deg/s per LSB (default 0)
+ *   format         = raw            ; raw (the raw-mirror frame, default) or j1939 (ARI)
+ *   j1939_axis     = yaw            ; format = j1939: pitch, roll or yaw (required)
+ *   j1939_sa       = 0x80           ; format = j1939: source address 0..0xFD (default 0x80)
+ *   j1939_priority = 3              ; format = j1939: 0..7 (default 3, the ARI default)
+ *
+ * J1939 ARI (format = j1939, j1939.h): the gyros with the same j1939_sa share one ARI
+ * message (29-bit id j1939_priority << 26 | 61482 << 8 | j1939_sa), one axis each (the
+ * others sent as not available, FOM 3); one ARI per internal sample, so the scene's rate
+ * is the ARI rate (the PGN's nominal period is 10 ms = 100 Hz; other rates are sent as
+ * asked). Checks: the j1939_* keys only with format = j1939; j1939_axis required there;
+ * no can_id there (the id is the J1939 one); one gyro per SA and axis; one priority per SA.
  *
  * The device error keys are optional and neutral when absent (sim/adis.h has the model
  * and its order: errors on the physical rate, tempco, SENS_AVG, GYRO_SCALE, GYRO_OFF,
@@ -89,10 +100,16 @@ enum scene_b_generator {
     SCENE_B_KASDIN, /* Kasdin's 1/f (flicker) generator */
 };
 
+/** What a gyro's samples are sent as. */
+enum scene_format {
+    SCENE_FMT_RAW = 0, /* the raw-register mirror frame, one per gyro (frame.h) */
+    SCENE_FMT_J1939,   /* SAE J1939 ARI, one message per source address (j1939.h) */
+};
+
 /** One gyro of a scene. */
 struct scene_gyro {
     char name[SCENE_NAME_MAX];
-    uint32_t can_id;         /* 11-bit */
+    uint32_t can_id;         /* 11-bit (raw format; unused by format = j1939) */
     unsigned range_code;     /* FRAME_RANGE_80/160/320 */
     double lsb_dps;          /* GYRO_OUT LSB, deg/s */
     int sat_counts;          /* saturation limit, LSB (1..8191) */
@@ -114,6 +131,11 @@ struct scene_gyro {
     double nonlinearity;       /* fraction of full scale */
     unsigned gyro_scale;       /* GYRO_SCALE register, default 0x0800 (x1.0) */
     int gyro_off;              /* GYRO_OFF register, LSB, default 0 */
+    /* output format (bench/frame.h, bench/j1939.h) */
+    enum scene_format format; /* SCENE_FMT_RAW (default) or SCENE_FMT_J1939 */
+    unsigned j1939_axis;      /* J1939_PITCH/ROLL/YAW (format = j1939) */
+    unsigned j1939_sa;        /* source address, default 0x80 */
+    unsigned j1939_priority;  /* 0..7, default 3 */
 };
 
 /** A whole scene. */
@@ -162,7 +184,20 @@ int scene_parse(const char *text, const char *origin, struct scene *sc, char *er
 /** scene_find_gyro_name() - the gyro with this name, or NULL. */
 const struct scene_gyro *scene_find_gyro_name(const struct scene *sc, const char *name);
 
-/** scene_find_gyro() - the gyro with this CAN id, or NULL. */
+/** One J1939 ARI message of a scene: a source address and its gyro per axis. */
+struct scene_ari {
+    unsigned sa, priority;
+    int gyro[3]; /* index of the gyro of J1939_PITCH/ROLL/YAW, -1 when none */
+};
+
+/**
+ * scene_ari_messages() - the ARI messages of the scene's format = j1939 gyros, one per
+ * distinct j1939_sa, in the order of their first gyro, into @msg (SCENE_MAX_GYROS long).
+ * Return: how many (0 when no gyro is j1939, or @sc or @msg is NULL).
+ */
+size_t scene_ari_messages(const struct scene *sc, struct scene_ari *msg);
+
+/** scene_find_gyro() - the raw-format gyro with this CAN id, or NULL. */
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id);
 
 #endif

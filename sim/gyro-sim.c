@@ -12,6 +12,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <linux/can.h>
 #include <inttypes.h>
 #include <math.h>
 #include <signal.h>
@@ -207,26 +208,28 @@ static int parse_args(int argc, char **argv, struct config *cf)
     return 0;
 }
 
-static int sink_log(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k)
+static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    struct canlog_frame f = {.kind = CANLOG_DATA, .can_id = id, .len = FRAME_DLC};
+    struct canlog_frame f = {
+        .kind = CANLOG_DATA, .can_id = fr->id, .extended = fr->extended, .len = fr->len};
     char line[CANLOG_LINE_MAX];
     long double t = (long double)s->t0 + (long double)k * (long double)s->tau0;
 
     f.sec = (uint64_t)floorl(t);
     f.nsec = (uint32_t)((t - floorl(t)) * 1e6L) * 1000u;
     snprintf(f.iface, sizeof f.iface, "%s", s->log_iface);
-    memcpy(f.data, data, FRAME_DLC);
+    memcpy(f.data, fr->data, fr->len);
     int n = canlog_format(&f, line, sizeof line);
     if (n < 0)
         return n;
     return fwrite(line, 1, (size_t)n, s->log) == (size_t)n ? 0 : -EIO;
 }
 
-static int sink_put(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k)
+static int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    int err = s->log ? sink_log(s, id, data, k)
-                     : cansock_send(s->fd, id, data, FRAME_DLC, SEND_TIMEOUT_MS, &s->retries);
+    uint32_t id = fr->id | (fr->extended ? CAN_EFF_FLAG : 0u);
+    int err = s->log ? sink_log(s, fr, k)
+                     : cansock_send(s->fd, id, fr->data, fr->len, SEND_TIMEOUT_MS, &s->retries);
     if (!err)
         s->frames++;
     return err;
@@ -266,24 +269,26 @@ static FILE *open_truth(const char *path)
 static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
                struct pacing *pc, FILE *truth)
 {
-    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    struct simrun_frame fr[SCENE_MAX_GYROS];
+    size_t nfr = 0;
     int err = 0;
 
     pacing_init(pc, sc->tau0_s / (cf->speed > 0 ? cf->speed : 1.0));
-    for (uint64_t k = 0; !stop_flag && simrun_step(r, out, NULL) == 0; k++) {
+    for (uint64_t k = 0; !stop_flag && simrun_step_frames(r, fr, &nfr) == 0; k++) {
         if (!s->log && !cf->fast)
             while (pacing_wait(pc, k) == -EINTR && !stop_flag)
                 ;
-        for (size_t i = 0; i < sc->ngyros && !err; i++)
-            err = sink_put(s, sc->gyro[i].can_id, out[i], k);
+        for (size_t i = 0; i < nfr && !err; i++)
+            err = sink_put(s, &fr[i], k);
         if (!err)
             err = truth_put(truth, sc, r, k);
         if (err)
             return err;
     }
     if (!cf->no_end) {
-        simrun_end_frame(r, out[0]);
-        err = sink_put(s, sc->end_id, out[0], simrun_index(r));
+        fr[0] = (struct simrun_frame){.id = sc->end_id, .len = FRAME_DLC};
+        simrun_end_frame(r, fr[0].data);
+        err = sink_put(s, &fr[0], simrun_index(r));
     }
     return err;
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "adis.h"
+#include "j1939.h"
 #include "noise.h"
 #include "profile.h"
 
@@ -27,6 +28,8 @@ struct simrun {
     uint64_t index;
     bool truth;
     struct simrun_gyro g[SCENE_MAX_GYROS];
+    size_t nari; /* J1939 ARI messages (scene_ari_messages()) */
+    struct scene_ari ari[SCENE_MAX_GYROS];
 };
 
 static int parts_init(struct simrun_gyro *g)
@@ -107,6 +110,7 @@ struct simrun *simrun_create(const struct scene *sc, uint64_t seed, bool truth, 
         return NULL;
     r->sc = sc;
     r->truth = truth;
+    r->nari = scene_ari_messages(sc, r->ari);
     for (unsigned i = 0; i < sc->ngyros && !err; i++) {
         err = gyro_init(&r->g[i], sc, i, seed);
         if (!err)
@@ -184,6 +188,66 @@ int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t)
 uint64_t simrun_index(const struct simrun *r)
 {
     return r->index;
+}
+
+double simrun_ari_latency_ms(unsigned filter_m, double tau0_s)
+{
+    return 1e3 * (double)(1u << filter_m) * tau0_s;
+}
+
+/* FOM of a device sample: 2 over range, 1 EA for another reason, else 0. */
+static uint8_t ari_fom(const struct frame_raw *f)
+{
+    if (f->status & FRAME_ST_OVER_RANGE)
+        return J1939_FOM_ERROR;
+    return (f->gyro_out & FRAME_WORD_EA) ? J1939_FOM_DEGRADED : J1939_FOM_OK;
+}
+
+/* ARI message @m of the sample whose device fields are @raw. */
+static void ari_frame(const struct simrun *r, const struct scene_ari *m,
+                      const struct frame_raw *raw, struct simrun_frame *fr)
+{
+    struct j1939_ari a = {.latency_ms = 0.0};
+
+    for (int ax = 0; ax < 3; ax++) {
+        int i = m->gyro[ax];
+        if (i < 0) {
+            a.fom[ax] = J1939_FOM_NA;
+            continue;
+        }
+        const struct scene_gyro *sg = &r->sc->gyro[i];
+        double lat = simrun_ari_latency_ms(sg->filter_m, r->sc->tau0_s);
+        a.has[ax] = true;
+        a.rate_dps[ax] = frame_gyro_counts(raw[i].gyro_out) * sg->lsb_dps;
+        a.fom[ax] = ari_fom(&raw[i]);
+        if (lat > a.latency_ms)
+            a.latency_ms = lat;
+    }
+    fr->id = j1939_id(m->priority, J1939_PGN_ARI, m->sa);
+    fr->extended = true;
+    fr->len = J1939_DLC;
+    (void)j1939_ari_encode(&a, fr->data); /* rates finite, FOMs 0..2: cannot fail */
+}
+
+int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n)
+{
+    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    struct frame_raw raw[SCENE_MAX_GYROS];
+    int err = simrun_step(r, out, raw);
+
+    *n = 0;
+    if (err)
+        return err;
+    for (size_t i = 0; i < r->sc->ngyros; i++) {
+        if (r->sc->gyro[i].format != SCENE_FMT_RAW)
+            continue;
+        fr[*n] = (struct simrun_frame){.id = r->sc->gyro[i].can_id, .len = FRAME_DLC};
+        memcpy(fr[*n].data, out[i], FRAME_DLC);
+        (*n)++;
+    }
+    for (size_t k = 0; k < r->nari; k++)
+        ari_frame(r, &r->ari[k], raw, &fr[(*n)++]);
+    return 0;
 }
 
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC])

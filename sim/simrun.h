@@ -1,6 +1,7 @@
 /*
  * simrun.h - one simulated run of a scene: per gyro a noise generator (noise.h) and a
- * device (adis.h), stepped sample by sample into encoded raw-mirror frames.
+ * device (adis.h), stepped sample by sample into encoded raw-mirror frames (or, for
+ * format = j1939 gyros, J1939 ARI messages: simrun_step_frames()).
  *
  * Pure: no clock, no socket, no file. gyro-sim adds pacing and the output; tests step it
  * directly. The same scene and seed always give the same frames, byte for byte.
@@ -57,6 +58,35 @@ int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 
 /** simrun_index() - samples produced so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
+
+#define SIMRUN_FRAME_MAX 64 /* payload bytes of the longest frame a run sends */
+
+/** One frame to send. */
+struct simrun_frame {
+    uint32_t id;   /* 11-bit, or 29-bit when extended */
+    bool extended; /* 29-bit id (J1939) */
+    uint8_t len;   /* payload bytes */
+    uint8_t data[SIMRUN_FRAME_MAX];
+};
+
+/**
+ * simrun_step_frames() - simrun_step(), then the sample's frames in @fr (SCENE_MAX_GYROS
+ * long; *@n of them): one raw-mirror frame per format = raw gyro (gyro order), then one
+ * J1939 ARI per source address (scene_ari_messages() order). ARI content per axis: the
+ * rate GYRO_OUT counts x LSB in deg/s, re-quantized by the encoder to 1/128 deg/s; FOM 2
+ * when the sample is over range (STATUS bit 4; the encoder also sends 2 beyond +-250
+ * deg/s), 1 when EA is set for another reason (any other STATUS bit), else 0; axes of no
+ * gyro: not available (0xFFFF, FOM 3). Latency (SPN 4989), the model's, not a
+ * measurement: the SENS_AVG group delay of the device model, two cascaded boxcars of 2^M
+ * taps, (2^M - 1) tau0, plus one internal sample period tau0 for the register update
+ * the host reads (2^M tau0 in all: 10 ms at 100 Hz, M = 0), the largest of the message's
+ * gyros, clamped to 125 ms by the encoder.
+ * Return: 0, or -ENODATA once sc->samples samples have been produced.
+ */
+int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n);
+
+/** simrun_ari_latency_ms() - the latency sent for a gyro of filter M at @tau0_s, ms. */
+double simrun_ari_latency_ms(unsigned filter_m, double tau0_s);
 
 /** simrun_end_frame() - the end-of-run payload (id sc->end_id) for the samples produced. */
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC]);
