@@ -144,11 +144,19 @@ static double ts_diff(const struct timespec *a, const struct timespec *b)
     return (double)(a->tv_sec - b->tv_sec) + 1e-9 * (double)(a->tv_nsec - b->tv_nsec);
 }
 
-/* A late ARI frame after a gap: the last sample moves to the first missing slot. */
+/*
+ * A late ARI frame after a gap: the frames since the gap fill its slots in arrival order
+ * from the first (the first of them moves there from its time position), the slots not
+ * taken back stay missing at the end of the gap.
+ */
 static void ari_reclaim(struct stream_gyro *g, int16_t v)
 {
-    g->counts[g->n - 1 - g->pending] = g->counts[g->n - 1];
-    g->counts[g->n - 1] = v;
+    if (g->gap_late == 0) {
+        g->counts[g->gap_at] = g->counts[g->n - 1];
+        g->counts[g->n - 1] = AVAR_MISSING;
+    }
+    g->gap_late++;
+    g->counts[g->gap_at + g->gap_late] = v;
     g->pending--;
     g->lost--;
     g->lost_by_time--;
@@ -168,7 +176,7 @@ static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j193
 
     if (ts && p > 0.0 && g->frames > 0) {
         double dt = ts_diff(ts, &g->last_ts);
-        if (dt < 0.5 * p && g->pending && g->n > g->pending) {
+        if (dt < 0.5 * p && g->pending) {
             g->last_ts = *ts;
             g->fom_seen |= 1u << a->fom[ax];
             ari_reclaim(g, a->fom[ax] == J1939_FOM_ERROR ? AVAR_MISSING : v);
@@ -192,6 +200,8 @@ static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j193
         g->lost += gap - 1;
         g->lost_by_time += gap - 1;
         g->pending = gap - 1;
+        g->gap_at = g->n - (gap - 1);
+        g->gap_late = 0;
     }
     g->frames++;
     g->fom_seen |= 1u << a->fom[ax];

@@ -26,8 +26,9 @@
  * lost_by_time). A paced sender with absolute deadlines (gyro-sim) catches up after a
  * stall with frames back to back: each frame that follows such a gap within 0.5 period
  * of the previous one is a late sample, not a new position: it takes back one missing
- * slot (late; lost and lost_by_time go down by one), the samples since the gap moving
- * up one place - no value is ever invented. A gap of < 1.5 periods is never a loss.
+ * slot (late; lost and lost_by_time go down by one), the frames since the gap filling
+ * its slots in arrival order from the first, the slots not taken back staying missing at
+ * its end - no value is ever invented. A gap of < 1.5 periods is never a loss.
  * Without receive times (ts NULL) only the end-of-run count finds losses.
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
@@ -66,6 +67,8 @@ struct stream_gyro {
     uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
     uint64_t late;                 /* ARI: late frames that took a missing slot back */
     uint64_t pending;              /* ARI: missing slots of the last gap, reclaimable */
+    size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
+    uint64_t gap_late;             /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
     int16_t *counts;     /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;

@@ -20,6 +20,7 @@
 #include "adis.h"
 #include "analyze.h"
 #include "avar.h"
+#include "j1939.h"
 #include "noise.h"
 #include "terms.h"
 
@@ -31,9 +32,9 @@
 #define N_QUICK  30720u
 #define N_RECORD 32768u
 
-/* n counts of the terms in @mask with coefficients @coef (and a constant bias). */
-static int16_t *make_record(unsigned mask, const double coef[TERM_COUNT], double bias,
-                            uint64_t seed, size_t n)
+/* n rates (deg/s) of the terms in @mask with coefficients @coef (and a constant bias). */
+static double *make_rates(unsigned mask, const double coef[TERM_COUNT], double bias, uint64_t seed,
+                          size_t n)
 {
     struct noise_params np = {.tau0_s = TAU0,
                               .record_samples = n,
@@ -44,11 +45,19 @@ static int16_t *make_record(unsigned mask, const double coef[TERM_COUNT], double
     struct noise *g = noise_create(&np, seed, 0);
     assert_non_null(g);
     double *rate = malloc(n * sizeof *rate);
-    int16_t *c = malloc(n * sizeof *c);
     assert_non_null(rate);
-    assert_non_null(c);
     noise_fill(g, rate, n);
     noise_destroy(g);
+    return rate;
+}
+
+/* n counts of the terms in @mask with coefficients @coef (and a constant bias). */
+static int16_t *make_record(unsigned mask, const double coef[TERM_COUNT], double bias,
+                            uint64_t seed, size_t n)
+{
+    double *rate = make_rates(mask, coef, bias, seed, n);
+    int16_t *c = malloc(n * sizeof *c);
+    assert_non_null(c);
     for (size_t i = 0; i < n; i++) {
         int over;
         int v = adis_quantize(rate[i], LSB, SAT, &over);
@@ -162,6 +171,42 @@ static void test_analyze_effective_n_formula(void **state)
     assert_true(strcmp(verdict_name(VERDICT_FAIL), "fail") == 0);
     assert_true(strcmp(verdict_name(VERDICT_UNIDENTIFIABLE), "unidentifiable") == 0);
     assert_true(strcmp(verdict_name(VERDICT_NONE), "none") == 0);
+}
+
+/*
+ * A J1939 ARI record: device counts of the +-80 deg/s range (0.01832 deg/s) re-quantized to
+ * 1/128 deg/s. N_eff carries both roundings, sqrt(N^2 + (0.01832^2 + (1/128)^2) tau0 / 12),
+ * and the bootstrap replicas go through both quantizers: N passes. N = 0.003 deg/sqrt(s)
+ * is 2.6 device LSB per sample (dithered), so the roundings are 7 % of N_eff^2 here.
+ */
+static void test_analyze_j1939_requantized_record(void **state)
+{
+    (void)state;
+    const double dlsb = 0.01832, n_inj = 0.003;
+    const double coef[TERM_COUNT] = {[TERM_N] = n_inj};
+    double *rate = make_rates(BIT(N), coef, 0.0, 17, N_RECORD);
+    int16_t *c = malloc(N_RECORD * sizeof *c);
+    assert_non_null(c);
+    for (size_t i = 0; i < N_RECORD; i++) {
+        int over;
+        int v = adis_quantize(rate[i], dlsb, SAT, &over);
+        c[i] = j1939_rate_counts(j1939_rate_raw(v * dlsb));
+    }
+    struct analyze_record rec = {
+        .counts = c, .n = N_RECORD, .lsb = J1939_RATE_LSB_DPS, .tau0 = TAU0, .device_lsb = dlsb};
+    struct analyze_options o = options(BIT(N), 100, 3);
+    assert_int_equal(analyze_record(&rec, &o, coef, &res), 0);
+    double q2 = (dlsb * dlsb + J1939_RATE_LSB_DPS * J1939_RATE_LSB_DPS) * TAU0 / 12.0;
+    const struct analyze_term *t = &res.term[TERM_N];
+    print_message("ARI record: N estimate %.6g [%.6g, %.6g], N_eff %.6g\n", t->estimate, t->lo,
+                  t->hi, t->effective);
+    assert_rel(t->effective, sqrt(n_inj * n_inj + q2), 1e-15);
+    assert_int_equal(t->verdict, VERDICT_PASS);
+    /* a negative or non-finite device LSB is not a record */
+    rec.device_lsb = -1.0;
+    assert_int_equal(analyze_record(&rec, &o, coef, &res), -EINVAL);
+    free(rate);
+    free(c);
 }
 
 static void test_analyze_constant_record(void **state)
@@ -366,6 +411,7 @@ int main(void)
         cmocka_unit_test(test_analyze_doubled_injected_fails),
         cmocka_unit_test(test_analyze_no_injected_no_verdict),
         cmocka_unit_test(test_analyze_effective_n_formula),
+        cmocka_unit_test(test_analyze_j1939_requantized_record),
         cmocka_unit_test(test_analyze_constant_record),
         cmocka_unit_test(test_analyze_all_missing_and_short),
         cmocka_unit_test(test_analyze_lost_stretches),

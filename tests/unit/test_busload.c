@@ -334,6 +334,29 @@ static void test_busload_bad_arguments(void **state)
     assert_string_equal(msg, "bus loa");
 }
 
+/* J1939 gyros of one SA share one 29-bit ARI (160 bits worst case); raw gyros 135 each. */
+static void test_busload_j1939_ari(void **state)
+{
+    struct scene sc;
+    struct busload_result r;
+    (void)state;
+
+    load_scene("[scene]\nrate = 100 Hz\nduration = 100 s\n"
+               "[gyro P]\nformat = j1939\nj1939_axis = pitch\n"
+               "[gyro R]\nformat = j1939\nj1939_axis = roll\n"
+               "[gyro Y]\nformat = j1939\nj1939_axis = yaw\nj1939_sa = 0x81\n"
+               "[gyro X]\n",
+               &sc);
+    assert_int_equal(busload_scene(&sc, 250e3, &r), 0);
+    assert_int_equal(r.ngyros, 4);
+    assert_int_equal(r.frames_per_period, 3);
+    assert_abs(r.period_bits, 2 * 160 + 135, 0);
+    assert_abs(r.frames_per_s, 300.0, 1e-9);
+    assert_abs(r.bits_per_s, 100.0 * 455, 1e-6);
+    assert_abs(r.load, 100.0 * 455 / 250e3, 1e-15);
+    assert_abs(r.max_rate_hz, 0.8 * 250e3 / 455, 1e-9);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_busload_limit_boundary),
         cmocka_unit_test(test_busload_smpl_prd_suggestion),
         cmocka_unit_test(test_busload_bad_arguments),
+        cmocka_unit_test(test_busload_j1939_ari),
     };
     return cmocka_run_group_tests_name("busload", tests, NULL, NULL);
 }

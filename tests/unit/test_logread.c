@@ -10,12 +10,14 @@
 #include "avar.h"
 #include "canlog.h"
 #include "frame.h"
+#include "j1939.h"
 #include "logread.h"
 #include "scene.h"
 #include "simrun.h"
 #include "stream.h"
 
 #include <errno.h>
+#include <linux/can.h>
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -397,9 +399,45 @@ static void test_logread_gyro_sim_log_round_trips(void **state)
     stream_free(&direct);
 }
 
+/* candump -L lines of J1939 ARI (29-bit ids, 8 hex digits) decoded per axis, with a gap
+ * found from the log's timestamps and the end-of-run shortfall. */
+static void test_logread_candump_ari_lines(void **state)
+{
+    static const char text[] =
+        "(1000.000000) vcan0 0CF02A80#FFFFFFFF4083CF0A\n" /* j1939.h's example: yaw 12.5 */
+        "(1000.010000) vcan0 0CF02A80#FFFFFFFFFF7CCF0A\n" /* yaw -0.0078125: 0x7CFF */
+        "(1000.040000) vcan0 18F02A80#FFFFFFFF007DCF0A\n" /* 3 periods later, priority 6 */
+        "(1000.040100) vcan0 0CF02A81#FFFFFFFF007DCF0A\n" /* another SA: foreign */
+        "(1000.050000) vcan0 24F#4501060000000000\n";     /* end of run, CRC wrong */
+    const uint32_t ids[] = {CAN_EFF_FLAG | 0x0CF02A80u};
+    struct stream st;
+    struct logread_stats ls;
+    char err[256] = "";
+    (void)state;
+
+    assert_int_equal(stream_init(&st, ids, 1, END, 100), 0);
+    assert_int_equal(stream_set_ari(&st, 0, J1939_YAW), 0);
+    st.ari_period_s = 0.01;
+    assert_int_equal(read_text(text, sizeof text - 1, &st, &ls, err, sizeof err), 0);
+    assert_int_equal(ls.frames, 5);
+    const struct stream_gyro *g = &st.g[0];
+    assert_int_equal(g->n, 5);
+    assert_int_equal(g->counts[0], 1600);
+    assert_int_equal(g->counts[1], -1);
+    assert_int_equal(g->counts[2], AVAR_MISSING);
+    assert_int_equal(g->counts[3], AVAR_MISSING);
+    assert_int_equal(g->counts[4], 0);
+    assert_int_equal(g->lost, 2);
+    assert_int_equal(g->lost_by_time, 2);
+    assert_int_equal(st.foreign, 2); /* SA 0x81, and the end frame with a bad CRC */
+    assert_false(st.ended);
+    stream_free(&st);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_logread_candump_ari_lines),
         cmocka_unit_test(test_logread_frames_fed),
         cmocka_unit_test(test_logread_skipped_lines),
         cmocka_unit_test(test_logread_fd_error_remote_counted),

@@ -7,6 +7,7 @@
  */
 #include "testutil.h"
 
+#include "j1939.h"
 #include "scene.h"
 #include "frame.h"
 
@@ -495,6 +496,21 @@ static const struct bad bad_scenes[] = {
     {HDR GX "gyro_off = nan LSB\n", 6, "gyro_off"},                     /* NaN */
     {HDR GX "gyro_off = 1 LSB\ngyro_off = 2 LSB\n", 7, "gyro_off"},     /* duplicated */
     {HDR "scale_error = 1 %\n" GX, 4, "scale_error"},                   /* not a scene key */
+    /* output format keys */
+    {HDR GX "format = J1939\n", 6, "format"},                           /* case-sensitive */
+    {HDR GX "format = fd\n", 6, "format"},                              /* unknown format */
+    {HDR GX "format = j1939\n", 6, "j1939_axis"},                       /* axis required */
+    {HDR GX "format = j1939\nj1939_axis = heading\n", 7, "j1939_axis"}, /* unknown axis */
+    {HDR GX "format = j1939\nj1939_axis = yaw\nj1939_sa = 0xFE\n", 8, "j1939_sa"}, /* null */
+    {HDR GX "format = j1939\nj1939_axis = yaw\nj1939_priority = 8\n", 8, "j1939_priority"},
+    {HDR GX "j1939_axis = yaw\n", 6, "format = j1939"},              /* axis of a raw gyro */
+    {HDR GX "format = raw\nj1939_sa = 0x81\n", 7, "format = j1939"}, /* SA of a raw gyro */
+    {HDR GX "can_id = 0x260\nformat = j1939\nj1939_axis = yaw\n", 6, "can_id"}, /* no can_id */
+    {HDR GX "format = j1939\nj1939_axis = yaw\n[gyro Y]\nformat = j1939\nj1939_axis = yaw\n", 10,
+     "j1939_axis"}, /* two yaws from SA 0x80 */
+    {HDR GX "format = j1939\nj1939_axis = yaw\n[gyro Y]\nformat = j1939\nj1939_axis = roll\n"
+            "j1939_priority = 6\n",
+     11, "j1939_priority"}, /* one ARI, two priorities */
 };
 
 static void check_bad(size_t i, const struct bad *b)
@@ -520,6 +536,44 @@ static void test_scene_bad_catalogue_is_einval_with_line_and_key(void **state)
     (void)state;
     for (size_t i = 0; i < sizeof bad_scenes / sizeof bad_scenes[0]; i++)
         check_bad(i, &bad_scenes[i]);
+}
+
+/* format = j1939: defaults, ARI grouping by SA, and raw ids free of the j1939 gyros'. */
+static void test_scene_j1939_keys_and_ari_messages(void **state)
+{
+    struct scene sc;
+    struct scene_ari m[SCENE_MAX_GYROS];
+    (void)state;
+
+    expect_ok(HDR "[gyro P]\nformat = j1939\nj1939_axis = pitch\n"
+                  "[gyro R]\nformat = raw\ncan_id = 0x250\n"
+                  "[gyro Y]\nformat = j1939\nj1939_axis = yaw\n"
+                  "[gyro Z]\nformat = j1939\nj1939_axis = yaw\nj1939_sa = 0x2A\n"
+                  "j1939_priority = 6\n"
+                  "[gyro Q]\ncan_id = 0x251\n",
+              &sc);
+    assert_int_equal(sc.gyro[0].format, SCENE_FMT_J1939);
+    assert_int_equal(sc.gyro[0].j1939_axis, J1939_PITCH);
+    assert_int_equal(sc.gyro[0].j1939_sa, 0x80);
+    assert_int_equal(sc.gyro[0].j1939_priority, J1939_ARI_PRIORITY);
+    assert_int_equal(sc.gyro[1].format, SCENE_FMT_RAW);
+    assert_int_equal(sc.gyro[4].format, SCENE_FMT_RAW); /* the default */
+    assert_int_equal(sc.gyro[3].j1939_sa, 0x2A);
+    assert_int_equal(sc.gyro[3].j1939_priority, 6);
+    assert_int_equal(scene_ari_messages(&sc, m), 2);
+    assert_int_equal(m[0].sa, 0x80);
+    assert_int_equal(m[0].priority, 3);
+    assert_int_equal(m[0].gyro[J1939_PITCH], 0);
+    assert_int_equal(m[0].gyro[J1939_ROLL], -1);
+    assert_int_equal(m[0].gyro[J1939_YAW], 2);
+    assert_int_equal(m[1].sa, 0x2A);
+    assert_int_equal(m[1].priority, 6);
+    assert_int_equal(m[1].gyro[J1939_YAW], 3);
+    /* raw lookups see raw gyros only: gyro P's default 0x250 belongs to gyro R */
+    assert_ptr_equal(scene_find_gyro(&sc, 0x250), &sc.gyro[1]);
+    assert_ptr_equal(scene_find_gyro(&sc, 0x251), &sc.gyro[4]);
+    assert_null(scene_find_gyro(&sc, 0x252));
+    assert_int_equal(scene_ari_messages(NULL, m), 0);
 }
 
 static void test_scene_seventeen_gyros_rejected(void **state)
@@ -645,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_scene_device_error_keys),
         cmocka_unit_test(test_scene_ini_syntax_variants),
         cmocka_unit_test(test_scene_bad_catalogue_is_einval_with_line_and_key),
+        cmocka_unit_test(test_scene_j1939_keys_and_ari_messages),
         cmocka_unit_test(test_scene_seventeen_gyros_rejected),
         cmocka_unit_test(test_scene_long_line_rejected),
         cmocka_unit_test(test_scene_long_profile_rejected),

@@ -3,11 +3,13 @@
  * byte-identical frames and another seed different ones, every gyro's frames carry its
  * own id's CRC, the sequence counter counts and wraps, the run ends after the scene's
  * samples, the end-of-run frame, exact counts for noise-free scenes (bias only, no terms,
- * saturation), and gyros as independent streams.
+ * saturation), and gyros as independent streams; J1939 ARI frames (simrun_step_frames):
+ * exact bytes of a noise-free scene, and the ARI of a noisy run against its device fields.
  */
 #include "testutil.h"
 
 #include "frame.h"
+#include "j1939.h"
 #include "scene.h"
 #include "simrun.h"
 
@@ -310,6 +312,81 @@ static void test_simrun_create_rejects(void **state)
     simrun_destroy(NULL);
 }
 
+/* A noise-free ARI: pitch 12.5 deg/s, yaw -300 deg/s (beyond the ARI's +-250), one raw gyro. */
+static void test_simrun_ari_bytes_exact(void **state)
+{
+    struct scene sc;
+    struct simrun_frame fr[SCENE_MAX_GYROS];
+    size_t n = 0;
+    (void)state;
+
+    parse(HDR "[gyro P]\nformat = j1939\nj1939_axis = pitch\nprofile = constant 12.5 deg/s\n"
+              "[gyro Y]\nformat = j1939\nj1939_axis = yaw\nfilter = 2\n"
+              "profile = constant -300 deg/s\n"
+              "[gyro R]\nprofile = constant 1 deg/s\n",
+          &sc);
+    struct simrun *r = create(&sc, 1);
+    assert_int_equal(simrun_step_frames(r, fr, &n), 0);
+    assert_int_equal(n, 2);
+    /* the raw gyro's frame first, on its default id 0x250 + 2 */
+    assert_int_equal(fr[0].id, 0x252);
+    assert_false(fr[0].extended);
+    assert_int_equal(fr[0].len, FRAME_DLC);
+    /* pitch: 171 LSB x 0.07326 = 12.52746 deg/s -> round(262.52746 x 128) = 33604 = 0x8344;
+       roll absent 0xFFFF; yaw -4095 LSB = -299.999 deg/s -> clamped 0x0000, FOM 2;
+       byte 7 = 11b (unused) 10b (yaw FOM 2) 11b (roll n/a) 00b (pitch ok) = 0xEC;
+       latency: yaw's 2^2 x 10 ms = 40 ms -> 80 = 0x50 */
+    const uint8_t want[J1939_DLC] = {0x44, 0x83, 0xFF, 0xFF, 0x00, 0x00, 0xEC, 0x50};
+    assert_int_equal(fr[1].id, 0x0CF02A80u);
+    assert_true(fr[1].extended);
+    assert_int_equal(fr[1].len, J1939_DLC);
+    assert_memory_equal(fr[1].data, want, J1939_DLC);
+    assert_abs(simrun_ari_latency_ms(2, 0.01), 40.0, 1e-12);
+    simrun_destroy(r);
+}
+
+/* Every ARI of a noisy run carries j1939_rate_raw(counts x lsb) of the same seed's device. */
+static void test_simrun_ari_matches_device(void **state)
+{
+    struct scene sc;
+    struct simrun_frame fr[SCENE_MAX_GYROS];
+    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    struct frame_raw raw[SCENE_MAX_GYROS];
+    size_t n = 0;
+    (void)state;
+
+    parse(HDR "[gyro A]\nformat = j1939\nj1939_axis = roll\nj1939_sa = 0x10\nj1939_priority = 6\n"
+              "N = 2 deg/sqrt(s)\n"
+              "profile = sine 200 deg/s 1 Hz\n"
+              "[gyro B]\nformat = j1939\nj1939_axis = yaw\nj1939_sa = 0x10\nj1939_priority = 6\n"
+              "N = 0.05 deg/sqrt(s)\n",
+          &sc);
+    struct simrun *a = create(&sc, 5), *b = create(&sc, 5);
+    unsigned clamped = 0;
+    for (uint64_t k = 0; k < sc.samples; k++) {
+        assert_int_equal(simrun_step_frames(a, fr, &n), 0);
+        assert_int_equal(simrun_step(b, out, raw), 0);
+        assert_int_equal(n, 1);
+        assert_int_equal(fr[0].id, j1939_id(6, J1939_PGN_ARI, 0x10));
+        struct j1939_ari got;
+        assert_int_equal(j1939_ari_decode(fr[0].data, fr[0].len, &got), 0);
+        assert_false(got.has[J1939_PITCH]);
+        for (int ax = J1939_ROLL; ax <= J1939_YAW; ax++) {
+            const struct frame_raw *f = &raw[ax - J1939_ROLL];
+            double dps = frame_gyro_counts(f->gyro_out) * sc.gyro[ax - J1939_ROLL].lsb_dps;
+            uint16_t w = (uint16_t)(fr[0].data[2 * ax] | fr[0].data[2 * ax + 1] << 8);
+            assert_int_equal(w, j1939_rate_raw(dps));
+            assert_int_equal(got.fom[ax], fabs(dps) > 250.0 ? J1939_FOM_ERROR : J1939_FOM_OK);
+            clamped += fabs(dps) > 250.0;
+        }
+        assert_int_equal(fr[0].data[7], 20); /* 10 ms at M = 0 */
+    }
+    assert_true(clamped > 0); /* the 200 deg/s sine with 20 deg/s noise crosses 250 */
+    assert_int_equal(simrun_step_frames(a, fr, &n), -ENODATA);
+    simrun_destroy(a);
+    simrun_destroy(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -323,6 +400,8 @@ int main(void)
         cmocka_unit_test(test_simrun_saturation),
         cmocka_unit_test(test_simrun_gyros_independent),
         cmocka_unit_test(test_simrun_create_rejects),
+        cmocka_unit_test(test_simrun_ari_bytes_exact),
+        cmocka_unit_test(test_simrun_ari_matches_device),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("simrun", tests, NULL, NULL);

@@ -3,17 +3,20 @@
  * kind, sequence gaps (wrap 255 -> 0 included) stored as AVAR_MISSING at the right
  * positions, duplicates, the first-frame rule (seq_starts_at_zero), saturated and stale
  * samples, the end-of-run shortfall, the max_samples bound, stream_init's checks,
- * stream_complete, exact stored values, and a seeded property test with random drops.
+ * stream_complete, exact stored values, and a seeded property test with random drops;
+ * J1939 ARI: decoding per axis, losses by receive time, late catch-up frames, FOMs.
  */
 #include "testutil.h"
 
 #include "avar.h"
 #include "crc8.h"
 #include "frame.h"
+#include "j1939.h"
 #include "stream.h"
 
 #include <errno.h>
 #include <linux/can.h>
+#include <math.h>
 #include <string.h>
 
 #define GX  0x250u
@@ -624,6 +627,196 @@ static void test_stream_property_random_drops(void **state)
         run_property(seed * 0x9E3779B97F4A7C15u, seed % 2 == 0);
 }
 
+/* ---- J1939 ARI ----------------------------------------------------------------------- */
+
+#define ARI_SA     0x80u
+#define ARI_ID     (CAN_EFF_FLAG | 0x0CF02A80u) /* priority 3, PGN 61482, SA 0x80 */
+#define ARI_PERIOD 0.01                         /* s */
+
+/* Gyros 0 and 1: pitch and yaw of SA 0x80; gyro 2: raw 0x250. */
+static void init_ari(struct stream *s, double period)
+{
+    const uint32_t ids[] = {ARI_ID, ARI_ID, GX};
+
+    assert_int_equal(stream_init(s, ids, 3, END, 1000), 0);
+    assert_int_equal(stream_set_ari(s, 0, J1939_PITCH), 0);
+    assert_int_equal(stream_set_ari(s, 1, J1939_YAW), 0);
+    s->ari_period_s = period;
+}
+
+/* An ARI with pitch @p and yaw @y deg/s (NaN: absent), FOM @fom on both, fed at @t s. */
+static int feed_ari_at(struct stream *s, uint32_t id, double p, double y, uint8_t fom, double t)
+{
+    struct j1939_ari a = {.has = {!isnan(p), false, !isnan(y)},
+                          .rate_dps = {p, 0.0, y},
+                          .fom = {fom, J1939_FOM_NA, fom},
+                          .latency_ms = 10.0};
+    struct timespec ts = {.tv_sec = (time_t)floor(t),
+                          .tv_nsec = (long)((t - floor(t)) * 1e9 + 0.5)};
+    uint8_t b[J1939_DLC];
+
+    assert_int_equal(j1939_ari_encode(&a, b), 0);
+    return stream_feed(s, id, b, J1939_DLC, t < 0 ? NULL : &ts);
+}
+
+static void test_stream_ari_axes_in_128th_counts(void **state)
+{
+    struct stream s;
+    (void)state;
+
+    init_ari(&s, ARI_PERIOD);
+    assert_int_equal(feed_ari_at(&s, ARI_ID, 12.5, -0.0078125, J1939_FOM_OK, 100.0), 0);
+    assert_int_equal(feed_ari_at(&s, ARI_ID, -250.0 + 1.0 / 128, 1.0, J1939_FOM_DEGRADED, 100.01),
+                     0);
+    /* counts of 1/128 deg/s: 12.5 * 128 = 1600, -1, then -31999 and 128 */
+    assert_int_equal(s.g[0].n, 2);
+    assert_int_equal(s.g[0].counts[0], 1600);
+    assert_int_equal(s.g[0].counts[1], -31999);
+    assert_int_equal(s.g[1].counts[0], -1);
+    assert_int_equal(s.g[1].counts[1], 128);
+    assert_int_equal(s.g[0].fom_seen, (1u << J1939_FOM_OK) | (1u << J1939_FOM_DEGRADED));
+    assert_int_equal(s.g[0].lost + s.g[1].lost + s.g[2].frames, 0);
+    /* the priority does not matter; another SA or PGN is foreign */
+    assert_int_equal(feed_ari_at(&s, (ARI_ID & ~(7u << 26)) | (6u << 26), 1.0, 2.0, 0, 100.02), 0);
+    assert_int_equal(s.g[0].n, 3);
+    assert_int_equal(feed_ari_at(&s, ARI_ID + 1, 1.0, 2.0, 0, 100.03), 0);
+    assert_int_equal(feed_ari_at(&s, CAN_EFF_FLAG | 0x0CF02B80u, 1.0, 2.0, 0, 100.03), 0);
+    assert_int_equal(s.foreign, 2);
+    assert_int_equal(s.g[0].n, 3);
+    /* a raw frame on the 29-bit id's low bits does not reach the ARI gyros */
+    feed_sample(&s, GX, 5, 0);
+    assert_int_equal(s.g[2].n, 1);
+    assert_int_equal(s.g[0].n, 3);
+    stream_free(&s);
+}
+
+static void test_stream_ari_gap_by_receive_time(void **state)
+{
+    struct stream s;
+    (void)state;
+
+    init_ari(&s, ARI_PERIOD);
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 10.0);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 10.0149); /* 1.49 periods: no loss */
+    feed_ari_at(&s, ARI_ID, 3.0, 3.0, 0, 10.0451); /* 3.02 periods: 2 lost */
+    feed_ari_at(&s, ARI_ID, 4.0, 4.0, 0, 10.0551); /* on time: the gap stands */
+    feed_ari_at(&s, ARI_ID, 5.0, 5.0, 0, 10.0552); /* early, but no gap open: a sample */
+    const int16_t want[] = {128, 256, AVAR_MISSING, AVAR_MISSING, 384, 512, 640};
+    assert_int_equal(s.g[0].n, 7);
+    for (size_t k = 0; k < 7; k++)
+        assert_int_equal(s.g[0].counts[k], want[k]);
+    assert_int_equal(s.g[0].lost, 2);
+    assert_int_equal(s.g[0].lost_by_time, 2);
+    assert_int_equal(s.g[1].lost_by_time, 2);
+    assert_int_equal(s.g[0].frames, 5);
+    /* the end-of-run count adds what is missing at the end */
+    feed_end(&s, 2, 9);
+    assert_int_equal(stream_finish(&s), 0);
+    assert_int_equal(s.g[0].n, 9);
+    assert_int_equal(s.g[0].lost, 4);
+    assert_int_equal(s.g[0].lost_by_time, 2);
+    stream_free(&s);
+}
+
+/* A sender that stalled 4 periods and then sent its backlog back to back loses nothing. */
+static void test_stream_ari_late_frames_reclaim(void **state)
+{
+    struct stream s;
+    (void)state;
+
+    init_ari(&s, ARI_PERIOD);
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 20.00);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 20.04);   /* due at 20.01: 3 slots open */
+    feed_ari_at(&s, ARI_ID, 3.0, 3.0, 0, 20.0401); /* the backlog, 0.1 ms apart */
+    feed_ari_at(&s, ARI_ID, 4.0, 4.0, 2, 20.0402); /* FOM 2: its slot stays missing */
+    feed_ari_at(&s, ARI_ID, 5.0, 5.0, 0, 20.0403);
+    feed_ari_at(&s, ARI_ID, 6.0, 6.0, 0, 20.05); /* on schedule again */
+    const int16_t want[] = {128, 256, 384, AVAR_MISSING, 640, 768};
+    assert_int_equal(s.g[0].n, 6);
+    for (size_t k = 0; k < 6; k++)
+        assert_int_equal(s.g[0].counts[k], want[k]);
+    assert_int_equal(s.g[0].lost, 0);
+    assert_int_equal(s.g[0].lost_by_time, 0);
+    assert_int_equal(s.g[0].late, 3);
+    assert_int_equal(s.g[0].saturated, 1);
+    assert_int_equal(s.g[0].frames, 6);
+    /* a partial backlog: 2 of 3 open slots taken back, 1 lost */
+    feed_ari_at(&s, ARI_ID, 7.0, 7.0, 0, 20.09);
+    feed_ari_at(&s, ARI_ID, 8.0, 8.0, 0, 20.0901);
+    feed_ari_at(&s, ARI_ID, 9.0, 9.0, 0, 20.0902);
+    feed_ari_at(&s, ARI_ID, 10.0, 10.0, 0, 20.1); /* 0.98 periods later: the gap closes */
+    const int16_t tail[] = {896, 1024, 1152, AVAR_MISSING, 1280};
+    assert_int_equal(s.g[0].n, 11);
+    for (size_t k = 0; k < 5; k++)
+        assert_int_equal(s.g[0].counts[6 + k], tail[k]);
+    assert_int_equal(s.g[0].lost, 1);
+    assert_int_equal(s.g[0].lost_by_time, 1);
+    assert_int_equal(s.g[0].late, 5);
+    stream_free(&s);
+}
+
+static void test_stream_ari_no_time_rule_without_period(void **state)
+{
+    struct stream s;
+    (void)state;
+
+    init_ari(&s, 0.0); /* an unpaced sender */
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 1.0);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 9.0);
+    assert_int_equal(s.g[0].n, 2);
+    assert_int_equal(s.g[0].lost, 0);
+    stream_free(&s);
+    init_ari(&s, ARI_PERIOD); /* no receive times: no rule either */
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, -1.0);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, -1.0);
+    assert_int_equal(s.g[0].n, 2);
+    assert_int_equal(s.g[0].lost, 0);
+    stream_free(&s);
+}
+
+static void test_stream_ari_fom_and_bad_frames(void **state)
+{
+    struct stream s;
+    uint8_t b[J1939_DLC] = {0};
+    (void)state;
+
+    init_ari(&s, ARI_PERIOD);
+    feed_ari_at(&s, ARI_ID, 300.0, 1.0, 0, 1.00); /* pitch clamped, FOM 2 */
+    feed_ari_at(&s, ARI_ID, NAN, 1.0, 0, 1.01);   /* pitch not available */
+    assert_int_equal(s.g[0].n, 2);
+    assert_int_equal(s.g[0].counts[0], AVAR_MISSING);
+    assert_int_equal(s.g[0].counts[1], AVAR_MISSING);
+    assert_int_equal(s.g[0].saturated, 1);
+    assert_int_equal(s.g[0].bad_frames, 1);
+    assert_int_equal(s.g[1].n, 2);
+    assert_int_equal(s.g[1].counts[1], 128);
+    /* a short ARI: bad for both axes of the SA, no position */
+    assert_int_equal(stream_feed(&s, ARI_ID, b, 7, NULL), 0);
+    assert_int_equal(s.g[0].bad_frames, 2);
+    assert_int_equal(s.g[1].bad_frames, 1);
+    assert_int_equal(s.g[0].n, 2);
+    stream_free(&s);
+}
+
+static void test_stream_ari_init_rejects(void **state)
+{
+    struct stream s;
+    const uint32_t ids[] = {ARI_ID, ARI_ID, GX};
+    const uint32_t not_ari[] = {CAN_EFF_FLAG | 0x0CF02B80u};
+    (void)state;
+
+    assert_int_equal(stream_init(&s, not_ari, 1, END, 10), -EINVAL);
+    assert_int_equal(stream_init(&s, ids, 3, END, 10), 0);
+    assert_int_equal(stream_set_ari(&s, 0, J1939_ROLL), 0);
+    assert_int_equal(stream_set_ari(&s, 1, J1939_ROLL), -EINVAL); /* same SA and axis */
+    assert_int_equal(stream_set_ari(&s, 1, 3), -EINVAL);
+    assert_int_equal(stream_set_ari(&s, 1, J1939_PITCH), 0);
+    assert_int_equal(stream_set_ari(&s, 2, J1939_YAW), -EINVAL); /* a raw id */
+    assert_int_equal(stream_set_ari(&s, 3, J1939_YAW), -EINVAL);
+    assert_int_equal(stream_gyro_index(&s, ARI_ID), -1); /* raw lookups only */
+    stream_free(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -645,6 +838,12 @@ int main(void)
         cmocka_unit_test(test_stream_complete),
         cmocka_unit_test(test_stream_values_exact),
         cmocka_unit_test(test_stream_property_random_drops),
+        cmocka_unit_test(test_stream_ari_axes_in_128th_counts),
+        cmocka_unit_test(test_stream_ari_gap_by_receive_time),
+        cmocka_unit_test(test_stream_ari_late_frames_reclaim),
+        cmocka_unit_test(test_stream_ari_no_time_rule_without_period),
+        cmocka_unit_test(test_stream_ari_fom_and_bad_frames),
+        cmocka_unit_test(test_stream_ari_init_rejects),
     };
     return cmocka_run_group_tests_name("stream", tests, NULL, NULL);
 }
