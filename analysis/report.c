@@ -58,9 +58,12 @@ static const char *const ari_axis_name[3] = {"pitch", "roll", "yaw"};
 /* The ARI line of a J1939 gyro: axis, late frames, losses found by time, FOMs seen. */
 static void text_ari(FILE *f, const struct stream_gyro *s)
 {
-    fprintf(f, "    J1939 ARI %s, id 0x%08X: lost by receive time %llu, late frames %llu, FOM seen",
+    fprintf(f,
+            "    J1939 ARI %s, id 0x%08X: lost by receive time %llu, late frames %llu, gap slots "
+            "undone by the end-of-run count %llu, FOM seen",
             ari_axis_name[s->ari_axis % 3], (unsigned)(s->can_id & CAN_EFF_MASK),
-            (unsigned long long)s->lost_by_time, (unsigned long long)s->late);
+            (unsigned long long)s->lost_by_time, (unsigned long long)s->late,
+            (unsigned long long)s->gaps_undone);
     for (unsigned k = 0; k < 4; k++)
         if (s->fom_seen & (1u << k))
             fprintf(f, " %u", k);
@@ -214,9 +217,10 @@ static json_t *json_gyro(const struct report_gyro *g)
         json_object_set_new(o, "can_id", json_integer((json_int_t)(g->sg->can_id & CAN_EFF_MASK)));
         json_object_set_new(
             o, "j1939",
-            json_pack("{s:s,s:I,s:I,s:I}", "axis", ari_axis_name[g->sg->ari_axis % 3],
+            json_pack("{s:s,s:I,s:I,s:I,s:I}", "axis", ari_axis_name[g->sg->ari_axis % 3],
                       "lost_by_time", (json_int_t)g->sg->lost_by_time, "late_frames",
-                      (json_int_t)g->sg->late, "fom_seen", (json_int_t)g->sg->fom_seen));
+                      (json_int_t)g->sg->late, "gaps_undone", (json_int_t)g->sg->gaps_undone,
+                      "fom_seen", (json_int_t)g->sg->fom_seen));
     }
     json_object_set_new(o, "tau0_s", json_real(g->tau0));
     json_object_set_new(o, "lsb_dps", json_real(g->lsb));

@@ -12,6 +12,9 @@
 #include "avar.h"
 #include "j1939.h"
 
+/* An ARI receive-time gap slot until stream_finish() (no ARI count is this low). */
+#define STREAM_GAP ((int16_t)(INT16_MIN + 1))
+
 static bool ari_id(uint32_t id, unsigned *sa)
 {
     struct j1939_idf f;
@@ -153,7 +156,7 @@ static void ari_reclaim(struct stream_gyro *g, int16_t v)
 {
     if (g->gap_late == 0) {
         g->counts[g->gap_at] = g->counts[g->n - 1];
-        g->counts[g->n - 1] = AVAR_MISSING;
+        g->counts[g->n - 1] = STREAM_GAP;
     }
     g->gap_late++;
     g->counts[g->gap_at + g->gap_late] = v;
@@ -194,7 +197,7 @@ static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j193
         g->last_ts = *ts;
     }
     if (gap > 1) {
-        int err = timeline_push(s, g, AVAR_MISSING, gap - 1);
+        int err = timeline_push(s, g, STREAM_GAP, gap - 1);
         if (err)
             return err;
         g->lost += gap - 1;
@@ -298,8 +301,36 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
     return feed_sample(s, g, &f);
 }
 
+/*
+ * An ARI gyro's receive-time gaps at the end (stream.h): undone when the end-of-run count
+ * shows fewer frames lost than the gaps say (a late sender), else kept as missing.
+ */
+static void ari_settle_gaps(const struct stream *s, struct stream_gyro *g)
+{
+    uint64_t really_lost = s->end.samples > g->frames ? s->end.samples - g->frames : 0;
+    bool undo = s->ended && g->lost_by_time > really_lost;
+    size_t w = 0;
+
+    for (size_t r = 0; r < g->n; r++) {
+        if (g->counts[r] != STREAM_GAP)
+            g->counts[w++] = g->counts[r];
+        else if (!undo)
+            g->counts[w++] = AVAR_MISSING;
+    }
+    if (undo) {
+        g->gaps_undone += g->n - w;
+        g->lost -= g->n - w;
+        g->lost_by_time = 0;
+    }
+    g->n = w;
+    g->pending = 0;
+}
+
 int stream_finish(struct stream *s)
 {
+    for (size_t i = 0; i < s->ngyros; i++)
+        if (s->g[i].ari)
+            ari_settle_gaps(s, &s->g[i]);
     if (!s->ended)
         return 0;
     for (size_t i = 0; i < s->ngyros; i++) {
@@ -318,7 +349,7 @@ int stream_finish(struct stream *s)
 bool stream_complete(const struct stream *s, uint64_t samples)
 {
     for (size_t i = 0; i < s->ngyros; i++)
-        if (s->g[i].n < samples)
+        if ((s->g[i].ari ? s->g[i].frames : s->g[i].n) < samples)
             return false;
     return s->ngyros > 0;
 }

@@ -29,6 +29,12 @@
  * slot (late; lost and lost_by_time go down by one), the frames since the gap filling
  * its slots in arrival order from the first, the slots not taken back staying missing at
  * its end - no value is ever invented. A gap of < 1.5 periods is never a loss.
+ * stream_finish() then settles the gaps against the end-of-run count: when fewer frames
+ * are missing (samples sent - frames received) than the gaps hold, the sender was late,
+ * not lossy - every gap slot is removed (gaps_undone; lost and lost_by_time go down)
+ * and the real shortfall, if any, appended at the end as for raw frames; otherwise (or
+ * without an end-of-run frame) the gap slots stay as missing samples. Until then a gap
+ * slot holds a private marker, not AVAR_MISSING: read the timeline after stream_finish().
  * Without receive times (ts NULL) only the end-of-run count finds losses.
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
@@ -66,6 +72,7 @@ struct stream_gyro {
     unsigned fom_seen;             /* ARI: OR of 1 << FOM of the samples */
     uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
     uint64_t late;                 /* ARI: late frames that took a missing slot back */
+    uint64_t gaps_undone;          /* ARI: gap slots removed by stream_finish() */
     uint64_t pending;              /* ARI: missing slots of the last gap, reclaimable */
     size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
     uint64_t gap_late;             /* ARI: late frames placed in it so far */
@@ -123,13 +130,17 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
                 const struct timespec *ts);
 
 /**
- * stream_finish() - at the end of the stream: when an end-of-run frame said how many
- * samples were sent, append the ones that never arrived as missing.
+ * stream_finish() - at the end of the stream: settle the ARI gyros' receive-time gaps
+ * (above); when an end-of-run frame said how many samples were sent, append the ones
+ * that never arrived as missing.
  * Return: 0, or -ENOMEM.
  */
 int stream_finish(struct stream *s);
 
-/** stream_complete() - true when every gyro has reached @samples timeline positions. */
+/**
+ * stream_complete() - true when every gyro has reached @samples timeline positions (ARI
+ * gyros: @samples frames received, as their positions may hold gaps still to be undone).
+ */
 bool stream_complete(const struct stream *s, uint64_t samples);
 
 /** stream_gyro_index() - the index of the gyro with this 11-bit id, or -1. */

@@ -1,7 +1,7 @@
 /*
- * gyro-sim - the simulator node: a scene's ADIS16250 gyros as raw-mirror CAN frames,
- * paced in real time on a SocketCAN interface, sent as fast as the bus takes them, or
- * written as a candump -L log.
+ * gyro-sim - the simulator node: a scene's ADIS16250 gyros as raw-mirror CAN frames (or
+ * SAE J1939 ARI messages for format = j1939 gyros, simrun.h), paced in real time on a SocketCAN
+ * interface, sent as fast as the bus takes them, or written as a candump -L log.
  *
  * Before sending on a bus it checks the scene's worst-case bus load (busload.h) at
  * --bitrate (default: the scene's bitrate) and refuses a scene that does not fit (exit
@@ -26,6 +26,7 @@
 #include "busload.h"
 #include "canlog.h"
 #include "cansock.h"
+#include "j1939.h"
 #include "scene.h"
 #include "pacing.h"
 #include "simrun.h"
@@ -359,6 +360,19 @@ static int check_bus(const struct config *cf, const struct scene *sc, char *line
     return 2;
 }
 
+/* J1939 ARI goes out once per internal sample: say when that is not the PGN's 10 ms. */
+static void note_ari_rate(const struct scene *sc)
+{
+    struct scene_ari ari[SCENE_MAX_GYROS];
+    size_t n = scene_ari_messages(sc, ari);
+
+    if (n && fabs(sc->tau0_s - J1939_ARI_PERIOD_MS * 1e-3) > 1e-9)
+        fprintf(stderr,
+                "gyro-sim: note: %zu J1939 ARI message%s every %.6g ms (one per sample); the "
+                "PGN's nominal period is %u ms (100 Hz)\n",
+                n, n == 1 ? "" : "s", 1e3 * sc->tau0_s, J1939_ARI_PERIOD_MS);
+}
+
 int main(int argc, char **argv)
 {
     static struct scene sc;
@@ -396,6 +410,8 @@ int main(int argc, char **argv)
                           : "paced");
     if (!cf.quiet)
         fprintf(stderr, "gyro-sim: %s\n", busline);
+    if (!cf.quiet)
+        note_ari_rate(&sc);
     if (open_sink(&cf, &sc, &s)) {
         simrun_destroy(r);
         return 3;

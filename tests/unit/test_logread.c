@@ -420,6 +420,7 @@ static void test_logread_candump_ari_lines(void **state)
     st.ari_period_s = 0.01;
     assert_int_equal(read_text(text, sizeof text - 1, &st, &ls, err, sizeof err), 0);
     assert_int_equal(ls.frames, 5);
+    assert_int_equal(stream_finish(&st), 0); /* no valid end-of-run frame: the gap stays */
     const struct stream_gyro *g = &st.g[0];
     assert_int_equal(g->n, 5);
     assert_int_equal(g->counts[0], 1600);

@@ -701,6 +701,7 @@ static void test_stream_ari_gap_by_receive_time(void **state)
     feed_ari_at(&s, ARI_ID, 3.0, 3.0, 0, 10.0451); /* 3.02 periods: 2 lost */
     feed_ari_at(&s, ARI_ID, 4.0, 4.0, 0, 10.0551); /* on time: the gap stands */
     feed_ari_at(&s, ARI_ID, 5.0, 5.0, 0, 10.0552); /* early, but no gap open: a sample */
+    assert_int_equal(stream_finish(&s), 0);        /* no end-of-run frame: the gap stays */
     const int16_t want[] = {128, 256, AVAR_MISSING, AVAR_MISSING, 384, 512, 640};
     assert_int_equal(s.g[0].n, 7);
     for (size_t k = 0; k < 7; k++)
@@ -731,6 +732,7 @@ static void test_stream_ari_late_frames_reclaim(void **state)
     feed_ari_at(&s, ARI_ID, 4.0, 4.0, 2, 20.0402); /* FOM 2: its slot stays missing */
     feed_ari_at(&s, ARI_ID, 5.0, 5.0, 0, 20.0403);
     feed_ari_at(&s, ARI_ID, 6.0, 6.0, 0, 20.05); /* on schedule again */
+    assert_int_equal(stream_finish(&s), 0);
     const int16_t want[] = {128, 256, 384, AVAR_MISSING, 640, 768};
     assert_int_equal(s.g[0].n, 6);
     for (size_t k = 0; k < 6; k++)
@@ -745,6 +747,7 @@ static void test_stream_ari_late_frames_reclaim(void **state)
     feed_ari_at(&s, ARI_ID, 8.0, 8.0, 0, 20.0901);
     feed_ari_at(&s, ARI_ID, 9.0, 9.0, 0, 20.0902);
     feed_ari_at(&s, ARI_ID, 10.0, 10.0, 0, 20.1); /* 0.98 periods later: the gap closes */
+    assert_int_equal(stream_finish(&s), 0);
     const int16_t tail[] = {896, 1024, 1152, AVAR_MISSING, 1280};
     assert_int_equal(s.g[0].n, 11);
     for (size_t k = 0; k < 5; k++)
@@ -752,6 +755,65 @@ static void test_stream_ari_late_frames_reclaim(void **state)
     assert_int_equal(s.g[0].lost, 1);
     assert_int_equal(s.g[0].lost_by_time, 1);
     assert_int_equal(s.g[0].late, 5);
+    stream_free(&s);
+}
+
+/* A sender late by 3 periods that never caught up fast enough: the end-of-run count says
+ * nothing was lost, so the gap is undone; with one frame really lost, it stays. */
+static void test_stream_ari_gaps_settled_by_end_count(void **state)
+{
+    struct stream s;
+    (void)state;
+
+    for (int lose = 0; lose <= 1; lose++) {
+        init_ari(&s, ARI_PERIOD);
+        feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 30.00);
+        feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 30.04);  /* 3 slots open */
+        feed_ari_at(&s, ARI_ID, 3.0, 3.0, 0, 30.048); /* 0.8 period: not a catch-up */
+        feed_ari_at(&s, ARI_ID, 4.0, 4.0, 0, 30.056);
+        feed_end(&s, 2, (uint32_t)(4 + lose));
+        assert_int_equal(stream_finish(&s), 0);
+        const struct stream_gyro *g = &s.g[0];
+        if (!lose) {
+            const int16_t want[] = {128, 256, 384, 512};
+            assert_int_equal(g->n, 4);
+            for (size_t k = 0; k < 4; k++)
+                assert_int_equal(g->counts[k], want[k]);
+            assert_int_equal(g->lost, 0);
+            assert_int_equal(g->lost_by_time, 0);
+            assert_int_equal(g->gaps_undone, 3);
+        } else {
+            /* 3 gap slots > 1 frame lost: undone too, the 1 appended at the end */
+            assert_int_equal(g->n, 5);
+            assert_int_equal(g->counts[4], AVAR_MISSING);
+            assert_int_equal(g->lost, 1);
+            assert_int_equal(g->gaps_undone, 3);
+        }
+        stream_free(&s);
+    }
+    /* an ARI gyro is complete by frames received, not by positions */
+    const uint32_t one[] = {ARI_ID};
+    assert_int_equal(stream_init(&s, one, 1, END, 100), 0);
+    assert_int_equal(stream_set_ari(&s, 0, J1939_YAW), 0);
+    s.ari_period_s = ARI_PERIOD;
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 50.00);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 50.03); /* 4 positions, 2 frames */
+    assert_int_equal(s.g[0].n, 4);
+    assert_false(stream_complete(&s, 3));
+    assert_true(stream_complete(&s, 2));
+    stream_free(&s);
+    /* as many frames lost as the gap holds: the gap is believed */
+    init_ari(&s, ARI_PERIOD);
+    feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 40.00);
+    feed_ari_at(&s, ARI_ID, 2.0, 2.0, 0, 40.03); /* 2 slots open */
+    feed_end(&s, 2, 4);
+    assert_int_equal(stream_finish(&s), 0);
+    assert_int_equal(s.g[0].n, 4);
+    assert_int_equal(s.g[0].counts[1], AVAR_MISSING);
+    assert_int_equal(s.g[0].counts[2], AVAR_MISSING);
+    assert_int_equal(s.g[0].counts[3], 256);
+    assert_int_equal(s.g[0].lost, 2);
+    assert_int_equal(s.g[0].gaps_undone, 0);
     stream_free(&s);
 }
 
@@ -841,6 +903,7 @@ int main(void)
         cmocka_unit_test(test_stream_ari_axes_in_128th_counts),
         cmocka_unit_test(test_stream_ari_gap_by_receive_time),
         cmocka_unit_test(test_stream_ari_late_frames_reclaim),
+        cmocka_unit_test(test_stream_ari_gaps_settled_by_end_count),
         cmocka_unit_test(test_stream_ari_no_time_rule_without_period),
         cmocka_unit_test(test_stream_ari_fom_and_bad_frames),
         cmocka_unit_test(test_stream_ari_init_rejects),
