@@ -84,19 +84,31 @@ int stream_gyro_index(const struct stream *s, uint32_t id)
     return -1;
 }
 
-/* Append @k copies of @v to the timeline, within max_samples. */
+/*
+ * The longest timeline of @g: max_samples, and for an ARI gyro as many gap slots again
+ * (its receive-time gaps may be undone at the end, stream_finish(), and must not push
+ * samples out meanwhile).
+ */
+static uint64_t timeline_max(const struct stream *s, const struct stream_gyro *g)
+{
+    return g->ari && s->max_samples <= UINT64_MAX / 2 ? 2 * s->max_samples : s->max_samples;
+}
+
+/* Append @k copies of @v to the timeline, within timeline_max(). */
 static int timeline_push(struct stream *s, struct stream_gyro *g, int16_t v, uint64_t k)
 {
-    if (g->n + k > s->max_samples) {
-        s->overflow += g->n + k - s->max_samples;
-        k = s->max_samples - g->n;
+    uint64_t max = timeline_max(s, g);
+
+    if (g->n + k > max) {
+        s->overflow += g->n + k - max;
+        k = max - g->n;
     }
     if (g->n + k > g->cap) {
         size_t ncap = g->cap ? g->cap : 4096;
-        if (ncap > s->max_samples) /* the first block too stays within max_samples */
-            ncap = (size_t)s->max_samples;
+        if (ncap > max) /* the first block too stays within the bound */
+            ncap = (size_t)max;
         while (ncap < g->n + k)
-            ncap = ncap > s->max_samples / 2 ? (size_t)s->max_samples : 2 * ncap;
+            ncap = ncap > max / 2 ? (size_t)max : 2 * ncap;
         int16_t *nc = realloc(g->counts, ncap * sizeof *nc);
         if (!nc)
             return -ENOMEM;
@@ -189,8 +201,12 @@ static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j193
         }
         g->pending = 0;
         if (dt > 1.5 * p)
-            gap = (uint64_t)floor(dt / p + 0.5);
+            gap = (uint64_t)fmin(floor(dt / p + 0.5), 0x1p62);
     }
+    /* the gap slots present stay within max_samples, so that samples keep theirs */
+    uint64_t budget = s->max_samples > g->lost_by_time ? s->max_samples - g->lost_by_time : 0;
+    if (gap - 1 > budget)
+        gap = budget + 1;
     if (ts) {
         if (g->frames == 0)
             g->first_ts = *ts;

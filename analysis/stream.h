@@ -39,7 +39,8 @@
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
  * Memory: 2 bytes per sample and gyro, grown geometrically, bounded by max_samples (a
- * count from the bus never sizes an allocation beyond it).
+ * count from the bus never sizes an allocation beyond it); an ARI gyro's timeline may hold
+ * as many receive-time gap slots again (2 max_samples positions; a gap is cut to fit).
  */
 #ifndef GB_STREAM_H
 #define GB_STREAM_H

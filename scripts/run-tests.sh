@@ -73,6 +73,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script vcan-setup tests/integration/test_vcan_setup.sh
   echo "== bench over vcan"
   run_script bench ./vcan-setup --auto vcan0 -- tests/integration/test_bench.sh
+  echo "== J1939 ARI over vcan"
+  run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
   run_script busrate ./vcan-setup --auto --bitrate 250k vcan0 -- tests/integration/test_busrate.sh
 fi

@@ -34,3 +34,30 @@ scratch() {
 
 # fails COMMAND...: succeeds when COMMAND fails (for check).
 fails() { ! "$@"; }
+
+# candump_start IFACE: candump -L of IFACE in the background, for candump_stop. In the
+# user-mode-Linux sandbox the kernel is ours: candump gets a big receive buffer (-r needs
+# rmem_max) and writes to the sandbox's own tmpfs (hostfs writes cost a slow system call);
+# on a native host the host's sysctl is left alone.
+candump_start() {
+  if [ "${VCAN_SETUP_MODE:-}" = sandbox ] && [ -w /proc/sys/net/core/rmem_max ]; then
+    echo 16777216 >/proc/sys/net/core/rmem_max
+  fi
+  CD_LOG="$T_DIR/candump.log"
+  if [ "${VCAN_SETUP_MODE:-}" = sandbox ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then
+    CD_LOG=$(mktemp /dev/shm/candump.XXXXXX)
+  fi
+  candump -r 8388608 -L "$1" >"$CD_LOG" &
+  CD_PID=$!
+  sleep 0.5
+}
+
+# candump_stop: stop candump_start's candump; its log is then $T_DIR/candump.log.
+candump_stop() {
+  sleep 0.5
+  kill -INT "$CD_PID"
+  wait "$CD_PID" 2>/dev/null
+  if [ "$CD_LOG" != "$T_DIR/candump.log" ]; then
+    mv "$CD_LOG" "$T_DIR/candump.log"
+  fi
+}

@@ -13,28 +13,11 @@ BIN=${GB_BIN:-bin}
 
 # 1. The quick scene passes over vcan0, and candump beside the analyzer records exactly
 #    the frames the analyzer counted.
-# In the sandbox the kernel is ours: let candump have a big receive buffer (-r needs
-# rmem_max). On a native host the test leaves the host's sysctl alone.
-if [ "${VCAN_SETUP_MODE:-}" = sandbox ] && [ -w /proc/sys/net/core/rmem_max ]; then
-  echo 16777216 >/proc/sys/net/core/rmem_max
-fi
-# candump writes to the sandbox's own tmpfs there (hostfs writes cost a slow system call).
-CD_LOG="$T_DIR/candump.log"
-if [ "${VCAN_SETUP_MODE:-}" = sandbox ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then
-  CD_LOG=$(mktemp /dev/shm/candump.XXXXXX)
-fi
-candump -r 8388608 -L "$IF" >"$CD_LOG" &
-cd_pid=$!
-sleep 0.5
+candump_start "$IF"
 "$BIN/gyro-bench" run config/quick.ini --iface "$IF" --speed "$SPEED" \
   --report "$T_DIR/quick.json" >"$T_DIR/quick.txt" 2>&1
 st=$?
-sleep 0.5
-kill -INT "$cd_pid"
-wait "$cd_pid" 2>/dev/null
-if [ "$CD_LOG" != "$T_DIR/candump.log" ]; then
-  mv "$CD_LOG" "$T_DIR/candump.log"
-fi
+candump_stop
 cat "$T_DIR/quick.txt"
 check "quick scene over $IF: exit 0 (got $st)" [ "$st" -eq 0 ]
 check "quick scene: report verdict pass" [ "$(json "$T_DIR/quick.json" 'r["verdict"]')" = pass ]

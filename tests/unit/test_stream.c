@@ -802,6 +802,21 @@ static void test_stream_ari_gaps_settled_by_end_count(void **state)
     assert_false(stream_complete(&s, 3));
     assert_true(stream_complete(&s, 2));
     stream_free(&s);
+    /* gap slots do not push samples out of a tight max_samples: a sender 30 periods late */
+    assert_int_equal(stream_init(&s, one, 1, END, 8), 0);
+    assert_int_equal(stream_set_ari(&s, 0, J1939_YAW), 0);
+    s.ari_period_s = ARI_PERIOD;
+    for (int k = 0; k < 8; k++)
+        feed_ari_at(&s, ARI_ID, k + 1.0, k + 1.0, 0, k < 2 ? 60.0 + 0.01 * k : 60.3 + 0.01 * k);
+    assert_int_equal(s.g[0].n, 16); /* 2 x max_samples: the 30-slot gap cut to 8 */
+    assert_int_equal(s.overflow, 0);
+    feed_end(&s, 1, 8);
+    assert_int_equal(stream_finish(&s), 0);
+    assert_int_equal(s.g[0].n, 8);
+    for (int k = 0; k < 8; k++)
+        assert_int_equal(s.g[0].counts[k], 128 * (k + 1));
+    assert_int_equal(s.g[0].lost, 0);
+    stream_free(&s);
     /* as many frames lost as the gap holds: the gap is believed */
     init_ari(&s, ARI_PERIOD);
     feed_ari_at(&s, ARI_ID, 1.0, 1.0, 0, 40.00);
