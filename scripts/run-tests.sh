@@ -49,8 +49,8 @@ run_script() {
   "$@" 2>&1 | tee "$tmp"
   out=$(cat "$tmp")
   rm -f "$tmp"
-  p=$(echo "$out" | sed -n 's/^[a-z_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
-  f=$(echo "$out" | sed -n 's/^[a-z_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' | tail -n 1)
+  p=$(echo "$out" | sed -n 's/^[a-z0-9_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
+  f=$(echo "$out" | sed -n 's/^[a-z0-9_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' | tail -n 1)
   passed=$((passed + ${p:-0}))
   failed=$((failed + ${f:-0}))
   if [ -z "$p" ] && [ -z "$f" ]; then
