@@ -86,8 +86,8 @@ static void judge(struct analyze_result *res, const double *injected,
         at->has_injected = injected != NULL;
         if (injected) {
             at->injected = injected[t];
-            at->effective = t == TERM_N ? analyze_effective_n(injected[t], lsb, r->tau0)
-                                        : injected[t];
+            at->effective =
+                t == TERM_N ? analyze_effective_n(injected[t], lsb, r->tau0) : injected[t];
         }
         at->verdict = term_verdict(at);
         at->record_needed_s = record_needed(at, r);
@@ -95,7 +95,7 @@ static void judge(struct analyze_result *res, const double *injected,
         any_fail = any_fail || at->verdict == VERDICT_FAIL;
         all_pass = all_pass && at->verdict == VERDICT_PASS;
     }
-    res->verdict = !any        ? VERDICT_NONE
+    res->verdict = !any       ? VERDICT_NONE
                    : any_fail ? VERDICT_FAIL
                    : all_pass ? VERDICT_PASS
                               : VERDICT_UNIDENTIFIABLE;
@@ -136,8 +136,7 @@ static int cmp_u64(const void *a, const void *b)
 }
 
 /* An explicit tau list as cluster sizes: rounded, within [1, m_max], sorted, unique. */
-static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max,
-                            uint64_t *m)
+static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max, uint64_t *m)
 {
     size_t k = 0;
     for (size_t i = 0; i < nt && k < ANALYZE_MAX_POINTS; i++) {
@@ -205,12 +204,21 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
                      double lo[TERM_COUNT], double hi[TERM_COUNT])
 {
     struct bootstrap_setup bs = {
-        .pattern = r->counts, .rate_pattern = r->counts ? NULL : r->rate, .n = r->n,
-        .lsb = r->lsb, .sat_counts = opt->sat_counts, .tau0 = r->tau0,
-        .mean_dps = res->mean_dps, .m = m, .nm = res->npts, .fit = *fo,
+        .pattern = r->counts,
+        .rate_pattern = r->counts ? NULL : r->rate,
+        .n = r->n,
+        .lsb = r->lsb,
+        .sat_counts = opt->sat_counts,
+        .tau0 = r->tau0,
+        .mean_dps = res->mean_dps,
+        .m = m,
+        .nm = res->npts,
+        .fit = *fo,
         .device_lsb = r->device_lsb,
         .method = opt->fit == ANALYZE_FIT_SLOPE ? BOOTSTRAP_SLOPE : BOOTSTRAP_NNLS,
-        .reps = opt->bootstrap, .confidence = opt->confidence, .seed = opt->seed,
+        .reps = opt->bootstrap,
+        .confidence = opt->confidence,
+        .seed = opt->seed,
     };
     return bootstrap_intervals(&bs, res->fit.coef, lo, hi);
 }
@@ -231,8 +239,7 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
 static bool record_valid(const struct analyze_record *r)
 {
     return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
-           r->device_lsb >= 0.0 && isfinite(r->device_lsb) &&
-           r->tau0 > 0.0 && isfinite(r->tau0);
+           r->device_lsb >= 0.0 && isfinite(r->device_lsb) && r->tau0 > 0.0 && isfinite(r->tau0);
 }
 
 int analyze_record(const struct analyze_record *r, const struct analyze_options *opt,

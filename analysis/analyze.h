@@ -34,10 +34,10 @@
 #include "stationarity.h"
 #include "terms.h"
 
-#define ANALYZE_MAX_POINTS 128
+#define ANALYZE_MAX_POINTS           128
 #define ANALYZE_UNIDENTIFIABLE_RATIO 10.0
-#define ANALYZE_CURVE_CONFIDENCE 0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
-#define ANALYZE_AUTO_ALPHA 0.01           /* significance level of --fit auto's term test */
+#define ANALYZE_CURVE_CONFIDENCE     0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
+#define ANALYZE_AUTO_ALPHA           0.01     /* significance level of --fit auto's term test */
 
 enum verdict {
     VERDICT_NONE = 0, /* nothing to compare with */
@@ -58,29 +58,29 @@ struct analyze_record {
     const int16_t *counts; /* counts, AVAR_MISSING = lost; or NULL and: */
     const double *rate;    /* rates in deg/s, NaN = lost */
     size_t n;
-    double lsb;            /* deg/s per count (counts records); for rate records the data's
-                              resolution when known (it enters N_eff), else 0 */
-    double tau0;           /* s */
-    double device_lsb;     /* counts re-quantized from a device's (J1939 ARI: device counts
-                              x device LSB rounded to lsb = 1/128 deg/s): the device's LSB,
-                              deg/s; 0 = the counts are the device's own */
+    double lsb;        /* deg/s per count (counts records); for rate records the data's
+                          resolution when known (it enters N_eff), else 0 */
+    double tau0;       /* s */
+    double device_lsb; /* counts re-quantized from a device's (J1939 ARI: device counts
+                          x device LSB rounded to lsb = 1/128 deg/s): the device's LSB,
+                          deg/s; 0 = the counts are the device's own */
 };
 
 /** How to analyze. */
 struct analyze_options {
-    unsigned mask;          /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
+    unsigned mask; /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
     enum analyze_fit fit;
     enum avar_grid_kind grid;
-    unsigned per_decade;    /* for AVAR_GRID_PER_DECADE */
-    const double *taus_s;   /* an explicit grid instead (ntaus > 0): tau values in s, each
-                               rounded to the nearest m >= 1 and kept when m <= the stop */
+    unsigned per_decade;  /* for AVAR_GRID_PER_DECADE */
+    const double *taus_s; /* an explicit grid instead (ntaus > 0): tau values in s, each
+                             rounded to the nearest m >= 1 and kept when m <= the stop */
     size_t ntaus;
     enum avar_estimator est;
-    double confidence;      /* of the coefficient intervals, e.g. 0.95 */
-    unsigned bootstrap;     /* replicas, >= 20 */
-    uint64_t seed;          /* of the bootstrap */
-    unsigned filter_m;      /* device SENS_AVG M of the record */
-    int sat_counts;         /* device saturation, LSB */
+    double confidence;  /* of the coefficient intervals, e.g. 0.95 */
+    unsigned bootstrap; /* replicas, >= 20 */
+    uint64_t seed;      /* of the bootstrap */
+    unsigned filter_m;  /* device SENS_AVG M of the record */
+    int sat_counts;     /* device saturation, LSB */
 };
 
 /** One term's outcome. */
@@ -105,13 +105,13 @@ struct analyze_result {
     double edf[ANALYZE_MAX_POINTS];    /* Greenhall-Riley EDF, noise type from the fitted model */
     double dev_lo[ANALYZE_MAX_POINTS]; /* ANALYZE_CURVE_CONFIDENCE bounds of the DEVIATION, deg/s */
     double dev_hi[ANALYZE_MAX_POINTS];
-    unsigned mask;          /* the terms fitted (after --fit auto's selection) */
+    unsigned mask; /* the terms fitted (after --fit auto's selection) */
     struct fit_result fit;
     struct analyze_term term[TERM_COUNT];
     uint64_t samples, missing;
-    double mean_dps;        /* mean rate of the samples used, deg/s */
+    double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
-    bool has_stationarity;  /* counts records: the paper's stationarity analysis */
+    bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 

@@ -32,7 +32,9 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
                                           const struct scene_gyro *g, unsigned i)
 {
     return (struct analyze_options){
-        .mask = g ? g->terms : opt->terms ? opt->terms : TERM_ALL,
+        .mask = g            ? g->terms
+                : opt->terms ? opt->terms
+                             : TERM_ALL,
         .fit = g || opt->fit != ANALYZE_FIT_SCENE ? opt->fit : ANALYZE_FIT_AUTO,
         .grid = opt->grid,
         .per_decade = opt->per_decade,
@@ -157,10 +159,9 @@ static void report_head(struct report *rep, const char *scene, const struct anal
     rep->drops = -1;
 }
 
-int analyzer_run_record(const char *name, const struct analyze_record *rec,
-                        const struct scene *sc, const struct scene_gyro *g,
-                        const struct analyzer_options *opt, struct analyzer_results *res,
-                        struct report *rep)
+int analyzer_run_record(const char *name, const struct analyze_record *rec, const struct scene *sc,
+                        const struct scene_gyro *g, const struct analyzer_options *opt,
+                        struct analyzer_results *res, struct report *rep)
 {
     struct analyze_options ao = options_for(opt, g, 0);
     struct report_gyro *rg = &rep->g[0];

@@ -13,7 +13,7 @@
 /** Analyzer settings shared by all gyros. */
 struct analyzer_options {
     enum analyze_fit fit;
-    unsigned terms;     /* terms to fit when there is no scene gyro (0: all five, --fit auto) */
+    unsigned terms; /* terms to fit when there is no scene gyro (0: all five, --fit auto) */
     enum avar_grid_kind grid;
     unsigned per_decade;
     const double *taus_s; /* explicit grid (see analyze_options) */
@@ -46,10 +46,9 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
  * the plain "scene" fit then becomes "auto").
  * Return: 0 (a failed analysis is marked in the report).
  */
-int analyzer_run_record(const char *name, const struct analyze_record *rec,
-                        const struct scene *sc, const struct scene_gyro *g,
-                        const struct analyzer_options *opt, struct analyzer_results *res,
-                        struct report *rep);
+int analyzer_run_record(const char *name, const struct analyze_record *rec, const struct scene *sc,
+                        const struct scene_gyro *g, const struct analyzer_options *opt,
+                        struct analyzer_results *res, struct report *rep);
 
 /**
  * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails or is unidentifiable,

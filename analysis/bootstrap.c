@@ -63,8 +63,8 @@ static int ari_requantize(int v, double device_lsb, int *over)
  * into @c (2 bytes per sample: the replica never holds its rates); a rate record needs
  * the whole rate array (8 bytes per sample).
  */
-static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_t *c,
-                        double *rate, struct avar_point *pts)
+static int replica_avar(const struct bootstrap_setup *s, struct noise *g, int16_t *c, double *rate,
+                        struct avar_point *pts)
 {
     int over;
 
@@ -122,8 +122,8 @@ static int replica(const struct bootstrap_setup *s, const struct noise_params *n
  * gsl_stats_quantile_from_sorted_data, type 7) lies inside it and shrinks the coverage of
  * a conf interval to conf (n - 1) / (n + 1): 93.1 % instead of 95 % with 100 replicas,
  * 94.1 % with 200 (quick scene, 1000 seeds, 100 replicas: N 93.1-93.3 %, K 93.5-94.2 %;
- * with this rank N 95.0-95.1 %, K 95.1-95.6 %). When (n + 1) p < 1 the nominal level cannot be reached (the extreme
- * replica is used): that needs n >= 2 / (1 - conf) - 1 replicas, 79 at 95 %.
+ * with this rank N 95.0-95.1 %, K 95.1-95.6 %). When (n + 1) p < 1 the nominal level cannot be
+ * reached (the extreme replica is used): that needs n >= 2 / (1 - conf) - 1 replicas, 79 at 95 %.
  */
 static double quantile(double *v, size_t n, double p)
 {
@@ -233,8 +233,7 @@ int bootstrap_intervals(const struct bootstrap_setup *s, const double coef[TERM_
     int err = 0;
 
     if (!s || !coef || !lo || !hi || (!s->pattern == !s->rate_pattern) || s->n == 0 || !s->m ||
-        s->nm == 0 ||
-        s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
+        s->nm == 0 || s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
         return -EINVAL;
     for (int t = 0; t < TERM_COUNT; t++) {
         est[t] = malloc(s->reps * sizeof *est[t]);

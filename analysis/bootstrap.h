@@ -39,22 +39,22 @@ enum bootstrap_method {
 
 /** What to re-simulate and how. */
 struct bootstrap_setup {
-    const int16_t *pattern;  /* a counts record (only its AVAR_MISSING positions are used), or */
+    const int16_t *pattern;     /* a counts record (only its AVAR_MISSING positions are used), or */
     const double *rate_pattern; /* a rate record (only its NaN positions are used); n long */
     size_t n;
-    double lsb;              /* deg/s per count (counts records only) */
-    double device_lsb;       /* > 0: a J1939 ARI record (lsb 1/128 deg/s) of a device of
-                                this LSB: replicas are rounded by the device, then by the
-                                ARI encoder (over +-250 deg/s: missing, as FOM 2) */
+    double lsb;        /* deg/s per count (counts records only) */
+    double device_lsb; /* > 0: a J1939 ARI record (lsb 1/128 deg/s) of a device of
+                          this LSB: replicas are rounded by the device, then by the
+                          ARI encoder (over +-250 deg/s: missing, as FOM 2) */
     int sat_counts;
     double tau0;
-    double mean_dps;         /* measured mean rate, used as constant bias */
-    const uint64_t *m;       /* the tau grid of the original estimate */
+    double mean_dps;   /* measured mean rate, used as constant bias */
+    const uint64_t *m; /* the tau grid of the original estimate */
     size_t nm;
-    struct fit_options fit;  /* the original fit's options */
+    struct fit_options fit; /* the original fit's options */
     enum bootstrap_method method;
-    unsigned reps;           /* replicas (>= 20) */
-    double confidence;       /* (0, 1), e.g. 0.95 */
+    unsigned reps;     /* replicas (>= 20) */
+    double confidence; /* (0, 1), e.g. 0.95 */
     uint64_t seed;
 };
 

@@ -8,7 +8,7 @@
 
 #include "cansock.h"
 
-#define CAPTURE_POLL_MS 100 /* how often the stop flag is looked at */
+#define CAPTURE_POLL_MS  100  /* how often the stop flag is looked at */
 #define CAPTURE_GRACE_MS 1000 /* after the last sample, how long the end-of-run frame may take */
 
 const char *capture_end_name(enum capture_end e)

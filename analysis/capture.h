@@ -33,9 +33,9 @@ struct capture_options {
 
 /** Capture figures. */
 struct capture_stats {
-    uint64_t frames;     /* all frames received */
-    uint64_t batches;    /* recvmmsg calls that returned frames */
-    uint64_t odd;        /* messages that were not classic CAN frames */
+    uint64_t frames;  /* all frames received */
+    uint64_t batches; /* recvmmsg calls that returned frames */
+    uint64_t odd;     /* messages that were not classic CAN frames */
     enum capture_end end;
 };
 

@@ -41,11 +41,11 @@ static void on_signal(int sig)
 
 struct config {
     const char *scene_path, *iface, *log, *report, *avar_out;
-    const char *file;     /* --csv or --raw */
-    const char *gyro;     /* --gyro: the scene gyro a file record is compared with */
+    const char *file; /* --csv or --raw */
+    const char *gyro; /* --gyro: the scene gyro a file record is compared with */
     struct input_options in;
     double rate_hz;
-    int raw;              /* --raw given: --format is required */
+    int raw; /* --raw given: --format is required */
     uint64_t seed;
     int has_seed;
     int ready_fd;
@@ -152,9 +152,31 @@ static int parse_num(const char *s, double lo, double hi, double *v)
     return (end == s || *end || errno || !(*v >= lo && *v <= hi)) ? -EINVAL : 0;
 }
 
-enum { OPT_SEED = 256, OPT_GRID, OPT_EST, OPT_CONF, OPT_BOOT, OPT_IDLE, OPT_START, OPT_RCVBUF,
-       OPT_READY, OPT_VERSION, OPT_CSV, OPT_RAW, OPT_FORMAT, OPT_RATE, OPT_UNIT, OPT_LSB,
-       OPT_COLUMN, OPT_GYRO, OPT_FIT, OPT_TERMS, OPT_AVAR_OUT, OPT_SPEED, OPT_FAST };
+enum {
+    OPT_SEED = 256,
+    OPT_GRID,
+    OPT_EST,
+    OPT_CONF,
+    OPT_BOOT,
+    OPT_IDLE,
+    OPT_START,
+    OPT_RCVBUF,
+    OPT_READY,
+    OPT_VERSION,
+    OPT_CSV,
+    OPT_RAW,
+    OPT_FORMAT,
+    OPT_RATE,
+    OPT_UNIT,
+    OPT_LSB,
+    OPT_COLUMN,
+    OPT_GYRO,
+    OPT_FIT,
+    OPT_TERMS,
+    OPT_AVAR_OUT,
+    OPT_SPEED,
+    OPT_FAST
+};
 
 static int parse_terms(const char *s, unsigned *mask)
 {
@@ -190,22 +212,32 @@ static int parse_input_opt(int c, const char *arg, struct config *cf)
 {
     double v;
     switch (c) {
-    case OPT_CSV: cf->file = arg; cf->in.format = INPUT_CSV; return 0;
+    case OPT_CSV:
+        cf->file = arg;
+        cf->in.format = INPUT_CSV;
+        return 0;
     case OPT_RAW:
         cf->file = arg;
         cf->raw = 1;
         return 0;
-    case OPT_FORMAT: return input_parse_format(arg, &cf->in.format);
-    case OPT_RATE: return parse_num(arg, 1e-6, 1e7, &cf->rate_hz);
-    case OPT_UNIT: return input_parse_unit(arg, &cf->in.unit);
-    case OPT_LSB: return parse_num(arg, 1e-12, 1e6, &cf->in.lsb_dps);
+    case OPT_FORMAT:
+        return input_parse_format(arg, &cf->in.format);
+    case OPT_RATE:
+        return parse_num(arg, 1e-6, 1e7, &cf->rate_hz);
+    case OPT_UNIT:
+        return input_parse_unit(arg, &cf->in.unit);
+    case OPT_LSB:
+        return parse_num(arg, 1e-12, 1e6, &cf->in.lsb_dps);
     case OPT_COLUMN:
         if (parse_num(arg, 1, 1000, &v))
             return -EINVAL;
         cf->in.column = (unsigned)v;
         return 0;
-    case OPT_GYRO: cf->gyro = arg; return 0;
-    default: return -EINVAL;
+    case OPT_GYRO:
+        cf->gyro = arg;
+        return 0;
+    default:
+        return -EINVAL;
     }
 }
 
@@ -213,18 +245,29 @@ static int parse_opt(int c, const char *arg, struct config *cf)
 {
     double v;
     switch (c) {
-    case 's': cf->scene_path = arg; return 0;
-    case 'i': cf->iface = arg; return 0;
-    case 'l': cf->log = arg; return 0;
-    case 'r': cf->report = arg; return 0;
-    case 'q': cf->quiet = 1; return 0;
+    case 's':
+        cf->scene_path = arg;
+        return 0;
+    case 'i':
+        cf->iface = arg;
+        return 0;
+    case 'l':
+        cf->log = arg;
+        return 0;
+    case 'r':
+        cf->report = arg;
+        return 0;
+    case 'q':
+        cf->quiet = 1;
+        return 0;
     case OPT_SEED:
         if (parse_num(arg, 0, 1.8e19, &v))
             return -EINVAL;
         cf->seed = strtoull(arg, NULL, 0);
         cf->has_seed = 1;
         return 0;
-    case OPT_GRID: return parse_grid(arg, &cf->ao);
+    case OPT_GRID:
+        return parse_grid(arg, &cf->ao);
     case OPT_EST:
         if (strcmp(arg, "overlapping") == 0)
             cf->ao.est = AVAR_OVERLAPPING;
@@ -233,7 +276,8 @@ static int parse_opt(int c, const char *arg, struct config *cf)
         else
             return -EINVAL;
         return 0;
-    case OPT_CONF: return parse_num(arg, 0.5, 0.999, &cf->ao.confidence);
+    case OPT_CONF:
+        return parse_num(arg, 0.5, 0.999, &cf->ao.confidence);
     case OPT_BOOT:
         if (parse_num(arg, 20, 100000, &v))
             return -EINVAL;
@@ -259,12 +303,20 @@ static int parse_opt(int c, const char *arg, struct config *cf)
             return -EINVAL;
         cf->ready_fd = (int)v;
         return 0;
-    case OPT_FIT: return parse_fit(arg, &cf->ao.fit);
-    case OPT_TERMS: return parse_terms(arg, &cf->ao.terms);
-    case OPT_AVAR_OUT: cf->avar_out = arg; return 0;
-    case OPT_SPEED: return parse_num(arg, 1e-3, 1e6, &cf->speed);
-    case OPT_FAST: cf->fast = 1; return 0;
-    default: return parse_input_opt(c, arg, cf);
+    case OPT_FIT:
+        return parse_fit(arg, &cf->ao.fit);
+    case OPT_TERMS:
+        return parse_terms(arg, &cf->ao.terms);
+    case OPT_AVAR_OUT:
+        cf->avar_out = arg;
+        return 0;
+    case OPT_SPEED:
+        return parse_num(arg, 1e-3, 1e6, &cf->speed);
+    case OPT_FAST:
+        cf->fast = 1;
+        return 0;
+    default:
+        return parse_input_opt(c, arg, cf);
     }
 }
 
@@ -296,26 +348,37 @@ static int check_args(const struct config *cf, int extra)
 
 static int parse_args(int argc, char **argv, struct config *cf)
 {
-    static const struct option opts[] = {
-        {"scene", required_argument, 0, 's'},   {"iface", required_argument, 0, 'i'},
-        {"log", required_argument, 0, 'l'},     {"report", required_argument, 0, 'r'},
-        {"quiet", no_argument, 0, 'q'},         {"help", no_argument, 0, 'h'},
-        {"seed", required_argument, 0, OPT_SEED}, {"grid", required_argument, 0, OPT_GRID},
-        {"taus", required_argument, 0, OPT_GRID},
-        {"estimator", required_argument, 0, OPT_EST},
-        {"confidence", required_argument, 0, OPT_CONF},
-        {"bootstrap", required_argument, 0, OPT_BOOT}, {"idle", required_argument, 0, OPT_IDLE},
-        {"start-timeout", required_argument, 0, OPT_START},
-        {"rcvbuf", required_argument, 0, OPT_RCVBUF},
-        {"ready-fd", required_argument, 0, OPT_READY},
-        {"csv", required_argument, 0, OPT_CSV}, {"raw", required_argument, 0, OPT_RAW},
-        {"format", required_argument, 0, OPT_FORMAT}, {"rate", required_argument, 0, OPT_RATE},
-        {"unit", required_argument, 0, OPT_UNIT}, {"lsb", required_argument, 0, OPT_LSB},
-        {"column", required_argument, 0, OPT_COLUMN}, {"gyro", required_argument, 0, OPT_GYRO},
-        {"fit", required_argument, 0, OPT_FIT}, {"terms", required_argument, 0, OPT_TERMS},
-        {"avar-out", required_argument, 0, OPT_AVAR_OUT},
-        {"speed", required_argument, 0, OPT_SPEED}, {"fast", no_argument, 0, OPT_FAST},
-        {"version", no_argument, 0, OPT_VERSION}, {0, 0, 0, 0}};
+    static const struct option opts[] = {{"scene", required_argument, 0, 's'},
+                                         {"iface", required_argument, 0, 'i'},
+                                         {"log", required_argument, 0, 'l'},
+                                         {"report", required_argument, 0, 'r'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"seed", required_argument, 0, OPT_SEED},
+                                         {"grid", required_argument, 0, OPT_GRID},
+                                         {"taus", required_argument, 0, OPT_GRID},
+                                         {"estimator", required_argument, 0, OPT_EST},
+                                         {"confidence", required_argument, 0, OPT_CONF},
+                                         {"bootstrap", required_argument, 0, OPT_BOOT},
+                                         {"idle", required_argument, 0, OPT_IDLE},
+                                         {"start-timeout", required_argument, 0, OPT_START},
+                                         {"rcvbuf", required_argument, 0, OPT_RCVBUF},
+                                         {"ready-fd", required_argument, 0, OPT_READY},
+                                         {"csv", required_argument, 0, OPT_CSV},
+                                         {"raw", required_argument, 0, OPT_RAW},
+                                         {"format", required_argument, 0, OPT_FORMAT},
+                                         {"rate", required_argument, 0, OPT_RATE},
+                                         {"unit", required_argument, 0, OPT_UNIT},
+                                         {"lsb", required_argument, 0, OPT_LSB},
+                                         {"column", required_argument, 0, OPT_COLUMN},
+                                         {"gyro", required_argument, 0, OPT_GYRO},
+                                         {"fit", required_argument, 0, OPT_FIT},
+                                         {"terms", required_argument, 0, OPT_TERMS},
+                                         {"avar-out", required_argument, 0, OPT_AVAR_OUT},
+                                         {"speed", required_argument, 0, OPT_SPEED},
+                                         {"fast", no_argument, 0, OPT_FAST},
+                                         {"version", no_argument, 0, OPT_VERSION},
+                                         {0, 0, 0, 0}};
     int c;
 
     while ((c = getopt_long(argc, argv, "s:i:l:r:qh", opts, NULL)) != -1) {
@@ -345,11 +408,10 @@ static void signal_ready(int fd)
     close(fd);
 }
 
-static int capture_live(struct config *cf, struct stream *st, uint64_t samples,
-                        int64_t *drops)
+static int capture_live(struct config *cf, struct stream *st, uint64_t samples, int64_t *drops)
 {
-    struct capture_options co = {.samples = samples, .idle_ms = cf->idle_ms,
-                                 .start_ms = cf->start_ms};
+    struct capture_options co = {
+        .samples = samples, .idle_ms = cf->idle_ms, .start_ms = cf->start_ms};
     struct capture_stats cs;
     int fd = cansock_open(cf->iface, cf->rcvbuf, true), err;
 
@@ -363,12 +425,14 @@ static int capture_live(struct config *cf, struct stream *st, uint64_t samples,
     *drops = cansock_drops(fd);
     cansock_close(fd);
     if (!cf->quiet)
-        fprintf(stderr, "gyro-analyze: %s: %llu frames in %llu batches, ended by %s\n",
-                cf->iface, (unsigned long long)cs.frames, (unsigned long long)cs.batches,
+        fprintf(stderr, "gyro-analyze: %s: %llu frames in %llu batches, ended by %s\n", cf->iface,
+                (unsigned long long)cs.frames, (unsigned long long)cs.batches,
                 capture_end_name(cs.end));
     if (err) {
-        fprintf(stderr, "gyro-analyze: %s: capture failed: %s (the frames received so far "
-                        "are analyzed)\n", cf->iface, strerror(-err));
+        fprintf(stderr,
+                "gyro-analyze: %s: capture failed: %s (the frames received so far "
+                "are analyzed)\n",
+                cf->iface, strerror(-err));
         return 3;
     }
     return cs.end == CAPTURE_NO_START ? 3 : 0;
@@ -440,8 +504,8 @@ static int finish(struct config *cf, const struct scene *sc, struct stream *st, 
     struct report rep;
     char source[512];
 
-    snprintf(source, sizeof source, "%s%s", cf->iface ? "" : "log:",
-             cf->iface ? cf->iface : cf->log);
+    snprintf(source, sizeof source, "%s%s",
+             cf->iface ? "" : "log:", cf->iface ? cf->iface : cf->log);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc->seed;
     if (stream_finish(st))
@@ -465,8 +529,7 @@ static int analyze_file(struct config *cf, const struct scene *sc)
     int r;
 
     if (sc && !(g = scene_find_gyro_name(sc, cf->gyro))) {
-        fprintf(stderr, "gyro-analyze: %s: no gyro '%s' in the scene\n", cf->scene_path,
-                cf->gyro);
+        fprintf(stderr, "gyro-analyze: %s: no gyro '%s' in the scene\n", cf->scene_path, cf->gyro);
         return 2;
     }
     FILE *f = fopen(cf->file, "rb");
@@ -480,8 +543,11 @@ static int analyze_file(struct config *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EIO ? 3 : 2;
     }
-    struct analyze_record rec = {.counts = in.counts, .rate = in.rate, .n = in.n,
-                                 .lsb = in.lsb_dps, .tau0 = 1.0 / cf->rate_hz};
+    struct analyze_record rec = {.counts = in.counts,
+                                 .rate = in.rate,
+                                 .n = in.n,
+                                 .lsb = in.lsb_dps,
+                                 .tau0 = 1.0 / cf->rate_hz};
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc ? sc->seed : 1;
@@ -514,7 +580,9 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
 int main(int argc, char **argv)
 {
     static struct scene sc;
-    struct config cf = {.ready_fd = -1, .idle_ms = 5000, .start_ms = 30000,
+    struct config cf = {.ready_fd = -1,
+                        .idle_ms = 5000,
+                        .start_ms = 30000,
                         .rcvbuf = 8 << 20,
                         .speed = 1.0,
                         .ao = {.confidence = 0.95, .bootstrap = 200}};

@@ -30,8 +30,9 @@ static void text_term(FILE *f, enum term t, const struct analyze_term *at)
             at->estimate, ci, verdict_name(at->verdict), term_unit(t));
     if (at->verdict == VERDICT_UNIDENTIFIABLE) {
         if (isfinite(at->record_needed_s))
-            fprintf(f, "       %s: about %.3g s of record would identify it (interval within "
-                       "a factor %.0f)\n",
+            fprintf(f,
+                    "       %s: about %.3g s of record would identify it (interval within "
+                    "a factor %.0f)\n",
                     term_name(t), at->record_needed_s, ANALYZE_UNIDENTIFIABLE_RATIO);
         else
             fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n",
@@ -44,8 +45,9 @@ static void text_stationarity(FILE *f, const struct analyze_result *ar)
     const struct stationarity_result *s = &ar->stationarity;
     if (!ar->has_stationarity)
         return;
-    fprintf(f, "    zero offset %.4g deg/s [%.4g, %.4g], trend %.4g deg/s^2 [%.4g, %.4g] "
-               "(%.0f %%); %s\n",
+    fprintf(f,
+            "    zero offset %.4g deg/s [%.4g, %.4g], trend %.4g deg/s^2 [%.4g, %.4g] "
+            "(%.0f %%); %s\n",
             s->mean_dps, s->mean_lo_dps, s->mean_hi_dps, s->slope_dps2, s->slope_lo_dps2,
             s->slope_hi_dps2, 100.0 * s->confidence,
             s->stationary ? "stationary" : "NOT stationary");
@@ -78,8 +80,9 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                 g->name, (unsigned long long)s->frames, (unsigned long long)s->lost,
                 (unsigned long long)s->bad_frames, (unsigned long long)s->saturated);
     else if (s)
-        fprintf(f, "gyro %s  id 0x%03X  frames %llu  lost %llu  crc errors %llu  duplicates %llu  "
-                   "saturated %llu\n",
+        fprintf(f,
+                "gyro %s  id 0x%03X  frames %llu  lost %llu  crc errors %llu  duplicates %llu  "
+                "saturated %llu\n",
                 g->name, s->can_id, (unsigned long long)s->frames, (unsigned long long)s->lost,
                 (unsigned long long)s->crc_errors, (unsigned long long)s->duplicates,
                 (unsigned long long)s->saturated);
@@ -91,9 +94,9 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
         fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
         return;
     }
-    fprintf(f, "    samples %llu (%llu missing), mean %.6g deg/s, tau0 %.6g s", 
-            (unsigned long long)g->ar->samples, (unsigned long long)g->ar->missing,
-            g->ar->mean_dps, g->tau0);
+    fprintf(f, "    samples %llu (%llu missing), mean %.6g deg/s, tau0 %.6g s",
+            (unsigned long long)g->ar->samples, (unsigned long long)g->ar->missing, g->ar->mean_dps,
+            g->tau0);
     if (g->lsb > 0.0)
         fprintf(f, ", LSB %.5g deg/s", g->lsb);
     fprintf(f, "\n");
@@ -120,11 +123,11 @@ static void text_bus(FILE *f, const struct report *r)
 
 int report_text(FILE *f, const struct report *r)
 {
-    fprintf(f, "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
-               "(parametric bootstrap, %u replicas)\n",
-            r->scene, (unsigned long long)r->seed, r->source, r->ngyros,
-            r->ngyros == 1 ? "" : "s", r->fit ? r->fit : "scene", 100.0 * r->confidence,
-            r->bootstrap);
+    fprintf(f,
+            "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
+            "(parametric bootstrap, %u replicas)\n",
+            r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
+            r->fit ? r->fit : "scene", 100.0 * r->confidence, r->bootstrap);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
     if (r->st)
         text_bus(f, r);
@@ -176,13 +179,12 @@ static json_t *json_stationarity(const struct analyze_result *ar)
     const struct stationarity_result *s = &ar->stationarity;
     if (!ar->has_stationarity)
         return json_null();
-    json_t *o = json_pack("{s:o,s:[o,o],s:o,s:[o,o],s:f,s:b,s:s,s:I}", "mean_dps",
-                          real_or_null(s->mean_dps), "mean_ci", real_or_null(s->mean_lo_dps),
-                          real_or_null(s->mean_hi_dps), "trend_dps2", real_or_null(s->slope_dps2),
-                          "trend_ci", real_or_null(s->slope_lo_dps2),
-                          real_or_null(s->slope_hi_dps2), "confidence", s->confidence,
-                          "stationary", s->stationary, "reason", s->reason, "window_samples",
-                          (json_int_t)s->window);
+    json_t *o = json_pack(
+        "{s:o,s:[o,o],s:o,s:[o,o],s:f,s:b,s:s,s:I}", "mean_dps", real_or_null(s->mean_dps),
+        "mean_ci", real_or_null(s->mean_lo_dps), real_or_null(s->mean_hi_dps), "trend_dps2",
+        real_or_null(s->slope_dps2), "trend_ci", real_or_null(s->slope_lo_dps2),
+        real_or_null(s->slope_hi_dps2), "confidence", s->confidence, "stationary", s->stationary,
+        "reason", s->reason, "window_samples", (json_int_t)s->window);
     json_t *seg = json_array(), *ma = json_array();
     for (unsigned i = 0; i < s->segments; i++)
         json_array_append_new(
@@ -191,8 +193,8 @@ static json_t *json_stationarity(const struct analyze_result *ar)
                            "ks_d", i ? real_or_null(s->pair[i - 1].d) : json_null(), "ks_p",
                            i ? real_or_null(s->pair[i - 1].p) : json_null()));
     for (size_t i = 0; i < s->curve_len; i++)
-        json_array_append_new(ma, json_pack("[o,o]", real_or_null(s->curve_t_s[i]),
-                                            real_or_null(s->curve_dps[i])));
+        json_array_append_new(
+            ma, json_pack("[o,o]", real_or_null(s->curve_t_s[i]), real_or_null(s->curve_dps[i])));
     json_object_set_new(o, "segments", seg);
     json_object_set_new(o, "moving_average", ma);
     return o;
@@ -261,9 +263,9 @@ static json_t *json_report(const struct report *r)
 {
     json_t *root = json_pack("{s:s,s:i,s:s,s:I,s:s,s:s,s:s,s:f,s:i}", "schema", "gyrobench-report",
                              "schema_version", REPORT_SCHEMA_VERSION, "scene", r->scene, "seed",
-                             (json_int_t)r->seed, "source", r->source, "verdict",
-                             report_overall(r), "fit", r->fit ? r->fit : "scene", "confidence",
-                             r->confidence, "bootstrap_replicas", (int)r->bootstrap);
+                             (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
+                             "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
+                             "bootstrap_replicas", (int)r->bootstrap);
     json_object_set_new(root, "bus", json_bus(r));
     json_t *gyros = json_array();
     for (size_t i = 0; i < r->ngyros; i++)

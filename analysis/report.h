@@ -49,7 +49,7 @@
 /** One gyro in the report. */
 struct report_gyro {
     const char *name;
-    const struct stream_gyro *sg;   /* counters, or NULL for a record from a file */
+    const struct stream_gyro *sg;    /* counters, or NULL for a record from a file */
     const struct analyze_result *ar; /* NULL when the analysis failed */
     const char *error;               /* why it failed, or NULL */
     double tau0, lsb;
@@ -62,13 +62,13 @@ struct report {
     uint64_t seed;
     double confidence;
     unsigned bootstrap;
-    const struct stream *st;        /* NULL for records from files */
-    const char *fit;                /* "scene", "auto" or "slope" */
-    int64_t drops;                  /* socket drops, < 0 when not applicable */
+    const struct stream *st; /* NULL for records from files */
+    const char *fit;         /* "scene", "auto" or "slope" */
+    int64_t drops;           /* socket drops, < 0 when not applicable */
     size_t ngyros;
     struct report_gyro g[STREAM_MAX_GYROS];
     enum verdict verdict;
-    int failed;                     /* some gyro could not be analyzed */
+    int failed; /* some gyro could not be analyzed */
 };
 
 /** report_overall() - the run's verdict name: "error" when failed, else verdict_name(). */

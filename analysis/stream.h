@@ -61,10 +61,10 @@ struct stream_gyro {
     uint64_t lost;       /* samples missing (sequence gaps, end-of-run shortfall) */
     uint64_t duplicates; /* repeated sequence numbers, dropped */
     uint64_t crc_errors;
-    uint64_t bad_frames; /* wrong length, invalid fields */
-    uint64_t saturated;  /* over-range samples (stored as missing) */
-    uint64_t stale;      /* frames with ND = 0 (kept: the host read a repeated sample) */
-    int last_seq;        /* -1 before the first frame */
+    uint64_t bad_frames;           /* wrong length, invalid fields */
+    uint64_t saturated;            /* over-range samples (stored as missing) */
+    uint64_t stale;                /* frames with ND = 0 (kept: the host read a repeated sample) */
+    int last_seq;                  /* -1 before the first frame */
     unsigned range_code, filter_m; /* from the first valid frame */
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
@@ -78,7 +78,7 @@ struct stream_gyro {
     size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
     uint64_t gap_late;             /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
-    int16_t *counts;     /* the timeline: GYRO_OUT counts or AVAR_MISSING */
+    int16_t *counts; /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
 };
 
@@ -87,15 +87,15 @@ struct stream {
     size_t ngyros;
     struct stream_gyro g[STREAM_MAX_GYROS];
     uint32_t end_id;
-    uint64_t max_samples;   /* per gyro */
+    uint64_t max_samples;    /* per gyro */
     double ari_period_s;     /* ARI sender's period, s; 0: no loss detection by time */
     bool seq_starts_at_zero; /* the sender's first counter value is 0 (gyro-sim): a first
                                 frame with counter c means c samples lost before it */
-    uint64_t foreign;       /* data frames with an id that is not ours */
-    uint64_t error_frames;  /* CAN error frames */
+    uint64_t foreign;        /* data frames with an id that is not ours */
+    uint64_t error_frames;   /* CAN error frames */
     uint64_t remote_frames;
-    uint64_t overflow;      /* samples refused because max_samples was reached */
-    bool ended;             /* an end-of-run frame arrived */
+    uint64_t overflow; /* samples refused because max_samples was reached */
+    bool ended;        /* an end-of-run frame arrived */
     struct frame_end end;
 };
 

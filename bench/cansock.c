@@ -93,8 +93,7 @@ static int wait_fd(int fd, short events, int timeout_ms)
     return 1;
 }
 
-int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_ms,
-                       unsigned *odd)
+int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_ms, unsigned *odd)
 {
     struct can_frame cf[CANSOCK_BATCH];
     struct iovec iov[CANSOCK_BATCH];

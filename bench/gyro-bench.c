@@ -53,28 +53,53 @@ static void usage(FILE *f)
 
 static int parse_args(int argc, char **argv, struct config *cf)
 {
-    static const struct option opts[] = {
-        {"iface", required_argument, 0, 'i'}, {"report", required_argument, 0, 'r'},
-        {"seed", required_argument, 0, 'S'},  {"fast", no_argument, 0, 'F'},
-        {"speed", required_argument, 0, 'X'}, {"bootstrap", required_argument, 0, 'B'},
-        {"bitrate", required_argument, 0, 'R'},
-        {"quiet", no_argument, 0, 'q'},       {"help", no_argument, 0, 'h'},
-        {"version", no_argument, 0, 'V'},     {0, 0, 0, 0}};
+    static const struct option opts[] = {{"iface", required_argument, 0, 'i'},
+                                         {"report", required_argument, 0, 'r'},
+                                         {"seed", required_argument, 0, 'S'},
+                                         {"fast", no_argument, 0, 'F'},
+                                         {"speed", required_argument, 0, 'X'},
+                                         {"bootstrap", required_argument, 0, 'B'},
+                                         {"bitrate", required_argument, 0, 'R'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
     int c;
 
     while ((c = getopt_long(argc, argv, "i:r:qh", opts, NULL)) != -1) {
         switch (c) {
-        case 'i': cf->iface = optarg; break;
-        case 'r': cf->report = optarg; break;
-        case 'S': cf->seed = optarg; break;
-        case 'F': cf->fast = 1; break;
-        case 'X': cf->speed = optarg; break;
-        case 'B': cf->bootstrap = optarg; break;
-        case 'R': cf->bitrate = optarg; break;
-        case 'q': cf->quiet = 1; break;
-        case 'h': usage(stdout); exit(0);
-        case 'V': printf("gyro-bench (gyrobench) %s\n", GB_VERSION); exit(0);
-        default: return -EINVAL;
+        case 'i':
+            cf->iface = optarg;
+            break;
+        case 'r':
+            cf->report = optarg;
+            break;
+        case 'S':
+            cf->seed = optarg;
+            break;
+        case 'F':
+            cf->fast = 1;
+            break;
+        case 'X':
+            cf->speed = optarg;
+            break;
+        case 'B':
+            cf->bootstrap = optarg;
+            break;
+        case 'R':
+            cf->bitrate = optarg;
+            break;
+        case 'q':
+            cf->quiet = 1;
+            break;
+        case 'h':
+            usage(stdout);
+            exit(0);
+        case 'V':
+            printf("gyro-bench (gyrobench) %s\n", GB_VERSION);
+            exit(0);
+        default:
+            return -EINVAL;
         }
     }
     if (optind + 2 != argc || strcmp(argv[optind], "run") != 0) {

@@ -151,7 +151,7 @@ struct scene {
     double bitrate_bps; /* CAN bit rate, bit/s (default 500e3) */
     size_t ngyros;
     struct scene_gyro gyro[SCENE_MAX_GYROS];
-    char origin[SCENE_ORIGIN_MAX]; /* the file (or origin) the scene came from */
+    char origin[SCENE_ORIGIN_MAX];   /* the file (or origin) the scene came from */
     char base_dir[SCENE_ORIGIN_MAX]; /* its directory: relative paths in the scene (profile
                                         files) are relative to it; "." for a bare name */
 };

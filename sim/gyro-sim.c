@@ -35,7 +35,7 @@
 #define SEND_TIMEOUT_MS 2000
 
 #define TRUTH_COLUMNS "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,input_dps,counts"
-#define TRUTH_HEADER TRUTH_COLUMNS "\n"
+#define TRUTH_HEADER  TRUTH_COLUMNS "\n"
 
 static volatile sig_atomic_t stop_flag;
 
@@ -51,7 +51,7 @@ struct config {
     int has_seed, fast, quiet, no_end;
     double speed, t0;
     int has_t0;
-    double bitrate; /* bit/s; 0: the scene's */
+    double bitrate;    /* bit/s; 0: the scene's */
     const char *truth; /* --truth FILE */
 };
 
@@ -236,15 +236,14 @@ static int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)
     return err;
 }
 
-
 /* One line per gyro of sample k into the --truth file. */
 static int truth_put(FILE *f, const struct scene *sc, const struct simrun *r, uint64_t k)
 {
     for (size_t i = 0; f && i < sc->ngyros; i++) {
         struct simrun_truth t;
         simrun_truth(r, i, &t);
-        fprintf(f, "%" PRIu64 ",%.9f,%s,%.10g,%.10g", k, (double)k * sc->tau0_s,
-                sc->gyro[i].name, t.true_dps, t.bias_dps);
+        fprintf(f, "%" PRIu64 ",%.9f,%s,%.10g,%.10g", k, (double)k * sc->tau0_s, sc->gyro[i].name,
+                t.true_dps, t.bias_dps);
         for (int j = 0; j < TERM_COUNT; j++)
             fprintf(f, ",%.10g", t.part[j]);
         fprintf(f, ",%.10g,%d\n", t.input_dps, t.counts);

@@ -303,17 +303,26 @@ static void add_quantization(struct noise *g, double *out, size_t n)
 static void add_term(struct noise *g, enum term t, double *out, size_t n)
 {
     switch (t) {
-    case TERM_N: add_white(g, out, n); break;
-    case TERM_K: add_random_walk(g, out, n); break;
+    case TERM_N:
+        add_white(g, out, n);
+        break;
+    case TERM_K:
+        add_random_walk(g, out, n);
+        break;
     case TERM_B:
         if (g->b_kasdin)
             add_kasdin(g, out, n);
         else
             add_gauss_markov(g, out, n);
         break;
-    case TERM_R: add_ramp(g, out, n); break;
-    case TERM_Q: add_quantization(g, out, n); break;
-    default: break;
+    case TERM_R:
+        add_ramp(g, out, n);
+        break;
+    case TERM_Q:
+        add_quantization(g, out, n);
+        break;
+    default:
+        break;
     }
 }
 

@@ -19,7 +19,7 @@ struct simrun_gyro {
     struct profile *profile;
     double block[SIMRUN_BLOCK];
     double *parts[TERM_COUNT]; /* per-term blocks, truth runs only */
-    size_t used; /* samples of block consumed; SIMRUN_BLOCK = empty */
+    size_t used;               /* samples of block consumed; SIMRUN_BLOCK = empty */
     struct simrun_truth last;
 };
 

@@ -22,11 +22,11 @@ struct simrun;
 
 /** What one gyro's sample was made of (for --truth files), deg/s. */
 struct simrun_truth {
-    double true_dps;          /* the profile's true rate at t_k = k tau0 */
-    double bias_dps;          /* the constant bias */
-    double part[TERM_COUNT];  /* each noise term's contribution (0 when absent) */
-    double input_dps;         /* their sum: the device's physical input */
-    int16_t counts;           /* GYRO_OUT data as sent */
+    double true_dps;         /* the profile's true rate at t_k = k tau0 */
+    double bias_dps;         /* the constant bias */
+    double part[TERM_COUNT]; /* each noise term's contribution (0 when absent) */
+    double input_dps;        /* their sum: the device's physical input */
+    int16_t counts;          /* GYRO_OUT data as sent */
 };
 
 /**

@@ -255,9 +255,12 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_closed_form_csv),    cmocka_unit_test(test_basis_values),
-        cmocka_unit_test(test_basis_bad_args),     cmocka_unit_test(test_model_avar_sum),
-        cmocka_unit_test(test_alpha_crossover_nk), cmocka_unit_test(test_alpha_five_terms),
+        cmocka_unit_test(test_closed_form_csv),
+        cmocka_unit_test(test_basis_values),
+        cmocka_unit_test(test_basis_bad_args),
+        cmocka_unit_test(test_model_avar_sum),
+        cmocka_unit_test(test_alpha_crossover_nk),
+        cmocka_unit_test(test_alpha_five_terms),
         cmocka_unit_test(test_b_small_m),
         cmocka_unit_test(test_model_filtered_white_exact),
     };
