@@ -66,6 +66,21 @@ static uint64_t decimated_advance(const struct stream *s, const struct stream_gy
     return n;
 }
 
+#include "j1939.h"
+
+/* An ARI receive-time gap slot until stream_finish() (no ARI count is this low). */
+#define STREAM_GAP ((int16_t)(INT16_MIN + 1))
+
+static bool ari_id(uint32_t id, unsigned *sa)
+{
+    struct j1939_idf f;
+
+    if (!(id & CAN_EFF_FLAG) || j1939_id_parse(id & CAN_EFF_MASK, &f) || f.pgn != J1939_PGN_ARI)
+        return false;
+    *sa = f.sa;
+    return true;
+}
+
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
                 uint64_t max_samples)
 {
@@ -74,9 +89,12 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
         return -EINVAL;
     memset(s, 0, sizeof *s);
     for (size_t i = 0; i < nids; i++) {
-        if (ids[i] > CAN_SFF_MASK || ids[i] == end_id)
+        bool eff = (ids[i] & CAN_EFF_FLAG) != 0;
+        unsigned sa;
+        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0 || !ari_id(ids[i], &sa)
+                : ids[i] > CAN_SFF_MASK || ids[i] == end_id)
             return -EINVAL;
-        for (size_t j = 0; j < i; j++)
+        for (size_t j = 0; j < i && !eff; j++)
             if (ids[j] == ids[i])
                 return -EINVAL;
         s->g[i].can_id = ids[i];
@@ -99,27 +117,54 @@ void stream_free(struct stream *s)
     }
 }
 
+int stream_set_ari(struct stream *s, size_t i, unsigned axis)
+{
+    unsigned sa, sa2;
+
+    if (!s || i >= s->ngyros || axis > J1939_YAW || !ari_id(s->g[i].can_id, &sa))
+        return -EINVAL;
+    for (size_t j = 0; j < s->ngyros; j++)
+        if (j != i && s->g[j].ari && s->g[j].ari_axis == axis && ari_id(s->g[j].can_id, &sa2) &&
+            sa2 == sa)
+            return -EINVAL;
+    s->g[i].ari = true;
+    s->g[i].ari_axis = axis;
+    return 0;
+}
+
 int stream_gyro_index(const struct stream *s, uint32_t id)
 {
     for (size_t i = 0; i < s->ngyros; i++)
-        if (s->g[i].can_id == id)
+        if (!s->g[i].ari && s->g[i].can_id == id)
             return (int)i;
     return -1;
 }
 
-/* Append @k copies of @v to the timeline, within max_samples. */
+/*
+ * The longest timeline of @g: max_samples, and for an ARI gyro as many gap slots again
+ * (its receive-time gaps may be undone at the end, stream_finish(), and must not push
+ * samples out meanwhile).
+ */
+static uint64_t timeline_max(const struct stream *s, const struct stream_gyro *g)
+{
+    return g->ari && s->max_samples <= UINT64_MAX / 2 ? 2 * s->max_samples : s->max_samples;
+}
+
+/* Append @k copies of @v to the timeline, within timeline_max(). */
 static int timeline_push(struct stream *s, struct stream_gyro *g, int16_t v, uint64_t k)
 {
-    if (g->n + k > s->max_samples) {
-        s->overflow += g->n + k - s->max_samples;
-        k = s->max_samples - g->n;
+    uint64_t max = timeline_max(s, g);
+
+    if (g->n + k > max) {
+        s->overflow += g->n + k - max;
+        k = max - g->n;
     }
     if (g->n + k > g->cap) {
         size_t ncap = g->cap ? g->cap : 4096;
-        if (ncap > s->max_samples) /* the first block too stays within max_samples */
-            ncap = (size_t)s->max_samples;
+        if (ncap > max) /* the first block too stays within the bound */
+            ncap = (size_t)max;
         while (ncap < g->n + k)
-            ncap = ncap > s->max_samples / 2 ? (size_t)s->max_samples : 2 * ncap;
+            ncap = ncap > max / 2 ? (size_t)max : 2 * ncap;
         int16_t *nc = realloc(g->counts, ncap * sizeof *nc);
         if (!nc)
             return -ENOMEM;
@@ -172,6 +217,114 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     return timeline_push(s, g, v, 1);
 }
 
+static double ts_diff(const struct timespec *a, const struct timespec *b)
+{
+    return (double)(a->tv_sec - b->tv_sec) + 1e-9 * (double)(a->tv_nsec - b->tv_nsec);
+}
+
+/*
+ * A late ARI frame after a gap: the frames since the gap fill its slots in arrival order
+ * from the first (the first of them moves there from its time position), the slots not
+ * taken back stay missing at the end of the gap.
+ */
+static void ari_reclaim(struct stream_gyro *g, int16_t v)
+{
+    if (g->gap_late == 0) {
+        g->counts[g->gap_at] = g->counts[g->n - 1];
+        g->counts[g->n - 1] = STREAM_GAP;
+    }
+    g->gap_late++;
+    g->counts[g->gap_at + g->gap_late] = v;
+    g->pending--;
+    g->lost--;
+    g->lost_by_time--;
+    g->late++;
+    g->frames++;
+}
+
+/* One ARI sample of gyro @g, received at @ts (may be NULL); see stream.h. */
+static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j1939_ari *a,
+                      const uint8_t *data, const struct timespec *ts)
+{
+    unsigned ax = g->ari_axis;
+    uint16_t raw = (uint16_t)(data[2 * ax] | (data[2 * ax + 1] << 8));
+    int16_t v = a->has[ax] ? j1939_rate_counts(raw) : AVAR_MISSING;
+    uint64_t gap = 1;
+    double p = s->ari_period_s;
+
+    if (ts && p > 0.0 && g->frames > 0) {
+        double dt = ts_diff(ts, &g->last_ts);
+        if (dt < 0.5 * p && g->pending) {
+            g->last_ts = *ts;
+            g->fom_seen |= 1u << a->fom[ax];
+            ari_reclaim(g, a->fom[ax] == J1939_FOM_ERROR ? AVAR_MISSING : v);
+            g->saturated += a->has[ax] && a->fom[ax] == J1939_FOM_ERROR;
+            g->bad_frames += !a->has[ax] && a->fom[ax] == J1939_FOM_NA;
+            return 0;
+        }
+        g->pending = 0;
+        if (dt > 1.5 * p)
+            gap = (uint64_t)fmin(floor(dt / p + 0.5), 0x1p62);
+    }
+    /* the gap slots present stay within max_samples, so that samples keep theirs */
+    uint64_t budget = s->max_samples > g->lost_by_time ? s->max_samples - g->lost_by_time : 0;
+    if (gap - 1 > budget)
+        gap = budget + 1;
+    if (ts) {
+        if (g->frames == 0)
+            g->first_ts = *ts;
+        g->last_ts = *ts;
+    }
+    if (gap > 1) {
+        int err = timeline_push(s, g, STREAM_GAP, gap - 1);
+        if (err)
+            return err;
+        g->lost += gap - 1;
+        g->lost_by_time += gap - 1;
+        g->pending = gap - 1;
+        g->gap_at = g->n - (gap - 1);
+        g->gap_late = 0;
+    }
+    g->frames++;
+    g->fom_seen |= 1u << a->fom[ax];
+    if (a->fom[ax] == J1939_FOM_ERROR) {
+        g->saturated++;
+        v = AVAR_MISSING;
+    } else if (!a->has[ax]) {
+        g->bad_frames++;
+    }
+    return timeline_push(s, g, v, 1);
+}
+
+/* A 29-bit frame: an ARI of our source addresses, or foreign. */
+static int feed_ari(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                    const struct timespec *ts)
+{
+    struct j1939_ari a;
+    unsigned sa, gsa;
+    bool ours = false;
+    int bad = 1, err = 0;
+
+    if (!ari_id(can_id, &sa)) {
+        s->foreign++;
+        return 0;
+    }
+    if (data)
+        bad = j1939_ari_decode(data, len, &a);
+    for (size_t i = 0; i < s->ngyros && !err; i++) {
+        struct stream_gyro *g = &s->g[i];
+        if (!g->ari || !ari_id(g->can_id, &gsa) || gsa != sa)
+            continue;
+        ours = true;
+        if (bad)
+            g->bad_frames++;
+        else
+            err = ari_sample(s, g, &a, data, ts);
+    }
+    s->foreign += !ours;
+    return err;
+}
+
 static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t len)
 {
     struct frame_end e;
@@ -198,10 +351,8 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         s->remote_frames++;
         return 0;
     }
-    if (can_id & CAN_EFF_FLAG) {
-        s->foreign++;
-        return 0;
-    }
+    if (can_id & CAN_EFF_FLAG)
+        return feed_ari(s, can_id, data, len, ts);
     if (can_id == s->end_id) {
         feed_end(s, can_id, data, len);
         return 0;
@@ -229,8 +380,36 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
     return feed_sample(s, g, &f);
 }
 
+/*
+ * An ARI gyro's receive-time gaps at the end (stream.h): undone when the end-of-run count
+ * shows fewer frames lost than the gaps say (a late sender), else kept as missing.
+ */
+static void ari_settle_gaps(const struct stream *s, struct stream_gyro *g)
+{
+    uint64_t really_lost = s->end.samples > g->frames ? s->end.samples - g->frames : 0;
+    bool undo = s->ended && g->lost_by_time > really_lost;
+    size_t w = 0;
+
+    for (size_t r = 0; r < g->n; r++) {
+        if (g->counts[r] != STREAM_GAP)
+            g->counts[w++] = g->counts[r];
+        else if (!undo)
+            g->counts[w++] = AVAR_MISSING;
+    }
+    if (undo) {
+        g->gaps_undone += g->n - w;
+        g->lost -= g->n - w;
+        g->lost_by_time = 0;
+    }
+    g->n = w;
+    g->pending = 0;
+}
+
 int stream_finish(struct stream *s)
 {
+    for (size_t i = 0; i < s->ngyros; i++)
+        if (s->g[i].ari)
+            ari_settle_gaps(s, &s->g[i]);
     if (!s->ended)
         return 0;
     uint64_t want = stream_expected_len(s, s->end.samples);
@@ -250,7 +429,7 @@ int stream_finish(struct stream *s)
 bool stream_complete(const struct stream *s, uint64_t samples)
 {
     for (size_t i = 0; i < s->ngyros; i++)
-        if (s->g[i].n < samples)
+        if ((s->g[i].ari ? s->g[i].frames : s->g[i].n) < samples)
             return false;
     return s->ngyros > 0;
 }

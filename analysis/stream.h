@@ -11,6 +11,13 @@
  *   - the same id with a bad CRC: crc_errors; with a wrong length or invalid fields:
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
+ *   - a J1939 ARI (29-bit id, PGN 61482) from the source address of a gyro set with
+ *     stream_set_ari(): a sample of that gyro's axis, in counts of 1/128 deg/s
+ *     (j1939_rate_counts(): raw - 32000), whatever the priority. ARI has no sequence
+ *     counter: positions come from receive times (below) and the end-of-run count.
+ *     FOM 2 (error, over-range) or an error indicator: saturated, stored as missing;
+ *     not available (FOM 3): bad_frames, stored as missing (the position is known);
+ *     FOM 1: kept (fom_seen says so); a length other than 8: bad_frames, no position.
  *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored.
  * Host reads (bench/readout.h; stream_set_readout()): a host that reads the device at
  * f_read != f_int. Decimated (f_read < f_int): one timeline position per read, at
@@ -22,10 +29,28 @@
  * internal sample as above; a frame with ND = 0 and the previous counter is the same
  * sample read again: counted in stale and dropped (with ND = 1 it is a duplicate). The
  * end-of-run frame counts reads; stream_expected_len() turns that into positions.
+ *
+ * ARI losses by receive time, when ari_period_s > 0 (the sender's period: tau0 / speed;
+ * 0 for an unpaced sender, whose times say nothing): a receive-time gap dt > 1.5
+ * periods puts round(dt / period) - 1 missing samples before the frame (lost,
+ * lost_by_time). A paced sender with absolute deadlines (gyro-sim) catches up after a
+ * stall with frames back to back: each frame that follows such a gap within 0.5 period
+ * of the previous one is a late sample, not a new position: it takes back one missing
+ * slot (late; lost and lost_by_time go down by one), the frames since the gap filling
+ * its slots in arrival order from the first, the slots not taken back staying missing at
+ * its end - no value is ever invented. A gap of < 1.5 periods is never a loss.
+ * stream_finish() then settles the gaps against the end-of-run count: when fewer frames
+ * are missing (samples sent - frames received) than the gaps hold, the sender was late,
+ * not lossy - every gap slot is removed (gaps_undone; lost and lost_by_time go down)
+ * and the real shortfall, if any, appended at the end as for raw frames; otherwise (or
+ * without an end-of-run frame) the gap slots stay as missing samples. Until then a gap
+ * slot holds a private marker, not AVAR_MISSING: read the timeline after stream_finish().
+ * Without receive times (ts NULL) only the end-of-run count finds losses.
  * A sample whose STATUS over-range bit is set is clipped by the device: it is counted as
  * saturated and stored as AVAR_MISSING, so the estimator never sees clipped values.
  * Memory: 2 bytes per sample and gyro, grown geometrically, bounded by max_samples (a
- * count from the bus never sizes an allocation beyond it).
+ * count from the bus never sizes an allocation beyond it); an ARI gyro's timeline may hold
+ * as many receive-time gap slots again (2 max_samples positions; a gap is cut to fit).
  */
 #ifndef GB_STREAM_H
 #define GB_STREAM_H
@@ -54,6 +79,15 @@ struct stream_gyro {
     unsigned range_code, filter_m; /* from the first valid frame */
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
+    bool ari;                      /* a J1939 ARI axis (stream_set_ari()) */
+    unsigned ari_axis;             /* J1939_PITCH/ROLL/YAW */
+    unsigned fom_seen;             /* ARI: OR of 1 << FOM of the samples */
+    uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
+    uint64_t late;                 /* ARI: late frames that took a missing slot back */
+    uint64_t gaps_undone;          /* ARI: gap slots removed by stream_finish() */
+    uint64_t pending;              /* ARI: missing slots of the last gap, reclaimable */
+    size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
+    uint64_t gap_late;             /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
     int16_t *counts; /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
@@ -65,6 +99,7 @@ struct stream {
     struct stream_gyro g[STREAM_MAX_GYROS];
     uint32_t end_id;
     uint64_t max_samples;    /* per gyro */
+    double ari_period_s;     /* ARI sender's period, s; 0: no loss detection by time */
     bool seq_starts_at_zero; /* the sender's first counter value is 0 (gyro-sim): a first
                                 frame with counter c means c samples lost before it */
     uint64_t foreign;        /* data frames with an id that is not ours */
@@ -78,11 +113,22 @@ struct stream {
 };
 
 /**
- * stream_init() - an empty stream for the gyros with these CAN ids (11-bit, distinct).
+ * stream_init() - an empty stream for the gyros with these CAN ids: 11-bit ids (raw
+ * mirror, distinct, not end_id), or J1939 ARI ids (29-bit, PGN 61482) with CAN_EFF_FLAG
+ * set (several gyros share one; stream_set_ari() then names each one's axis).
  * Return: 0, or -EINVAL (too many gyros, bad or duplicated id, max_samples 0).
  */
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
                 uint64_t max_samples);
+
+/**
+ * stream_set_ari() - gyro @i (initialised with the 29-bit ARI id CAN_EFF_FLAG |
+ * j1939_id(priority, J1939_PGN_ARI, sa)) is the @axis (J1939_PITCH/ROLL/YAW) of the ARI
+ * from that source address. Its timeline holds counts of 1/128 deg/s.
+ * Return: 0, or -EINVAL (@i out of range, not an ARI id, axis > 2, or another gyro
+ * already has this source address and axis).
+ */
+int stream_set_ari(struct stream *s, size_t i, unsigned axis);
 
 /** stream_free() - release the timelines; the counters stay readable. NULL does nothing. */
 void stream_free(struct stream *s);
@@ -98,8 +144,9 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
                 const struct timespec *ts);
 
 /**
- * stream_finish() - at the end of the stream: when an end-of-run frame said how many
- * samples were sent, append the ones that never arrived as missing.
+ * stream_finish() - at the end of the stream: settle the ARI gyros' receive-time gaps
+ * (above); when an end-of-run frame said how many samples were sent, append the ones
+ * that never arrived as missing.
  * Return: 0, or -ENOMEM.
  */
 int stream_finish(struct stream *s);
@@ -120,7 +167,10 @@ bool stream_decimates(const struct stream *s);
  */
 uint64_t stream_expected_len(const struct stream *s, uint64_t reads);
 
-/** stream_complete() - true when every gyro has reached @samples timeline positions. */
+/**
+ * stream_complete() - true when every gyro has reached @samples timeline positions (ARI
+ * gyros: @samples frames received, as their positions may hold gaps still to be undone).
+ */
 bool stream_complete(const struct stream *s, uint64_t samples);
 
 /** stream_gyro_index() - the index of the gyro with this 11-bit id, or -1. */

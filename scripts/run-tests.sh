@@ -49,8 +49,8 @@ run_script() {
   "$@" 2>&1 | tee "$tmp"
   out=$(cat "$tmp")
   rm -f "$tmp"
-  p=$(echo "$out" | sed -n 's/^[a-z_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
-  f=$(echo "$out" | sed -n 's/^[a-z_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' | tail -n 1)
+  p=$(echo "$out" | sed -n 's/^[a-z0-9_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' | tail -n 1)
+  f=$(echo "$out" | sed -n 's/^[a-z0-9_-]*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' | tail -n 1)
   passed=$((passed + ${p:-0}))
   failed=$((failed + ${f:-0}))
   if [ -z "$p" ] && [ -z "$f" ]; then
@@ -81,6 +81,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script interop ./vcan-setup --auto vcan0 -- tests/integration/test_interop.sh
   echo "== a real controller driver (slcan on a pty): bit rate and state via libsocketcan"
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
+  echo "== J1939 ARI over vcan"
+  run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
   run_script busrate ./vcan-setup --auto --bitrate 250k vcan0 -- tests/integration/test_busrate.sh
 fi

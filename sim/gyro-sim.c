@@ -1,7 +1,7 @@
 /*
- * gyro-sim - the simulator node: a scene's ADIS16250 gyros as raw-mirror CAN frames,
- * paced in real time on a SocketCAN interface, sent as fast as the bus takes them, or
- * written as a candump -L log.
+ * gyro-sim - the simulator node: a scene's ADIS16250 gyros as raw-mirror CAN frames (or
+ * SAE J1939 ARI messages for format = j1939 gyros, simrun.h), paced in real time on a SocketCAN
+ * interface, sent as fast as the bus takes them, or written as a candump -L log.
  *
  * Before sending on a bus it checks the scene's worst-case bus load (busload.h) at
  * --bitrate (default: the scene's bitrate) and refuses a scene that does not fit (exit
@@ -16,6 +16,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <linux/can.h>
 #include <inttypes.h>
 #include <math.h>
 #include <signal.h>
@@ -30,6 +31,7 @@
 #include "canif.h"
 #include "canlog.h"
 #include "cansock.h"
+#include "j1939.h"
 #include "scene.h"
 #include "pacing.h"
 #include "simrun.h"
@@ -204,9 +206,10 @@ static int parse_args(int argc, char **argv, struct config *cf)
     return 0;
 }
 
-static int sink_log(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k)
+static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    struct canlog_frame f = {.kind = CANLOG_DATA, .can_id = id, .len = FRAME_DLC};
+    struct canlog_frame f = {
+        .kind = CANLOG_DATA, .can_id = fr->id, .extended = fr->extended, .len = fr->len};
     char line[CANLOG_LINE_MAX];
     /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
      * must not print as .039999 */
@@ -216,17 +219,18 @@ static int sink_log(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k
     f.sec = us / 1000000u;
     f.nsec = (uint32_t)(us % 1000000u) * 1000u;
     snprintf(f.iface, sizeof f.iface, "%s", s->log_iface);
-    memcpy(f.data, data, FRAME_DLC);
+    memcpy(f.data, fr->data, fr->len);
     int n = canlog_format(&f, line, sizeof line);
     if (n < 0)
         return n;
     return fwrite(line, 1, (size_t)n, s->log) == (size_t)n ? 0 : -EIO;
 }
 
-static int sink_put(struct sink *s, uint32_t id, const uint8_t *data, uint64_t k)
+static int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    int err = s->log ? sink_log(s, id, data, k)
-                     : cansock_send(s->fd, id, data, FRAME_DLC, SEND_TIMEOUT_MS, &s->retries);
+    uint32_t id = fr->id | (fr->extended ? CAN_EFF_FLAG : 0u);
+    int err = s->log ? sink_log(s, fr, k)
+                     : cansock_send(s->fd, id, fr->data, fr->len, SEND_TIMEOUT_MS, &s->retries);
     if (!err)
         s->frames++;
     return err;
@@ -267,25 +271,27 @@ static FILE *open_truth(const char *path)
 static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
                struct pacing *pc, FILE *truth)
 {
-    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    struct simrun_frame fr[SCENE_MAX_GYROS];
     struct frame_raw raw[SCENE_MAX_GYROS];
+    size_t nfr = 0;
     int err = 0;
 
     pacing_init(pc, sc->read_tau_s / (cf->speed > 0 ? cf->speed : 1.0)); /* one deadline per read */
-    for (uint64_t k = 0; !stop_flag && simrun_step(r, out, raw) == 0; k++) {
+    for (uint64_t k = 0; !stop_flag && simrun_step_frames(r, fr, &nfr, raw) == 0; k++) {
         if (!s->log && !cf->fast)
             while (pacing_wait(pc, k) == -EINTR && !stop_flag)
                 ;
-        for (size_t i = 0; i < sc->ngyros && !err; i++)
-            err = sink_put(s, sc->gyro[i].can_id, out[i], k);
+        for (size_t i = 0; i < nfr && !err; i++)
+            err = sink_put(s, &fr[i], k);
         if (!err)
             err = truth_put(truth, sc, r, k, raw);
         if (err)
             return err;
     }
     if (!cf->no_end) {
-        simrun_end_frame(r, out[0]);
-        err = sink_put(s, sc->end_id, out[0], simrun_reads(r));
+        fr[0] = (struct simrun_frame){.id = sc->end_id, .len = FRAME_DLC};
+        simrun_end_frame(r, fr[0].data);
+        err = sink_put(s, &fr[0], simrun_reads(r));
     }
     return err;
 }
@@ -379,6 +385,19 @@ static int check_bus(const struct config *cf, const struct scene *sc, char *line
     return 2;
 }
 
+/* J1939 ARI goes out once per internal sample: say when that is not the PGN's 10 ms. */
+static void note_ari_rate(const struct scene *sc)
+{
+    struct scene_ari ari[SCENE_MAX_GYROS];
+    size_t n = scene_ari_messages(sc, ari);
+
+    if (n && fabs(sc->tau0_s - J1939_ARI_PERIOD_MS * 1e-3) > 1e-9)
+        fprintf(stderr,
+                "gyro-sim: note: %zu J1939 ARI message%s every %.6g ms (one per sample); the "
+                "PGN's nominal period is %u ms (100 Hz)\n",
+                n, n == 1 ? "" : "s", 1e3 * sc->tau0_s, J1939_ARI_PERIOD_MS);
+}
+
 int main(int argc, char **argv)
 {
     static struct scene sc;
@@ -419,6 +438,8 @@ int main(int argc, char **argv)
                 sc.read_rate_hz, sc.reads);
     if (!cf.quiet)
         fprintf(stderr, "gyro-sim: %s\n", busline);
+    if (!cf.quiet)
+        note_ari_rate(&sc);
     if (open_sink(&cf, &sc, &s)) {
         simrun_destroy(r);
         return 3;
