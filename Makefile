@@ -41,7 +41,7 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes fuzz
+.PHONY: all demo test unit deps format clean check-extremes fuzz man install uninstall
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -103,6 +103,42 @@ build/rel/check_extremes: tests/extremes/check_extremes.c build/rel/libgyrobench
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
+
+# Man pages: help2man from each program's --help and --version plus man/NAME.h2m (name,
+# description, examples, exit status). Kept in the repo; tests/integration/test_man.sh
+# regenerates them and fails when a page no longer matches its program's --help.
+MAN_NAMES := gyro-sim gyro-analyze gyro-bench vcan-setup
+MAN_PAGES := $(patsubst %,man/%.1,$(MAN_NAMES))
+MAN_EPOCH := 1797033600 # the pages' date, fixed so that they are reproducible
+MAN_DIR   ?= man
+
+man: $(BINS)
+	@mkdir -p $(MAN_DIR)
+	@for p in $(MAN_NAMES); do \
+	  exe=bin/$$p; [ $$p = vcan-setup ] && exe=./vcan-setup; \
+	  SOURCE_DATE_EPOCH=$(MAN_EPOCH) help2man --no-info --include=man/$$p.h2m \
+	    --output=$(MAN_DIR)/$$p.1 $$exe || exit 1; \
+	done
+
+# make install [PREFIX=/usr/local] [DESTDIR=]: programs, vcan-setup, man pages, the preset
+# scenes, the DBC and the README.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+SHARE   := $(DESTDIR)$(PREFIX)/share
+
+install: $(BINS)
+	install -d $(DESTDIR)$(PREFIX)/bin $(SHARE)/man/man1 $(SHARE)/gyrobench/config \
+	  $(SHARE)/doc/gyrobench
+	install -m 0755 $(BINS) vcan-setup $(DESTDIR)$(PREFIX)/bin/
+	install -m 0644 $(MAN_PAGES) $(SHARE)/man/man1/
+	install -m 0644 config/*.ini $(wildcard config/*.csv) $(SHARE)/gyrobench/config/
+	install -m 0644 bench/gyrobench.dbc $(SHARE)/gyrobench/
+	install -m 0644 README.md $(SHARE)/doc/gyrobench/
+
+uninstall:
+	rm -f $(patsubst bin/%,$(DESTDIR)$(PREFIX)/bin/%,$(BINS)) $(DESTDIR)$(PREFIX)/bin/vcan-setup
+	rm -f $(patsubst man/%,$(SHARE)/man/man1/%,$(MAN_PAGES))
+	rm -rf $(SHARE)/gyrobench $(SHARE)/doc/gyrobench
 
 # libFuzzer targets (clang): the frame decoders via the stream, the log reader, the scene
 # parser, the CSV/raw reader. Each runs FUZZ_TIME seconds from its seeds (tests/fuzz/seeds,

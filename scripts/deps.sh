@@ -12,7 +12,7 @@ set -eu
 
 build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
-test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils gnuplot-nox clang"
+test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils gnuplot-nox clang help2man"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;
