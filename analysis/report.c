@@ -263,11 +263,11 @@ static json_t *json_counters(const struct report_gyro *g)
     const struct stream_gyro *s = g->sg;
     if (!s)
         return json_pack("{s:s}", "name", g->name);
-    return json_pack("{s:s,s:I,s:I,s:I,s:I,s:I,s:I,s:I}", "name", g->name, "can_id",
+    return json_pack("{s:s,s:I,s:I,s:I,s:I,s:I,s:I,s:I,s:I}", "name", g->name, "can_id",
                      (json_int_t)s->can_id, "frames", (json_int_t)s->frames, "lost_samples",
                      (json_int_t)s->lost, "duplicates", (json_int_t)s->duplicates, "crc_errors",
                      (json_int_t)s->crc_errors, "bad_frames", (json_int_t)s->bad_frames,
-                     "saturated", (json_int_t)s->saturated);
+                     "saturated", (json_int_t)s->saturated, "stale", (json_int_t)s->stale);
 }
 
 /* "typical": {"value", "source"} for a characterized term with a typical value, else null. */

@@ -186,6 +186,10 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
 
     if (stream_decimates(s))
         gap = decimated_advance(s, g, f->seq);
+    else if (g->last_seq >= 0 && gap >= 256u - STREAM_LATE_WINDOW) {
+        g->duplicates++; /* a late frame: its position is taken (stream.h), dropped */
+        return 0;
+    }
     if (gap == 0 && !nd && !stream_decimates(s)) {
         g->stale++; /* a host read faster than the device: the same sample again, dropped */
         return 0;

@@ -8,6 +8,11 @@
  *     samples (stored as AVAR_MISSING, never interpolated); the same counter twice in a
  *     row is a duplicate (dropped, counted). A loss of exactly 256k frames is invisible
  *     to the counter alone; the end-of-run frame's sample count catches a loss at the end.
+ *     A counter 1..STREAM_LATE_WINDOW (16) steps behind the last one is a late frame
+ *     (reordered): counted in duplicates and dropped, so an adjacent swap counts one lost
+ *     and one duplicate, never a sample out of place (without the window it read as 255
+ *     lost); a loss of 240..255 frames in a row is then read as late frames plus a
+ *     counter wrap, and the end-of-run count adds its 256 missing. Not when decimated.
  *   - the same id with a bad CRC: crc_errors; with a wrong length or invalid fields:
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
@@ -62,7 +67,8 @@
 
 #include "frame.h"
 
-#define STREAM_MAX_GYROS 16
+#define STREAM_MAX_GYROS   16
+#define STREAM_LATE_WINDOW 16 /* counter steps back of a late (reordered) frame */
 
 /** One gyro's counters and timeline. */
 struct stream_gyro {

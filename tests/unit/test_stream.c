@@ -273,10 +273,13 @@ static void test_stream_wrap_and_gap_across_wrap(void **state)
         assert_int_equal(g->counts[i], AVAR_MISSING);
     assert_int_equal(g->counts[9], 101);
     assert_int_equal(g->counts[10], 102);
-    /* 255 -> 0 exactly at a gap of one frame: 254, 0 (255 lost) */
+    /* 255 -> 0 exactly at a gap of one frame: 254, 0 (255 lost); 4 -> 254 in two steps
+       (a step of 250 would be 6 back: a late frame, STREAM_LATE_WINDOW) */
+    feed_sample(&s, GY, 0, 130);
     feed_sample(&s, GY, 0, 254);
     feed_sample(&s, GY, 0, 0);
-    assert_int_equal(g->lost, 8 + 249 + 1);
+    assert_int_equal(g->lost, 8 + 125 + 123 + 1);
+    assert_int_equal(g->duplicates, 0);
     stream_free(&s);
 }
 
@@ -300,6 +303,38 @@ static void test_stream_duplicates_dropped(void **state)
     assert_int_equal(g->counts[0], 1);
     assert_int_equal(g->counts[1], 2);
     assert_int_equal(g->counts[2], 3);
+    stream_free(&s);
+}
+
+/* A late (reordered) frame: one lost and one duplicate, never a sample out of place. */
+static void test_stream_reordered_frame_dropped(void **state)
+{
+    struct stream s;
+
+    (void)state;
+    init2(&s);
+    feed_sample(&s, GX, 1, 254);
+    feed_sample(&s, GX, 3, 0); /* 255 comes late, after 0 */
+    feed_sample(&s, GX, 2, 255);
+    feed_sample(&s, GX, 4, 1);
+    feed_sample(&s, GX, 5, 17); /* 15 lost */
+    feed_sample(&s, GX, 9, 1);  /* 16 steps back: still late */
+    feed_sample(&s, GX, 6, 18);
+    const struct stream_gyro *g = &s.g[0];
+    assert_int_equal(g->duplicates, 2);
+    assert_int_equal(g->lost, 16);
+    assert_int_equal(g->frames, 5);
+    assert_int_equal(g->n, 21);
+    assert_int_equal(g->counts[0], 1);
+    assert_int_equal(g->counts[1], AVAR_MISSING);
+    assert_int_equal(g->counts[2], 3);
+    assert_int_equal(g->counts[3], 4);
+    assert_int_equal(g->counts[19], 5);
+    assert_int_equal(g->counts[20], 6);
+    /* 17 steps back is a forward gap of 239 (a loss), not a late frame */
+    feed_sample(&s, GX, 7, 1);
+    assert_int_equal(g->lost, 16 + 238);
+    assert_int_equal(g->duplicates, 2);
     stream_free(&s);
 }
 
@@ -1004,6 +1039,7 @@ int main(void)
         cmocka_unit_test(test_stream_gap_stores_missing),
         cmocka_unit_test(test_stream_wrap_and_gap_across_wrap),
         cmocka_unit_test(test_stream_duplicates_dropped),
+        cmocka_unit_test(test_stream_reordered_frame_dropped),
         cmocka_unit_test(test_stream_decimated_reads_loss),
         cmocka_unit_test(test_stream_fast_reads_drop_repeats),
         cmocka_unit_test(test_stream_seq_starts_at_zero),
