@@ -13,6 +13,9 @@
  *
  * Exit status: 0 done; 2 usage or scene error (a scene too heavy for the bus too);
  * 3 I/O or bus error.
+ *
+ * --fault SPEC (fault.h) injects seeded faults into the frames of each read before they
+ * are sent; what was injected is counted in the summary ("faults injected: ...").
  */
 #include <errno.h>
 #include <getopt.h>
@@ -31,6 +34,7 @@
 #include "canif.h"
 #include "canlog.h"
 #include "cansock.h"
+#include "fault.h"
 #include "j1939.h"
 #include "scene.h"
 #include "pacing.h"
@@ -58,8 +62,9 @@ struct config {
     int has_seed, fast, quiet, no_end;
     double speed, t0;
     int has_t0;
-    double bitrate;    /* bit/s; 0: the scene's */
-    const char *truth; /* --truth FILE */
+    double bitrate;          /* bit/s; 0: the scene's */
+    const char *truth;       /* --truth FILE */
+    struct fault_spec fault; /* --fault SPEC (repeatable) */
 };
 
 /* Where frames go: a socket or a log file. */
@@ -90,6 +95,12 @@ static void usage(FILE *f)
             "      --bitrate BPS   bus bit rate for the load check: 500000, 250k, '500 kbit/s'\n"
             "                      (default: the controller's, else the scene's bitrate);\n"
             "                      a scene above 80 %% worst-case load is refused on a bus\n"
+            "      --fault SPEC    inject faults (repeatable; comma-separated): drop=P,\n"
+            "                      burst=L@K (reads K..K+L-1 dropped), dup=P, reorder=P (a\n"
+            "                      frame sent after the next one), corrupt=P (one bit flipped),\n"
+            "                      stuck=GYRO@K+N (frame of read K-1 repeated, ND = 0, for N\n"
+            "                      reads), errframes=N (CAN error frames), foreign=P (a frame\n"
+            "                      of an unused id after a read); P per frame, seeded by --seed\n"
             "  -q, --quiet         no summary on stderr\n"
             "  -h, --help, --version\n"
             "exit: 0 done, 2 usage/scene error (also: too heavy for the bus), 3 I/O or bus error\n"
@@ -123,7 +134,8 @@ enum {
     OPT_NOEND,
     OPT_VERSION,
     OPT_BITRATE,
-    OPT_TRUTH
+    OPT_TRUTH,
+    OPT_FAULT
 };
 
 static int parse_opt(int c, const char *arg, struct config *cf)
@@ -160,6 +172,13 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_TRUTH:
         cf->truth = arg;
         return 0;
+    case OPT_FAULT: {
+        char msg[FAULT_ERR_MSG];
+        int err = fault_parse(arg, &cf->fault, msg, sizeof msg);
+        if (err)
+            fprintf(stderr, "gyro-sim: %s\n", msg);
+        return err;
+    }
     default:
         return -EINVAL;
     }
@@ -180,6 +199,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {"bitrate", required_argument, 0, OPT_BITRATE},
                                          {"truth", required_argument, 0, OPT_TRUTH},
+                                         {"fault", required_argument, 0, OPT_FAULT},
                                          {0, 0, 0, 0}};
     int c;
 
@@ -208,8 +228,11 @@ static int parse_args(int argc, char **argv, struct config *cf)
 
 static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    struct canlog_frame f = {
-        .kind = CANLOG_DATA, .can_id = fr->id, .extended = fr->extended, .len = fr->len};
+    bool error = (fr->id & CAN_ERR_FLAG) != 0; /* an injected error frame (fault.h) */
+    struct canlog_frame f = {.kind = error ? CANLOG_ERROR : CANLOG_DATA,
+                             .can_id = error ? fr->id & CAN_ERR_MASK : fr->id,
+                             .extended = fr->extended,
+                             .len = fr->len};
     char line[CANLOG_LINE_MAX];
     /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
      * must not print as .039999 */
@@ -268,8 +291,29 @@ static FILE *open_truth(const char *path)
     return f;
 }
 
+/*
+ * Send the @n frames of read @k, through the fault injector @fi when there is one (@last:
+ * after the last read, the frames it still holds back; @fr and @n unused).
+ */
+static int send_read(struct sink *s, struct fault *fi, uint64_t k, const struct simrun_frame *fr,
+                     size_t n, bool last)
+{
+    static struct simrun_frame out[FAULT_OUT_MAX(SCENE_MAX_GYROS)];
+    int err = 0;
+
+    if (fi && last)
+        fault_flush(fi, out, &n);
+    else if (fi)
+        err = fault_apply(fi, k, fr, n, out, &n);
+    if (fi)
+        fr = out;
+    for (size_t i = 0; i < n && !err; i++)
+        err = sink_put(s, &fr[i], k);
+    return err;
+}
+
 static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
-               struct pacing *pc, FILE *truth)
+               struct pacing *pc, FILE *truth, struct fault *fi)
 {
     struct simrun_frame fr[SCENE_MAX_GYROS];
     struct frame_raw raw[SCENE_MAX_GYROS];
@@ -281,13 +325,15 @@ static int run(const struct config *cf, const struct scene *sc, struct simrun *r
         if (!s->log && !cf->fast)
             while (pacing_wait(pc, k) == -EINTR && !stop_flag)
                 ;
-        for (size_t i = 0; i < nfr && !err; i++)
-            err = sink_put(s, &fr[i], k);
+        err = send_read(s, fi, k, fr, nfr, false);
         if (!err)
             err = truth_put(truth, sc, r, k, raw);
         if (err)
             return err;
     }
+    err = fi ? send_read(s, fi, simrun_reads(r), fr, 0, true) : 0; /* frames held back */
+    if (err)
+        return err;
     if (!cf->no_end) {
         fr[0] = (struct simrun_frame){.id = sc->end_id, .len = FRAME_DLC};
         simrun_end_frame(r, fr[0].data);
@@ -385,6 +431,41 @@ static int check_bus(const struct config *cf, const struct scene *sc, char *line
     return 2;
 }
 
+/*
+ * The fault injector of --fault, or NULL (none asked, or an error: *@bad set, a message
+ * printed). The stuck gyro must be a raw-format gyro of the scene.
+ */
+static struct fault *make_faults(struct config *cf, const struct scene *sc, uint64_t seed, int *bad)
+{
+    uint32_t ids[SCENE_MAX_GYROS + 1];
+    size_t n = 0;
+    struct fault *fi;
+
+    *bad = 0;
+    if (!fault_active(&cf->fault))
+        return NULL;
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        if (sc->gyro[i].format != SCENE_FMT_RAW)
+            continue;
+        ids[n++] = sc->gyro[i].can_id;
+        if (!strcmp(sc->gyro[i].name, cf->fault.stuck_gyro))
+            cf->fault.stuck_id = sc->gyro[i].can_id;
+    }
+    ids[n++] = sc->end_id;
+    if (cf->fault.stuck_gyro[0] && !cf->fault.stuck_id) {
+        fprintf(stderr, "gyro-sim: --fault stuck=%s: no raw-format gyro of that name in %s\n",
+                cf->fault.stuck_gyro, cf->scene_path);
+        *bad = 1;
+        return NULL;
+    }
+    fi = fault_create(&cf->fault, seed, sc->reads, ids, n);
+    if (!fi) {
+        fprintf(stderr, "gyro-sim: --fault: %s\n", strerror(errno));
+        *bad = 1;
+    }
+    return fi;
+}
+
 /* J1939 ARI goes out once per internal sample: say when that is not the PGN's 10 ms. */
 static void note_ari_rate(const struct scene *sc)
 {
@@ -425,6 +506,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "gyro-sim: %s\n", msg[0] ? msg : strerror(errno));
         return 2;
     }
+    int bad_fault;
+    struct fault *fi = make_faults(&cf, &sc, seed, &bad_fault);
+    if (bad_fault) {
+        simrun_destroy(r);
+        return 2;
+    }
     if (!cf.quiet)
         fprintf(stderr,
                 "gyro-sim: scene %s, seed %" PRIu64 ", %zu gyros, %" PRIu64
@@ -441,6 +528,7 @@ int main(int argc, char **argv)
     if (!cf.quiet)
         note_ari_rate(&sc);
     if (open_sink(&cf, &sc, &s)) {
+        fault_destroy(fi);
         simrun_destroy(r);
         return 3;
     }
@@ -450,10 +538,11 @@ int main(int argc, char **argv)
     FILE *truth = open_truth(cf.truth);
     if (cf.truth && !truth) {
         close_sink(&s);
+        fault_destroy(fi);
         simrun_destroy(r);
         return 3;
     }
-    err = run(&cf, &sc, r, &s, &pc, truth);
+    err = run(&cf, &sc, r, &s, &pc, truth, fi);
     int cerr = close_sink(&s);
     if (truth && fclose(truth) != 0 && !cerr)
         cerr = -EIO;
@@ -470,6 +559,13 @@ int main(int argc, char **argv)
                 " later than 1 ms\n",
                 pc.count, 1e3 * pacing_percentile(&pc, 0.5), 1e3 * pacing_percentile(&pc, 0.99),
                 1e3 * pacing_percentile(&pc, 0.999), 1e3 * pc.max_s, pc.late_1ms);
+    if (fi) {
+        char line[FAULT_ERR_MSG];
+        fault_format_counts(fault_counts(fi), line, sizeof line);
+        if (!cf.quiet)
+            fprintf(stderr, "gyro-sim: faults injected: %s\n", line);
+        fault_destroy(fi);
+    }
     simrun_destroy(r);
     if (err || cerr) {
         fprintf(stderr, "gyro-sim: %s: %s\n", cf.iface ? cf.iface : cf.out,
