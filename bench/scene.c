@@ -138,21 +138,41 @@ struct key_def {
 
 /* ---- messages ---------------------------------------------------------------------- */
 
-/* Record the first error: "ORIGIN:LINE: text" (line > 0) or "ORIGIN: text". */
+/* @s with every byte outside printable ASCII written as \xNN (a message never echoes raw
+ * control or non-UTF-8 bytes of a hostile file), truncated to fit @size. */
+static void escape_text(char *out, size_t size, const char *s)
+{
+    size_t o = 0;
+
+    for (; *s && o + 1 < size; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c >= 0x20 && c < 0x7f)
+            out[o++] = (char)c;
+        else if (o + 5 < size)
+            o += (size_t)snprintf(out + o, size - o, "\\x%02x", c);
+        else
+            break;
+    }
+    out[o] = '\0';
+}
+
+/* Record the first error: "ORIGIN:LINE: text" (line > 0) or "ORIGIN: text", escaped. */
 static int vfail_at(struct parse_state *st, int line, const char *fmt, va_list ap)
     __attribute__((format(printf, 3, 0)));
 static int vfail_at(struct parse_state *st, int line, const char *fmt, va_list ap)
 {
+    char raw[SCENE_ERR_MAX];
     int n;
 
     if (st->failed)
         return -EINVAL;
     if (line > 0)
-        n = snprintf(st->msg, sizeof st->msg, "%s:%d: ", st->origin, line);
+        n = snprintf(raw, sizeof raw, "%s:%d: ", st->origin, line);
     else
-        n = snprintf(st->msg, sizeof st->msg, "%s: ", st->origin);
-    if (n >= 0 && (size_t)n < sizeof st->msg)
-        vsnprintf(st->msg + n, sizeof st->msg - (size_t)n, fmt, ap);
+        n = snprintf(raw, sizeof raw, "%s: ", st->origin);
+    if (n >= 0 && (size_t)n < sizeof raw)
+        vsnprintf(raw + n, sizeof raw - (size_t)n, fmt, ap);
+    escape_text(st->msg, sizeof st->msg, raw);
     st->failed = 1;
     st->err_line = line;
     return -EINVAL;
@@ -524,7 +544,23 @@ static int gk_bias(struct parse_state *st, const struct key_def *k, const char *
     return 0;
 }
 
-/* N, K, B, R, Q: a finite coefficient > 0 in the term's unit. */
+/*
+ * Sane upper bounds of the coefficients, terms.h units: far beyond any MEMS gyro (the
+ * ADIS16250's N is 0.056 deg/sqrt(s)), each below what turns a +-320 deg/s output into
+ * pure saturation within one sample (N 10: 160 deg/s per sample at 256 SPS) or within a
+ * second (K, R), B, G and V at the widest range. A larger value is a typo (1e300).
+ */
+static const double term_max[TERM_COUNT] = {
+    [TERM_N] = 10.0,  /* deg/sqrt(s) */
+    [TERM_K] = 10.0,  /* deg/s/sqrt(s) */
+    [TERM_B] = 320.0, /* deg/s */
+    [TERM_R] = 100.0, /* deg/s^2 */
+    [TERM_Q] = 100.0, /* deg */
+    [TERM_G] = 320.0, /* deg/s (sigma) */
+    [TERM_V] = 320.0, /* deg/s (peak amplitude) */
+};
+
+/* N, K, B, R, Q: a finite coefficient > 0 and <= term_max in the term's unit. */
 static int gk_term(struct parse_state *st, const struct key_def *k, const char *value)
 {
     static const enum unit_kind kinds[TERM_COUNT] = {
@@ -538,6 +574,9 @@ static int gk_term(struct parse_state *st, const struct key_def *k, const char *
     if (!(v > 0.0))
         return fail(st, "%s = '%.40s': a coefficient must be > 0 (leave the term out instead)",
                     k->name, value);
+    if (!(v <= term_max[k->arg]))
+        return fail(st, "%s = '%.40s': above the sane limit %g %s", k->name, value,
+                    term_max[k->arg], term_unit((enum term)k->arg));
     st->g->coef[k->arg] = v;
     st->g->terms |= TERM_BIT(k->arg);
     return 0;
@@ -586,6 +625,9 @@ static int gk_shaped(struct parse_state *st, const struct key_def *k, const char
     if (!(c > 0.0) || !(p > 0.0))
         return fail(st, "%s = '%.40s': both must be > 0 (leave the term out instead)", k->name,
                     value);
+    if (!(c <= term_max[k->arg]) || !(p <= 1e9))
+        return fail(st, "%s = '%.40s': above the sane limits %g deg/s and 1e9 %s", k->name, value,
+                    term_max[k->arg], gm ? "s" : "Hz");
     st->g->coef[k->arg] = c;
     st->g->terms |= TERM_BIT(k->arg);
     if (gm)

@@ -384,28 +384,36 @@ struct bad {
 };
 
 static const struct bad bad_scenes[] = {
-    {HDR GX "foo = 1\n", 6, "foo"},                                    /* unknown key */
-    {HDR GX "n = 1 deg/sqrt(s)\n", 6, "'n'"},                          /* keys are case-sensitive */
-    {HDR GX "[imu Z]\nN = 1 deg/sqrt(s)\n", 6, "imu Z"},               /* unknown section */
-    {HDR "[gyro X]\nN = -0.05 deg/sqrt(s)\n", 5, "N"},                 /* negative N */
-    {HDR "[gyro X]\nN = 0 deg/sqrt(s)\n", 5, "N"},                     /* N = 0 */
-    {HDR "[gyro X]\nN = nan deg/sqrt(s)\n", 5, "N"},                   /* NaN */
-    {HDR GX "K = inf deg/s/sqrt(s)\n", 6, "K"},                        /* infinity */
-    {HDR GX "K = 1e999 deg/s/sqrt(s)\n", 6, "K"},                      /* overflow */
-    {HDR "[gyro X]\nN = 0.05\n", 5, "N"},                              /* unit missing */
-    {HDR "[gyro X]\nN = 0.05 deg/s\n", 5, "N"},                        /* wrong unit kind */
-    {HDR GX "B = 0.01 deg/sqrt(s)\n", 6, "B"},                         /* wrong unit kind */
-    {HDR GX "Q = 0.006\n", 6, "Q"},                                    /* unit missing */
-    {HDR GX "R = -1e-4 deg/s^2\n", 6, "R"},                            /* negative R */
-    {HDR GX "N = \n", 6, "N"},                                         /* empty value */
-    {"[scene]\nrate = 0 Hz\nduration = 120 s\n" GX, 2, "rate"},        /* rate 0 */
-    {"[scene]\nrate = 10 kHz\nduration = 120 s\n" GX, 2, "rate"},      /* rate > 8192 Hz */
-    {"[scene]\nrate = 256 s\nduration = 120 s\n" GX, 2, "rate"},       /* wrong unit kind */
-    {HDR "smpl_prd = 0x01\n" GX, 4, "smpl_prd"},                       /* rate and smpl_prd */
-    {"[scene]\nsmpl_prd = 0x100\nduration = 1 h\n" GX, 2, "smpl_prd"}, /* > 0xFF */
-    {"[scene]\nsmpl_prd = -1\nduration = 1 h\n" GX, 2, "smpl_prd"},    /* negative */
-    {"[scene]\nduration = 120 s\n" GX, 1, "rate or smpl_prd"},         /* neither */
-    {"[scene]\nrate = 256 Hz\n" GX, 1, "duration"},                    /* no duration */
+    {HDR GX "foo = 1\n", 6, "foo"},                      /* unknown key */
+    {HDR GX "n = 1 deg/sqrt(s)\n", 6, "'n'"},            /* keys are case-sensitive */
+    {HDR GX "[imu Z]\nN = 1 deg/sqrt(s)\n", 6, "imu Z"}, /* unknown section */
+    {HDR "[gyro X]\nN = -0.05 deg/sqrt(s)\n", 5, "N"},   /* negative N */
+    {HDR "[gyro X]\nN = 0 deg/sqrt(s)\n", 5, "N"},       /* N = 0 */
+    {HDR "[gyro X]\nN = nan deg/sqrt(s)\n", 5, "N"},     /* NaN */
+    {HDR GX "K = inf deg/s/sqrt(s)\n", 6, "K"},          /* infinity */
+    {HDR GX "K = 1e999 deg/s/sqrt(s)\n", 6, "K"},        /* overflow */
+    {HDR "[gyro X]\nN = 0.05\n", 5, "N"},                /* unit missing */
+    {HDR "[gyro X]\nN = 0.05 deg/s\n", 5, "N"},          /* wrong unit kind */
+    {HDR GX "B = 0.01 deg/sqrt(s)\n", 6, "B"},           /* wrong unit kind */
+    {HDR GX "Q = 0.006\n", 6, "Q"},                      /* unit missing */
+    {HDR GX "R = -1e-4 deg/s^2\n", 6, "R"},              /* negative R */
+    {HDR "[gyro X]\nN = 1e300 deg/sqrt(s)\n", 5, "sane limit 10 deg/sqrt(s)"}, /* absurd N */
+    {HDR GX "K = 11 deg/s/sqrt(s)\n", 6, "sane limit 10"},                     /* K above 10 */
+    {HDR GX "B = 321 deg/s\n", 6, "sane limit 320"}, /* B above the range */
+    {HDR GX "R = 101 deg/s^2\n", 6, "sane limit 100"},
+    {HDR GX "Q = 101 deg\n", 6, "sane limit 100"},
+    {HDR GX "G = 400 deg/s 20 s\n", 6, "sane limits 320"},
+    {HDR "[gyro X]\nN = 0.05 \xff\xfe\n", 5,
+     "'0.05 \\xff\\xfe'"},     /* raw bytes escaped in the message */
+    {HDR GX "N = \n", 6, "N"}, /* empty value */
+    {"[scene]\nrate = 0 Hz\nduration = 120 s\n" GX, 2, "rate"},          /* rate 0 */
+    {"[scene]\nrate = 10 kHz\nduration = 120 s\n" GX, 2, "rate"},        /* rate > 8192 Hz */
+    {"[scene]\nrate = 256 s\nduration = 120 s\n" GX, 2, "rate"},         /* wrong unit kind */
+    {HDR "smpl_prd = 0x01\n" GX, 4, "smpl_prd"},                         /* rate and smpl_prd */
+    {"[scene]\nsmpl_prd = 0x100\nduration = 1 h\n" GX, 2, "smpl_prd"},   /* > 0xFF */
+    {"[scene]\nsmpl_prd = -1\nduration = 1 h\n" GX, 2, "smpl_prd"},      /* negative */
+    {"[scene]\nduration = 120 s\n" GX, 1, "rate or smpl_prd"},           /* neither */
+    {"[scene]\nrate = 256 Hz\n" GX, 1, "duration"},                      /* no duration */
     {"[scene]\nrate = 256 Hz\nduration = 876600 h\n" GX, 3, "duration"}, /* 100 years */
     {"[scene]\nrate = 256 Hz\nduration = 50 ms\n" GX, 3, "duration"},    /* < 16 samples */
     {"[scene]\nrate = 256 Hz\nduration = -5 s\n" GX, 3, "duration"},     /* negative */
