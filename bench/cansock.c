@@ -41,6 +41,7 @@ int cansock_open(const char *ifname, int rcvbuf, bool timestamps)
 {
     struct sockaddr_can addr = {.can_family = AF_CAN};
     struct ifreq ifr;
+    can_err_mask_t err_mask = CAN_ERR_MASK; /* error frames too: the stream counts them */
     int one = 1, fd, err;
 
     if (!ifname || strlen(ifname) >= IFNAMSIZ)
@@ -57,6 +58,8 @@ int cansock_open(const char *ifname, int rcvbuf, bool timestamps)
     if (err)
         goto fail;
     if (timestamps && setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) < 0)
+        goto fail_errno;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0)
         goto fail_errno;
     if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0)
         goto fail_errno;

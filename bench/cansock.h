@@ -26,7 +26,8 @@ struct cansock_frame {
 };
 
 /**
- * cansock_open() - a CAN_RAW socket bound to @ifname.
+ * cansock_open() - a CAN_RAW socket bound to @ifname, receiving error frames too
+ * (CAN_RAW_ERR_FILTER = CAN_ERR_MASK; they carry CAN_ERR_FLAG).
  * @rcvbuf: receive buffer bytes wanted (0 = the kernel default); SO_RCVBUFFORCE is tried
  * first (needs CAP_NET_ADMIN), then SO_RCVBUF.
  * @timestamps: ask for kernel receive times (SO_TIMESTAMPNS).
