@@ -611,6 +611,15 @@ static int load_typical(const struct config *cf, struct typical *t, int *use)
     return 0;
 }
 
+/* A gyro that could not be analyzed (no frames, too few samples) is said on stderr too. */
+static void report_errors(const char *source, const struct report *rep)
+{
+    for (size_t i = 0; i < rep->ngyros; i++)
+        if (rep->g[i].error)
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: %s\n", source, rep->g[i].name,
+                    rep->g[i].error);
+}
+
 static int finish(struct config *cf, const struct scene *sc, struct stream *st, int64_t drops,
                   const struct canif_status *ctrl, int src_status)
 {
@@ -637,6 +646,7 @@ static int finish(struct config *cf, const struct scene *sc, struct stream *st, 
     rep.controller = ctrl;
     if (write_outputs(cf, &rep))
         return 3;
+    report_errors(source, &rep);
     int code = analyzer_exit_code(&rep);
     return src_status && code < src_status ? src_status : code;
 }
@@ -684,6 +694,7 @@ static int analyze_file(struct config *cf, const struct scene *sc)
     if (use_typ)
         rep.g[0].typical = &typ;
     r = write_outputs(cf, &rep) ? 3 : analyzer_exit_code(&rep);
+    report_errors(source, &rep);
     input_record_free(&in);
     return r;
 }

@@ -262,6 +262,9 @@ static int parse_iface(struct cursor *c, struct canlog_frame *f)
     }
     if (n == 0)
         return fail(c, "missing interface name");
+    for (size_t i = 0; i < n; i++)
+        if ((unsigned char)c->p[i] < ' ' || c->p[i] == 0x7F)
+            return fail(c, "control character in interface name");
     memcpy(f->iface, c->p, n);
     f->iface[n] = '\0';
     c->p += n;
