@@ -186,7 +186,9 @@ struct scene {
  * (or "PATH: what is wrong" when no line applies); on success it holds "". On error the
  * content of @sc is unspecified (nothing is allocated, nothing leaks).
  * Checks: known sections and keys only; every quantity with a unit of the right kind;
- * finite, positive coefficients (bias: any finite value); rate > 0 and <= 8192 Hz; one
+ * finite, positive coefficients at most a sane bound (N, K 10; B, G, V 320 deg/s; R 100
+ * deg/s^2; Q 100 deg; G's Tc and V's frequency 1e9; bias: any finite value); messages
+ * write bytes outside printable ASCII as \xNN; rate > 0 and <= 8192 Hz; one
  * of rate and smpl_prd (0..0xFF), not both; duration required, 16..1e9 samples; range
  * 80, 160 or 320 deg/s; saturation 1..8191 LSB; filter 0..7; at least one gyro, at most
  * SCENE_MAX_GYROS; unique gyro names and CAN ids; ids <= 0x7FF and != end_id; bitrate

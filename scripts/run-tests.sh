@@ -71,6 +71,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script cli tests/integration/test_cli.sh
   run_script reports tests/integration/test_reports.sh
   run_script characterize tests/integration/test_characterize.sh
+  run_script hostile tests/integration/test_hostile.sh
+  run_script hardening tests/integration/test_hardening.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
   echo "== vcan-setup"
@@ -81,6 +83,10 @@ if [ "$unit_only" -eq 0 ]; then
   run_script interop ./vcan-setup --auto vcan0 -- tests/integration/test_interop.sh
   echo "== a real controller driver (slcan on a pty): bit rate and state via libsocketcan"
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
+  echo "== faults on the bus (gyro-sim --fault), the interface down/up and deleted"
+  run_script faults ./vcan-setup --auto vcan0 -- tests/integration/test_faults.sh
+  echo "== least privilege: both nodes as nobody on vcan0"
+  run_script privilege ./vcan-setup --auto vcan0 -- tests/integration/test_privilege.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
