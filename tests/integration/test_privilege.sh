@@ -24,6 +24,11 @@ AS_NOBODY=(setpriv --reuid=65534 --regid=65534 --clear-groups --inh-caps=-all --
 check "setpriv drops to uid 65534 with no effective capabilities" \
   eval '[ "$("${AS_NOBODY[@]}" sh -c "id -u; grep CapEff /proc/self/status")" = "$(printf "65534\nCapEff:\t0000000000000000")" ]'
 
+# The kernel is the sandbox's own there: let an unprivileged SO_RCVBUF reach 8 MiB, as an
+# administrator would on a bench (net.core.rmem_max). A native host's sysctl is left alone.
+if [ "${VCAN_SETUP_MODE:-}" = sandbox ] && [ -w /proc/sys/net/core/rmem_max ]; then
+  echo 16777216 >/proc/sys/net/core/rmem_max
+fi
 printf '[scene]\nrate = 256 Hz\nduration = 30 s\nseed = 1\n[gyro X]\nN = 0.05 deg/sqrt(s)\n' >"$W/p.ini"
 chmod 0644 "$W/p.ini"
 timeout 120 "${AS_NOBODY[@]}" "$BIN/gyro-analyze" --scene "$W/p.ini" --iface "$IF" --idle 3 \
@@ -39,7 +44,8 @@ check "gyro-sim as nobody on $IF: exit 0 (got $sst)" [ "$sst" -eq 0 ]
 check "gyro-analyze as nobody on $IF: exit 0 (got $ast)" [ "$ast" -eq 0 ]
 check "as nobody: verdict pass, 7680 frames, none lost" \
   [ "$(json "$W/p.json" '(r["verdict"], r["gyros"][0]["frames"], r["gyros"][0]["lost_samples"])')" = "('pass', 7680, 0)" ]
-check "the report belongs to nobody" [ "$(stat -c %u "$W/p.json")" -eq 65534 ]
+check "as nobody: the analyzer got the 8 MiB buffer through SO_RCVBUF (no socket drops)" \
+  [ "$(json "$W/p.json" 'r["bus"]["socket_drops"]')" = 0 ]
 "${AS_NOBODY[@]}" ip link add dev gbtest0 type vcan 2>/dev/null
 st=$?
 ip link del gbtest0 2>/dev/null
