@@ -6,6 +6,12 @@
 T_PASS=0
 T_FAIL=0
 
+# Debian's python3, not whatever shim is first on PATH: a pyenv shim costs ~20 s per start
+# inside the sandbox (/usr/bin/python3: ~2 s there, the tests start it dozens of times).
+if [ -x /usr/bin/python3 ]; then
+  python3() { /usr/bin/python3 "$@"; }
+fi
+
 ok() { T_PASS=$((T_PASS + 1)); echo "ok - $*"; }
 not_ok() { T_FAIL=$((T_FAIL + 1)); echo "not ok - $*"; }
 
