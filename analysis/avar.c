@@ -9,9 +9,10 @@
  * multiply, add and add-with-carry per cluster); larger m use 128-bit squares in blocks of
  * 2^16 (< 2^128); each block then goes into the 192-bit sum. When every |c| <= 8191 (the
  * ADIS16250's 14-bit words) an SSE2 kernel takes 256 clusters at a time, exactly (see
- * sse_block). The result is the exact rational lsb^2 sum D^2 / (2 m^2 C) (lsb^2 the exact
- * square of the double lsb) rounded once to the nearest double: an integer division to 56
- * bits plus a sticky bit, once per tau (avar_counts_value).
+ * sse_block); on a CPU with AVX2 (checked at run time) two such blocks go at once, one per
+ * 128-bit half (avx2_pair: the same integers, about 1.6x faster). The result is the exact rational
+ * lsb^2 sum D^2 / (2 m^2 C) (lsb^2 the exact square of the double lsb) rounded once to the nearest
+ * double: an integer division to 56 bits plus a sticky bit, once per tau (avar_counts_value).
  *
  * Lost samples (AVAR_MISSING, or a non-finite rate/phase) count as 0 in the running sums,
  * and the clusters whose span holds one are skipped: the number of lost samples inside the
@@ -484,6 +485,15 @@ static inline __m128i sse_sq(__m128i v)
     return _mm_add_epi64(_mm_mul_epu32(v, v), _mm_mul_epu32(odd, odd));
 }
 
+/* The block's sums from the lanes' totals: sum v^2, sum v (> 0) and the last v. */
+static inline struct sse_sums sse_sums_of(uint64_t sq, int64_t sv, int32_t last_v)
+{
+    uint64_t off = SSE_OFF, blk = SSE_BLOCK;
+    struct sse_sums r = {sq - 2 * off * (uint64_t)sv + blk * off * off, sv - (int64_t)(blk * off),
+                         (int64_t)last_v - SSE_OFF};
+    return r;
+}
+
 static struct sse_sums sse_block(const int16_t *p0, const int16_t *p1, const int16_t *p2)
 {
     __m128i carry = _mm_set1_epi32(SSE_OFF), vs = _mm_setzero_si128(), vq = vs;
@@ -506,24 +516,100 @@ static struct sse_sums sse_block(const int16_t *p0, const int16_t *p1, const int
     _mm_storeu_si128((__m128i *)(void *)s4, vs);
     _mm_storeu_si128((__m128i *)(void *)q2, vq);
     int64_t sv = (int64_t)s4[0] + s4[1] + s4[2] + s4[3]; /* > 0: every v_j >= 0 */
-    uint64_t off = SSE_OFF, blk = SSE_BLOCK;
-    struct sse_sums r = {q2[0] + q2[1] - 2 * off * (uint64_t)sv + blk * off * off,
-                         sv - (int64_t)(blk * off), (int64_t)_mm_cvtsi128_si32(carry) - SSE_OFF};
-    return r;
+    return sse_sums_of(q2[0] + q2[1], sv, _mm_cvtsi128_si32(carry));
 }
 
-/* Whole blocks of steps from k = 0; returns the first step not done, *d updated. */
+/* Adds one block's sum_j (D + I_j)^2 = B D^2 + 2 D sum I + sum I^2 exactly; D moves on. */
+static inline void block_add(struct sse_sums s, int64_t *d, struct sum192 *acc)
+{
+    int64_t v = *d;
+    i128 t = (i128)v * v * SSE_BLOCK + 2 * (i128)v * s.sum + (i128)s.sq;
+    sum192_add(acc, (u128)t);
+    *d = v + s.last;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+
+/*
+ * AVX2, chosen at run time when the CPU has it: two consecutive blocks at once, one in each
+ * 128-bit half of the registers. Each half does exactly sse_block's computation (in-lane
+ * shifts and shuffles only, its own carry), so its sums are the same integers within the
+ * same bounds; r[0] is the block at p, r[1] the one at p + SSE_BLOCK.
+ */
+__attribute__((target("avx2"))) static inline __m256i avx2_load2(const int16_t *p)
+{
+    __m128i lo = _mm_loadu_si128((const __m128i *)(const void *)p);
+    __m128i hi = _mm_loadu_si128((const __m128i *)(const void *)(p + SSE_BLOCK));
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
+}
+
+__attribute__((target("avx2"))) static inline __m256i avx2_scan4(__m256i x)
+{
+    x = _mm256_add_epi32(x, _mm256_slli_si256(x, 4)); /* within each 128-bit half */
+    return _mm256_add_epi32(x, _mm256_slli_si256(x, 8));
+}
+
+__attribute__((target("avx2"))) static inline __m256i avx2_sq(__m256i v)
+{
+    __m256i odd = _mm256_srli_epi64(v, 32);
+    return _mm256_add_epi64(_mm256_mul_epu32(v, v), _mm256_mul_epu32(odd, odd));
+}
+
+__attribute__((target("avx2"))) static void avx2_pair(const int16_t *p0, const int16_t *p1,
+                                                      const int16_t *p2, struct sse_sums r[2])
+{
+    __m256i carry = _mm256_set1_epi32(SSE_OFF), vs = _mm256_setzero_si256(), vq = vs;
+    for (int j = 0; j < SSE_BLOCK; j += 8) {
+        __m256i a = avx2_load2(p0 + j), b = avx2_load2(p1 + j), e = avx2_load2(p2 + j);
+        __m256i dl = _mm256_add_epi16(_mm256_sub_epi16(_mm256_sub_epi16(e, b), b), a);
+        __m256i lo = _mm256_srai_epi32(_mm256_unpacklo_epi16(dl, dl), 16);
+        __m256i hi = _mm256_srai_epi32(_mm256_unpackhi_epi16(dl, dl), 16);
+        lo = _mm256_add_epi32(avx2_scan4(lo), carry);
+        carry = _mm256_shuffle_epi32(lo, 0xFF);
+        hi = _mm256_add_epi32(avx2_scan4(hi), carry);
+        carry = _mm256_shuffle_epi32(hi, 0xFF);
+        vs = _mm256_add_epi32(vs, _mm256_add_epi32(lo, hi));
+        vq = _mm256_add_epi64(vq, _mm256_add_epi64(avx2_sq(lo), avx2_sq(hi)));
+    }
+    int32_t s8[8], c8[8];
+    uint64_t q4[4];
+    _mm256_storeu_si256((__m256i *)(void *)s8, vs);
+    _mm256_storeu_si256((__m256i *)(void *)c8, carry);
+    _mm256_storeu_si256((__m256i *)(void *)q4, vq);
+    r[0] = sse_sums_of(q4[0] + q4[1], (int64_t)s8[0] + s8[1] + s8[2] + s8[3], c8[0]);
+    r[1] = sse_sums_of(q4[2] + q4[3], (int64_t)s8[4] + s8[5] + s8[6] + s8[7], c8[4]);
+}
+
+/* Pairs of blocks from step *k while a pair fits before nc (only on a CPU with AVX2). */
+static void ovl_avx2(const int16_t *c, size_t m, size_t nc, size_t *k, int64_t *d,
+                     struct sum192 *acc)
+{
+    if (!__builtin_cpu_supports("avx2"))
+        return;
+    for (; *k + 2 * SSE_BLOCK < nc; *k += 2 * SSE_BLOCK) {
+        struct sse_sums r[2];
+        avx2_pair(c + *k, c + *k + m, c + *k + 2 * m, r);
+        block_add(r[0], d, acc);
+        block_add(r[1], d, acc);
+    }
+}
+#else
+static void ovl_avx2(const int16_t *c, size_t m, size_t nc, size_t *k, int64_t *d,
+                     struct sum192 *acc)
+{
+    (void)c, (void)m, (void)nc, (void)k, (void)d, (void)acc;
+}
+#endif
+
+/* Whole blocks of steps from k = 0 (pairs by AVX2 when it can); returns the first step not
+ * done, *d updated. */
 static size_t ovl_sse2(const int16_t *c, size_t m, size_t nc, int64_t *d, struct sum192 *acc)
 {
     size_t k = 0;
-    int64_t v = *d;
-    for (; k + SSE_BLOCK < nc; k += SSE_BLOCK) {
-        struct sse_sums s = sse_block(c + k, c + k + m, c + k + 2 * m);
-        i128 t = (i128)v * v * SSE_BLOCK + 2 * (i128)v * s.sum + (i128)s.sq;
-        sum192_add(acc, (u128)t);
-        v += s.last;
-    }
-    *d = v;
+    ovl_avx2(c, m, nc, &k, d, acc);
+    for (; k + SSE_BLOCK < nc; k += SSE_BLOCK)
+        block_add(sse_block(c + k, c + k + m, c + k + 2 * m), d, acc);
     return k;
 }
 #endif

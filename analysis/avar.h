@@ -21,11 +21,13 @@
  * used (the EDF follows C).
  *
  * Workload: n up to 2^40 counts (the 192-bit sum cannot overflow below that; |D| < 2^56
- * for any array that fits in memory). Overlapping, no lost sample: about 0.45 ns per
- * sample per tau on one core when every |c| <= 8191 (the device's 14-bit range: an exact
- * SSE2 block kernel), about 0.8 ns otherwise; 1e7 counts on the octave grid up to n/4
- * (22 taus) take ~0.1 s. Non-overlapping: one summing pass per tau (~0.3 ns per sample).
- * avar_counts() is re-entrant (no state): callers may spread taus over threads.
+ * for any array that fits in memory). Overlapping, no lost sample, when every |c| <= 8191
+ * (the device's 14-bit range): an exact SIMD block kernel, AVX2 when the CPU has it
+ * (chosen at run time), else SSE2; about 0.3 ns per sample per tau on one core with
+ * AVX2 (0.45 ns with SSE2), about 0.8 ns for wider counts; 1e7 counts on the octave grid
+ * up to n/4 (22 taus) take ~0.06 s of CPU (BENCHMARKS.md, `make bench`). Non-overlapping: one
+ * summing pass per tau (~0.3 ns per sample). avar_counts() is re-entrant (no state): callers may
+ * spread taus over threads.
  */
 #ifndef GB_AVAR_H
 #define GB_AVAR_H

@@ -295,6 +295,33 @@ static void test_counts_exact_offset(void **state)
     check_exact(-8190);
 }
 
+/*
+ * The 14-bit block kernel (SSE2, or AVX2 when the CPU has it) against the general scalar
+ * path, bit for bit: 2c has |2c| <= 16382 > 8191, so it takes the scalar path, and its
+ * exact sum is 4 S(c); the AVAR, rounded once, is then exactly 4 times c's. Full-range
+ * 14-bit counts, n not a multiple of the 256-step block, m across both scalar regimes
+ * (64-bit squares below 2^32, 128-bit above: 2 * 16382 * m >= 2^32 from m = 131077).
+ */
+static void test_counts_block_kernel_vs_scalar(void **state)
+{
+    (void)state;
+    const size_t n = 600011;
+    const uint64_t m[] = {1, 2, 3, 15, 16, 17, 255, 256, 257, 4099, 65536, 131077, 150000};
+    struct avar_point p[ARRAY_LEN(m)], q[ARRAY_LEN(m)];
+    int16_t *c = test_random_counts(n, 8191, 424242UL), *c2 = malloc(n * sizeof *c2);
+    assert_non_null(c2);
+    for (size_t i = 0; i < n; i++)
+        c2[i] = (int16_t)(2 * c[i]);
+    assert_int_equal(avar_counts(c, n, 1.0, 1.0, AVAR_OVERLAPPING, m, ARRAY_LEN(m), p), 0);
+    assert_int_equal(avar_counts(c2, n, 1.0, 1.0, AVAR_OVERLAPPING, m, ARRAY_LEN(m), q), 0);
+    for (size_t i = 0; i < ARRAY_LEN(m); i++) {
+        assert_int_equal(p[i].clusters, n - 2 * m[i] + 1);
+        assert_true(q[i].avar == 4.0 * p[i].avar);
+    }
+    free(c2);
+    free(c);
+}
+
 /* ---- (e) constant input ---- */
 
 static void test_constant_input(void **state)
@@ -935,6 +962,7 @@ int main(void)
         cmocka_unit_test(test_counts_oracle),
         cmocka_unit_test(test_counts_short),
         cmocka_unit_test(test_counts_exact_offset),
+        cmocka_unit_test(test_counts_block_kernel_vs_scalar),
         cmocka_unit_test(test_constant_input),
         cmocka_unit_test(test_missing_samples),
         cmocka_unit_test(test_missing_edge_cases),
