@@ -4,6 +4,8 @@
 #   make demo     install what is missing, build, bring up vcan (native or sandbox), run the quick scene
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
+#   make bench    speed, side by side with references and bounds (BENCHMARKS.md; ~8 min)
+#   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
 #   make format   clang-format every C file in place
 #
 # Libraries come from pkg-config; every object lands in build/, binaries in bin/.
@@ -41,7 +43,7 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes
+.PHONY: all demo test unit deps format clean check-extremes bench bench-large
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -97,12 +99,28 @@ unit: $(TESTS)
 	@scripts/run-tests.sh --unit-only $(TESTS)
 
 # The exact estimator at n = 2^31 counts (4 GiB): release flags, no sanitizers, ~1 min.
-build/rel/check_extremes: tests/extremes/check_extremes.c build/rel/libgyrobench.a
+build/rel/check_extremes: tests/extremes/check_extremes.c tests/perf/measure.c build/rel/libgyrobench.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_REL) $(HARDEN_LD) -o $@ $< build/rel/libgyrobench.a $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_REL) -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
+		build/rel/libgyrobench.a $(LDLIBS_ALL)
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
+
+# Benchmarks (BENCHMARKS.md): release flags, no sanitizers; the vcan part runs in vcan-setup.
+build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c build/rel/libgyrobench.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_REL) -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
+		build/rel/libgyrobench.a $(LDLIBS_ALL)
+
+bench: build/rel/bench_perf
+	@scripts/deps.sh test
+	@$(MAKE) --no-print-directory all
+	build/rel/bench_perf
+	./vcan-setup --auto vcan0 -- tests/perf/bench_vcan.sh
+
+bench-large: build/rel/bench_perf
+	build/rel/bench_perf --sizes 1e7,1e8,1e9 --only avar
 
 format:
 	clang-format -i $$(git ls-files '*.c' '*.h')
@@ -110,4 +128,4 @@ format:
 clean:
 	rm -rf build bin
 
--include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) build/rel/check_extremes.d
+-include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) build/rel/check_extremes.d build/rel/bench_perf.d

@@ -13,26 +13,22 @@
  *                           also summed by the slow loop below (the closed form checked);
  *       overlapping m = 2p, m = n/2:  whole periods in each half, AVAR exactly 0;
  *       non-overlapping m = p:  every D = +-2ap, AVAR = 2 a^2 lsb^2 exactly; m = 2p: 0.
- *     The AVAR must equal S / (2 m^2 C) rounded the way avar.h says (once; formerly long double division,
- *     one multiplication by lsb^2, then double) bit for bit, and C must be exact.
- * (b) Uniform random counts in -8191..8191 (xorshift64*, fixed seed):
- *       overlapping m = 1, 2^12, 2^16, 2^20: the exact sum over ALL n - 2m + 1 clusters by a
- *       slow int128 loop (two sliding window sums, a formulation independent of avar.c's
- *       recurrence and SIMD kernel) must give avar_counts' value bit for bit. The loop's
- *       per-cluster terms are checked too: on the strided subsample k = 0, 4096, 8192, ...
- *       (m a multiple of 4096) its sum of squares must equal, as an integer, the one from
- *       angle prefix sums theta_{4096 j} kept separately; and the long-double AVAR of that
- *       subsample, and the expectation sigma^2 / m of white counts (sigma^2 = (16383^2 -
- *       1)/12), must agree with avar_counts within 6 standard errors (EDF 3n/(2m), the
- *       subsample's at most its cluster count; the seed is fixed, so this is deterministic);
- *       overlapping m = n/2 (one cluster) and non-overlapping m = 2^12, 2^16 from the prefix
- *       sums, exactly.
- * (c) Memory: the peak RSS before and after every avar_counts() call: the estimator holds
- *     nothing per sample beyond the input (asserted: the growth stays under 1 MiB, the
- *     code and stack pages it touches, whatever n; printed as bytes per sample).
- * Prints each check, the wall time, the peak RSS and the estimator's speed, and last
- *   check-extremes: N passed, M failed
- * Exit 0 when every check passed, 1 otherwise (2: bad argument or no memory).
+ *     The AVAR must equal S / (2 m^2 C) rounded the way avar.h says (once; formerly long double
+ * division, one multiplication by lsb^2, then double) bit for bit, and C must be exact. (b) Uniform
+ * random counts in -8191..8191 (xorshift64*, fixed seed): overlapping m = 1, 2^12, 2^16, 2^20: the
+ * exact sum over ALL n - 2m + 1 clusters by a slow int128 loop (two sliding window sums, a
+ * formulation independent of avar.c's recurrence and SIMD kernel) must give avar_counts' value bit
+ * for bit. The loop's per-cluster terms are checked too: on the strided subsample k = 0, 4096,
+ * 8192, ... (m a multiple of 4096) its sum of squares must equal, as an integer, the one from angle
+ * prefix sums theta_{4096 j} kept separately; and the long-double AVAR of that subsample, and the
+ * expectation sigma^2 / m of white counts (sigma^2 = (16383^2 - 1)/12), must agree with avar_counts
+ * within 6 standard errors (EDF 3n/(2m), the subsample's at most its cluster count; the seed is
+ * fixed, so this is deterministic); overlapping m = n/2 (one cluster) and non-overlapping m = 2^12,
+ * 2^16 from the prefix sums, exactly. (c) Memory: the peak RSS before and after every avar_counts()
+ * call: the estimator holds nothing per sample beyond the input (asserted: the growth stays under 1
+ * MiB, the code and stack pages it touches, whatever n; printed as bytes per sample). Prints each
+ * check, the wall time, the peak RSS and the estimator's speed, and last check-extremes: N passed,
+ * M failed Exit 0 when every check passed, 1 otherwise (2: bad argument or no memory).
  */
 #include <errno.h>
 #include <inttypes.h>
@@ -47,6 +43,7 @@
 #include <time.h>
 
 #include "avar.h"
+#include "measure.h"
 
 __extension__ typedef unsigned __int128 u128;
 
@@ -64,17 +61,12 @@ static long rss_avar_growth; /* KiB the peak RSS grew during avar_counts() calls
 
 static double now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return measure_now_s();
 }
 
 static long peak_rss_kib(void)
 {
-    struct rusage ru;
-    if (getrusage(RUSAGE_SELF, &ru) != 0)
-        return -1;
-    return ru.ru_maxrss;
+    return measure_peak_rss_kib();
 }
 
 __attribute__((format(printf, 2, 3))) static void check(bool ok, const char *fmt, ...)

@@ -1,0 +1,180 @@
+#!/bin/bash
+# bench_vcan.sh - the bench's speed over real SocketCAN (vcan), with real can-utils, in
+# one run (`make bench` calls it inside vcan-setup):
+#   ./vcan-setup --auto vcan0 -- tests/perf/bench_vcan.sh
+#
+# 3. Capture: a rate ladder (a 2-gyro scene at 256 Hz = 512 frames/s, sent paced by
+#    gyro-sim --speed 1..32 (2 s of wall time each), then --fast), received at the same time by gyro-analyze (via
+#    gyro-bench run) and by `candump -L > file` on the same traffic. Per rung: the rate
+#    offered (the frames sent over the span of candump's timestamps), the frames each receiver
+#    lost (analyzer: lost_samples of its report; candump: frames missing from its log).
+# 4. End to end: config/seed-imu.ini (3 gyros, 25 min = 1500 s of record) through vcan
+#    with gyro-bench run --fast (capture + analysis, 200 bootstrap replicas): wall time.
+#    Pacing: gyro-sim paced in real time at 256 Hz and 1 kHz (one gyro), its own lateness
+#    percentiles (printed by gyro-sim), and the gaps between frames measured from
+#    candump's timestamps, side by side with `cangen -g` at the same period.
+# Both receivers get the same receive buffer, 8 MiB (gyro-analyze's default; candump -r).
+# Nothing here is asserted: it measures. Env: GB_IFACE (vcan0), GB_REPEAT (3 per rung).
+set -u
+cd "$(dirname "$0")/../.." || exit 2
+IF=${GB_IFACE:-vcan0}
+BIN=${GB_BIN:-bin}
+REPEAT=${GB_REPEAT:-3}
+RCVBUF=8388608
+D=$(mktemp -d "${TMPDIR:-/tmp}/gyrobench-perf.XXXXXX")
+trap 'rm -rf "$D" "${SHM:-}"' EXIT
+# In the sandbox the kernel is ours: allow the 8 MiB receive buffers, and write candump's
+# log to the sandbox's own tmpfs (a hostfs write is a slow system call there).
+SHM=""
+if [ "${VCAN_SETUP_MODE:-}" = sandbox ]; then
+  [ -w /proc/sys/net/core/rmem_max ] && echo 16777216 >/proc/sys/net/core/rmem_max
+  [ -d /dev/shm ] && [ -w /dev/shm ] && SHM=$(mktemp -d /dev/shm/gb-perf.XXXXXX)
+fi
+LOGDIR=${SHM:-$D}
+
+now() { echo "$EPOCHREALTIME"; } # bash 5: no process (a process costs ~0.1 s in UML)
+
+echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg) (inside the sandbox: its own)"
+echo "vcan: mode ${VCAN_SETUP_MODE:-native}, kernel $(uname -r), nproc $(nproc) inside" \
+  "(the sandbox is user-mode Linux: one CPU, system calls ~35 us)"
+
+# candump_start LOG: candump -L with the receivers' common buffer, in the background.
+candump_start() {
+  candump -r "$RCVBUF" -L "$IF" >"$1" &
+  CD_PID=$!
+  sleep 0.5
+}
+candump_stop() {
+  sleep 0.3
+  kill -INT "$CD_PID" 2>/dev/null
+  wait "$CD_PID" 2>/dev/null
+}
+
+# ladder_scene SPEED: 2 gyros at 256 Hz, 2 s of wall time at SPEED.
+LADDER_HZ=256
+LADDER_S=2
+ladder_scene() {
+  printf '[scene]\nname = ladder\nrate = %s Hz\nduration = %s s\nseed = 1\n' "$LADDER_HZ" \
+    "$((LADDER_S * $1))"
+  printf '[gyro X]\ncan_id = 0x250\nN = 0.05 deg/sqrt(s)\n'
+  printf '[gyro Y]\ncan_id = 0x251\nN = 0.05 deg/sqrt(s)\n'
+}
+
+# rung SPEED MODE: one run; prints "offered_fps analyzer_lost candump_lost expected".
+rung() {
+  local speed=$1 mode=$2 log="$LOGDIR/rung.log" sc="$D/ladder.ini"
+  ladder_scene "$speed" >"$sc"
+  candump_start "$log"
+  "$BIN/gyro-bench" run "$sc" --iface "$IF" $mode --bootstrap 20 --report "$D/rung.json" \
+    >"$D/rung.txt" 2>&1
+  candump_stop
+  python3 - "$D/rung.json" "$log" "$((2 * LADDER_HZ * LADDER_S * speed))" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+exp = int(sys.argv[3])
+ts, n = [], 0
+for line in open(sys.argv[2]):
+    f = line.split()
+    if len(f) == 3 and f[2][:4] in ("250#", "251#"):
+        n += 1
+        ts.append(float(f[0].strip("()")))
+span = ts[-1] - ts[0] if len(ts) > 1 else float("nan")
+a_lost = sum(g["lost_samples"] + max(0, exp // 2 - g["frames"] - g["lost_samples"])
+             for g in r["gyros"])
+print("%.0f %d %d %d" % ((exp - 1) / span, a_lost, exp - n, exp))
+PY
+}
+
+median() { sort -n | awk '{v[NR]=$1} END {print (NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2)}'; }
+
+echo
+echo "== 3. Capture: highest loss-free frame rate, gyro-analyze and candump -L on the same traffic"
+echo "   2 gyros at $LADDER_HZ Hz ($((2 * LADDER_HZ)) frames/s at speed 1), $LADDER_S s of nominal wall time per"
+echo "   rung, $REPEAT runs per rung; nominal = the rate gyro-sim is asked for; offered = frames"
+echo "   sent / span of candump's timestamps (median of the runs); lost frames of each run"
+echo "   (sequence gaps for gyro-analyze, missing lines for candump); 8 MiB receive buffers"
+echo
+printf '   %-10s %8s %13s %13s | %-20s | %-20s\n' "sender" "frames" "nominal" "offered" \
+  "gyro-analyze lost" "candump -L lost"
+for s in 1 2 4 8 16 32 fast; do
+  if [ "$s" = fast ]; then sp=32 mode=--fast; else sp=$s mode="--speed $s"; fi
+  rm -f "$D/offered"
+  al="" cl="" exp=0
+  for _ in $(seq "$REPEAT"); do
+    read -r off a c exp < <(rung "$sp" "$mode")
+    echo "$off" >>"$D/offered"
+    al="$al $a" cl="$cl $c"
+  done
+  label=$([ "$s" = fast ] && echo "--fast" || echo "--speed $s")
+  nominal=$([ "$s" = fast ] && echo "unpaced" || echo "$((2 * LADDER_HZ * s)) fr/s")
+  printf '   %-10s %8d %13s %8.0f fr/s | %-20s | %-20s\n' "$label" "$exp" "$nominal" \
+    "$(median <"$D/offered")" "${al# }" "${cl# }"
+done
+echo "   (lost: frames per run, one figure per run; the sender retries ENOBUFS, so a loss"
+echo "    is always the receiver's: its socket buffer overflowed while it did not run)"
+
+echo
+echo "== 4a. End to end: config/seed-imu.ini (3 gyros x 75000 samples, 1500 s of record)"
+echo "   gyro-bench run --fast (capture, exact AVAR, fit, 200 bootstrap replicas), $REPEAT runs"
+echo "   capture = span of candump's timestamps of the run (first to last frame); the rest"
+echo "   of the wall time is start-up and the analysis after the end-of-run frame"
+rm -f "$D/e2e"
+for _ in $(seq "$REPEAT"); do
+  candump_start "$LOGDIR/seed.log"
+  t0=$(now)
+  "$BIN/gyro-bench" run config/seed-imu.ini --iface "$IF" --fast --report "$D/seed.json" \
+    >"$D/seed.txt" 2>&1
+  st=$?
+  t1=$(now)
+  candump_stop
+  python3 - "$D/seed.json" "$LOGDIR/seed.log" "$t0" "$t1" "$st" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+ts = [float(l.split()[0].strip("()")) for l in open(sys.argv[2]) if l.strip()]
+wall, span = float(sys.argv[4]) - float(sys.argv[3]), ts[-1] - ts[0]
+lost = sum(g["lost_samples"] for g in r["gyros"])
+print("   run: %.2f s wall (capture %.2f s, %.0f frames/s; the rest %.2f s), exit %s, "
+      "%d samples lost, %.0fx real time" % (wall, span, len(ts) / span, wall - span, sys.argv[5],
+                                            lost, 1500 / wall))
+PY
+  awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}' >>"$D/e2e"
+done
+awk -v w="$(median <"$D/e2e")" \
+  'BEGIN {printf "   median %.2f s wall for 1500 s of record: %.0fx real time\n", w, 1500 / w}'
+
+# gaps LOG ID PERIOD_S LABEL: percentiles of |gap - period| between frames of ID.
+gaps() {
+  python3 - "$@" <<'PY'
+import sys
+log, cid, per, label = sys.argv[1], sys.argv[2] + "#", float(sys.argv[3]), sys.argv[4]
+t = [float(l.split()[0].strip("()")) for l in open(log) if l.split()[2].startswith(cid)]
+d = sorted(abs((b - a) - per) for a, b in zip(t, t[1:]))
+q = lambda p: d[min(len(d) - 1, int(p * len(d)))] * 1e3
+rate = (len(t) - 1) / (t[-1] - t[0])
+print("   %-24s %6d frames  %9.2f Hz (nominal %.2f)  |gap-period| p50 %.3f ms  p99 %.3f ms"
+      "  p99.9 %.3f ms  max %.3f ms" % (label, len(t), rate, 1 / per, q(.5), q(.99), q(.999),
+                                         d[-1] * 1e3))
+PY
+}
+
+echo
+echo "== 4b. Pacing jitter: gyro-sim paced in real time (absolute deadlines) and cangen -g"
+echo "   (relative sleeps), one frame per period, recorded by candump; gaps from candump's"
+echo "   timestamps (the same instrument for both); gyro-sim's own lateness line below"
+for spec in "256 20 3.90625" "1000 10 1"; do
+  read -r hz secs gap_ms <<<"$spec"
+  n=$((hz * secs))
+  printf '[scene]\nrate = %s Hz\nduration = %s s\n[gyro X]\ncan_id = 0x250\nN = 0.05 deg/sqrt(s)\n' \
+    "$hz" "$secs" >"$D/pace.ini"
+  candump_start "$LOGDIR/pace.log"
+  "$BIN/gyro-sim" "$D/pace.ini" --iface "$IF" --no-end 2>"$D/pace.txt"
+  cangen "$IF" -g "$gap_ms" -n "$n" -I 300 -L 8 -D i
+  candump_stop
+  echo
+  echo "   $hz Hz, $n frames each:"
+  gaps "$LOGDIR/pace.log" 250 "$(awk -v h="$hz" 'BEGIN {print 1 / h}')" "gyro-sim"
+  gaps "$LOGDIR/pace.log" 300 "$(awk -v g="$gap_ms" 'BEGIN {print g / 1000}')" "cangen -g $gap_ms"
+  sed -n 's/^gyro-sim: pacing/   gyro-sim lateness (its own): pacing/p' "$D/pace.txt"
+done
+echo
+echo "bench_vcan: done"
