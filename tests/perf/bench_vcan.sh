@@ -68,21 +68,12 @@ rung() {
   "$BIN/gyro-bench" run "$sc" --iface "$IF" $mode --bootstrap 20 --report "$D/rung.json" \
     >"$D/rung.txt" 2>&1
   candump_stop
-  python3 - "$D/rung.json" "$log" "$((2 * LADDER_HZ * LADDER_S * speed))" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-exp = int(sys.argv[3])
-ts, n = [], 0
-for line in open(sys.argv[2]):
-    f = line.split()
-    if len(f) == 3 and f[2][:4] in ("250#", "251#"):
-        n += 1
-        ts.append(float(f[0].strip("()")))
-span = ts[-1] - ts[0] if len(ts) > 1 else float("nan")
-a_lost = sum(g["lost_samples"] + max(0, exp // 2 - g["frames"] - g["lost_samples"])
-             for g in r["gyros"])
-print("%.0f %d %d %d" % ((exp - 1) / span, a_lost, exp - n, exp))
-PY
+  # analyzer: "gyro X  id 0x250  frames N  lost L ..." lines of its table; candump: the log
+  local exp=$((2 * LADDER_HZ * LADDER_S * speed))
+  awk -v want="$exp" 'FNR == NR { if ($1 == "gyro" && $5 == "frames") { fr += $6; lost += $8 }; next }
+    NF == 3 && ($3 ~ /^25[01]#/) { t = substr($1, 2, length($1) - 2) + 0; if (!n) t0 = t; t1 = t; n++ }
+    END { printf "%.0f %d %d %d\n", (want - 1) / (t1 - t0), lost + (want - fr - lost), want - n, want }' \
+    "$D/rung.txt" "$log"
 }
 
 median() { sort -n | awk '{v[NR]=$1} END {print (NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2)}'; }
@@ -127,34 +118,31 @@ for _ in $(seq "$REPEAT"); do
   st=$?
   t1=$(now)
   candump_stop
-  python3 - "$D/seed.json" "$LOGDIR/seed.log" "$t0" "$t1" "$st" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-ts = [float(l.split()[0].strip("()")) for l in open(sys.argv[2]) if l.strip()]
-wall, span = float(sys.argv[4]) - float(sys.argv[3]), ts[-1] - ts[0]
-lost = sum(g["lost_samples"] for g in r["gyros"])
-print("   run: %.2f s wall (capture %.2f s, %.0f frames/s; the rest %.2f s), exit %s, "
-      "%d samples lost, %.0fx real time" % (wall, span, len(ts) / span, wall - span, sys.argv[5],
-                                            lost, 1500 / wall))
-PY
+  awk -v a="$t0" -v b="$t1" -v st="$st" 'FNR == NR { if ($1 == "gyro" && $5 == "frames") lost += $8; next }
+    NF == 3 && ($3 ~ /^25[012]#/) { t = substr($1, 2, length($1) - 2) + 0; if (!n) t0 = t; t1 = t; n++ }
+    END { w = b - a; s = t1 - t0
+      printf "   run: %.2f s wall (capture %.2f s, %.0f frames/s; the rest %.2f s), exit %d, " \
+        "analyzer lost %d samples, candump lost %d frames; %.0fx real time\n",
+        w, s, n / s, w - s, st, lost, 225000 - n, 1500 / w }' "$D/seed.txt" "$LOGDIR/seed.log"
   awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}' >>"$D/e2e"
 done
 awk -v w="$(median <"$D/e2e")" \
   'BEGIN {printf "   median %.2f s wall for 1500 s of record: %.0fx real time\n", w, 1500 / w}'
 
 # gaps LOG ID PERIOD_S LABEL: percentiles of |gap - period| between frames of ID.
+# (awk and sort, not python: starting python3 takes ~6 s in the sandbox)
 gaps() {
-  python3 - "$@" <<'PY'
-import sys
-log, cid, per, label = sys.argv[1], sys.argv[2] + "#", float(sys.argv[3]), sys.argv[4]
-t = [float(l.split()[0].strip("()")) for l in open(log) if l.split()[2].startswith(cid)]
-d = sorted(abs((b - a) - per) for a, b in zip(t, t[1:]))
-q = lambda p: d[min(len(d) - 1, int(p * len(d)))] * 1e3
-rate = (len(t) - 1) / (t[-1] - t[0])
-print("   %-24s %6d frames  %9.2f Hz (nominal %.2f)  |gap-period| p50 %.3f ms  p99 %.3f ms"
-      "  p99.9 %.3f ms  max %.3f ms" % (label, len(t), rate, 1 / per, q(.5), q(.99), q(.999),
-                                         d[-1] * 1e3))
-PY
+  local rate
+  rate=$(awk -v id="$2#" -v per="$3" -v out="$D/gaps" 'NF == 3 && index($3, id) == 1 {
+      t = substr($1, 2, length($1) - 2) + 0
+      if (n) { g = t - prev - per; print (g < 0 ? -g : g) > out } else t0 = t
+      prev = t; n++ }
+    END { printf "%d %.2f", n, (n - 1) / (prev - t0) }' "$1")
+  sort -g "$D/gaps" | awk -v label="$4" -v per="$3" -v rate="$rate" '{ d[++m] = $1 }
+    END { split(rate, r, " ")
+      printf "   %-20s %6d frames %9.2f Hz (nominal %.2f)  |gap - period| p50 %.3f ms, " \
+        "p99 %.3f ms, p99.9 %.3f ms, max %.3f ms\n", label, r[1], r[2], 1 / per,
+        1e3 * d[int(0.5 * m) + 1], 1e3 * d[int(0.99 * m) + 1], 1e3 * d[int(0.999 * m) + 1], 1e3 * d[m] }'
 }
 
 echo
