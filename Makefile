@@ -4,7 +4,7 @@
 #   make demo     install what is missing, build, bring up vcan (native or sandbox), run the quick scene
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
-#   make bench    speed, side by side with references and bounds (BENCHMARKS.md; ~8 min)
+#   make bench    speed, side by side with references and bounds (BENCHMARKS.md; ~11 min)
 #   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
 #   make format   clang-format every C file in place
 #
