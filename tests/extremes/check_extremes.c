@@ -43,6 +43,7 @@
 #include <time.h>
 
 #include "avar.h"
+#include "measure.h"
 
 __extension__ typedef unsigned __int128 u128;
 
@@ -60,17 +61,12 @@ static long rss_avar_growth; /* KiB the peak RSS grew during avar_counts() calls
 
 static double now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return measure_now_s();
 }
 
 static long peak_rss_kib(void)
 {
-    struct rusage ru;
-    if (getrusage(RUSAGE_SELF, &ru) != 0)
-        return -1;
-    return ru.ru_maxrss;
+    return measure_peak_rss_kib();
 }
 
 __attribute__((format(printf, 2, 3))) static void check(bool ok, const char *fmt, ...)
