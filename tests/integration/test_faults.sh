@@ -69,24 +69,33 @@ PY
 m1() { awk -F, '$3 == 1 { print $4 }' "$1"; }
 
 # without LOG REF OUT: REF's lines but those whose frame LOG has changed (corrupted,
-# stuck) or out of place (a raw frame one counter step behind the previous one: late).
+# stuck) or put out of place (a raw frame one counter step behind the previous one: late,
+# dropped by the analyzer). Frames are matched with their slot k = (t - 1000) 256, one
+# slot of slack (the frame a reordering sent early keeps its place in the record); the
+# payload alone is not unique (the counter wraps every 256 samples).
 without() {
   python3 - "$1" "$2" "$3" <<'PY'
 import sys
-def frames(p):
-    return [l.split()[2] for l in open(p) if l.startswith("(")]
-fault, ref = frames(sys.argv[1]), open(sys.argv[2]).read().splitlines(True)
-seen, late, prev = set(fault), set(), None
-for fr in fault:
+def rows(p):
+    out = []
+    for l in open(p):
+        if l.startswith("("):
+            f = l.split()
+            out.append((round((float(f[0].strip("()")) - 1000) * 256), f[2], l))
+    return out
+fault, ref = rows(sys.argv[1]), rows(sys.argv[2])
+have, prev = set(), None
+for k, fr, _ in fault:
     if fr.startswith("250#"):
         s = int(fr[16:18], 16)
-        if prev is not None and (prev - s) & 0xFF == 1:
-            late.add(fr)
+        late = prev is not None and (prev - s) & 0xFF == 1
         prev = s
+        if late:
+            continue
+    have.add((k, fr))
 with open(sys.argv[3], "w") as o:
-    for l in ref:
-        fr = l.split()[2]
-        if fr in seen and fr not in late:
+    for k, fr, l in ref:
+        if (k, fr) in have or (k - 1, fr) in have:
             o.write(l)
 PY
 }
