@@ -4,6 +4,7 @@
 #include "analyzer.h"
 
 #include <errno.h>
+#include <linux/can.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -214,6 +215,24 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     }
     rep->verdict = combine(rep);
     return 0;
+}
+
+int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_period_s)
+{
+    uint32_t ids[SCENE_MAX_GYROS];
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        ids[i] = g->format == SCENE_FMT_J1939
+                     ? CAN_EFF_FLAG | j1939_id(g->j1939_priority, J1939_PGN_ARI, g->j1939_sa)
+                     : g->can_id;
+    }
+    int err = stream_init(st, ids, sc->ngyros, sc->end_id, scene_record_len(sc) + 256);
+    for (size_t i = 0; i < sc->ngyros && !err; i++)
+        if (sc->gyro[i].format == SCENE_FMT_J1939)
+            err = stream_set_ari(st, i, sc->gyro[i].j1939_axis);
+    st->seq_starts_at_zero = true;
+    st->ari_period_s = ari_period_s;
+    return err ? err : stream_set_readout(st, sc->rate_hz, sc->read_rate_hz);
 }
 
 int analyzer_exit_code(const struct report *rep)

@@ -53,6 +53,14 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
                         struct analyzer_results *res, struct report *rep);
 
 /**
+ * analyzer_stream_open() - @st initialised for @sc's gyros as a capture of gyro-sim sees
+ * them: raw gyros by their 11-bit id, J1939 gyros by their ARI id and axis, counters from
+ * 0, the scene's read-out; @ari_period_s the ARI sender's period (0: no loss detection by
+ * receive time). Return: stream_init()'s, stream_set_ari()'s or stream_set_readout()'s.
+ */
+int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_period_s);
+
+/**
  * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails or is unidentifiable,
  * 3 a gyro could not be analyzed (no data).
  */

@@ -531,21 +531,8 @@ static int read_log(struct config *cf, struct stream *st)
 /* Raw gyros by their 11-bit id, J1939 gyros by their ARI id and axis. */
 static int open_stream(const struct config *cf, const struct scene *sc, struct stream *st)
 {
-    uint32_t ids[SCENE_MAX_GYROS];
-    for (size_t i = 0; i < sc->ngyros; i++) {
-        const struct scene_gyro *g = &sc->gyro[i];
-        ids[i] = g->format == SCENE_FMT_J1939
-                     ? CAN_EFF_FLAG | j1939_id(g->j1939_priority, J1939_PGN_ARI, g->j1939_sa)
-                     : g->can_id;
-    }
-    int err = stream_init(st, ids, sc->ngyros, sc->end_id, scene_record_len(sc) + 256);
-    for (size_t i = 0; i < sc->ngyros && !err; i++)
-        if (sc->gyro[i].format == SCENE_FMT_J1939)
-            err = stream_set_ari(st, i, sc->gyro[i].j1939_axis);
-    st->seq_starts_at_zero = true;
     /* ARI frames go out once per host read: the sender's period is the read period */
-    st->ari_period_s = cf->fast ? 0.0 : sc->read_tau_s / cf->speed;
-    return err ? err : stream_set_readout(st, sc->rate_hz, sc->read_rate_hz);
+    return analyzer_stream_open(sc, st, cf->fast ? 0.0 : sc->read_tau_s / cf->speed);
 }
 
 /* The report and the curves, to the files asked for. Return: 0, or -1 after a message. */

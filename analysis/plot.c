@@ -156,8 +156,7 @@ static int write_script(const char *path, const char *name, const struct analyze
     return close_checked(f);
 }
 
-/* gnuplot NAME.gp with @dir as its working directory. */
-static int run_gnuplot(const char *gnuplot, const char *dir, const char *script)
+int plot_run_gnuplot(const char *gnuplot, const char *dir, const char *script)
 {
     int st;
     pid_t pid = fork();
@@ -198,7 +197,7 @@ static int plot_gyro(const char *dir, const struct report_gyro *g, const char *g
         (err = write_script(path, g->name, ar)))
         return err;
     snprintf(script, sizeof script, "%s.gp", g->name);
-    return run_gnuplot(gnuplot, dir, script);
+    return plot_run_gnuplot(gnuplot, dir, script);
 }
 
 int plot_write(const char *dir, const struct report *r, const char *gnuplot)

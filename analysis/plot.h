@@ -29,4 +29,10 @@
  */
 int plot_write(const char *dir, const struct report *r, const char *gnuplot);
 
+/**
+ * plot_run_gnuplot() - run @gnuplot @script with @dir as its working directory.
+ * Return: 0; -errno (fork); -ENOENT when gnuplot cannot be run; -EPROTO when it exits non-zero.
+ */
+int plot_run_gnuplot(const char *gnuplot, const char *dir, const char *script);
+
 #endif

@@ -5,6 +5,13 @@
  *
  *   gyro-bench run SCENE [--iface IFACE] [--report FILE.json] [--seed N] [--fast|--speed X]
  *                        [--bitrate BPS] [--restart-ms MS]
+ *   gyro-bench tradeoff SCENE [--runs M] [--bootstrap R] [--out DIR] [--workers N]
+ *                        [--jobs | --only S:R] [--max-samples N]
+ *   gyro-bench merge DIR
+ *   gyro-bench calibrate SCENE [--runs M] [--bootstrap R] [--out DIR] [--workers N]
+ *   gyro-bench plan SCENE --target TERM=PCT% [--target ...] [--bootstrap R]
+ *
+ * tradeoff, merge, calibrate and plan need no bus (tradeoff.h, calib.h, plan.h).
  *
  * On a real controller (canif.h) --bitrate and --restart-ms configure it and bring it up
  * before the nodes start (CAP_NET_ADMIN); on a virtual interface it says they do not
@@ -16,6 +23,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -24,8 +32,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gsl/gsl_errno.h>
+
 #include "busload.h"
+#include "calib.h"
 #include "canif.h"
+#include "plan.h"
+#include "scene.h"
+#include "tradeoff.h"
 
 #define MAX_ARGS 32
 
@@ -60,7 +74,8 @@ static void usage(FILE *f)
             "  -h, --help, --version\n"
             "exit: the analyzer's: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene,\n"
             "      3 I/O or bus error (the simulator failing: 2 if it refused the scene, else 3)\n"
-            "example: gyro-bench run config/quick.ini --iface vcan0 --speed 8\n");
+            "example: gyro-bench run config/quick.ini --iface vcan0 --speed 8\n"
+            "without a bus: gyro-bench tradeoff|merge|calibrate|plan (gyro-bench tradeoff -h)\n");
 }
 
 static int parse_args(int argc, char **argv, struct config *cf)
@@ -282,12 +297,400 @@ static int setup_interface(struct config *cf)
     return 0;
 }
 
+/* ---- tradeoff, merge, calibrate, plan: no bus ---- */
+
+struct sweep_config {
+    const char *scene, *out, *gnuplot;
+    unsigned runs, bootstrap, workers;
+    int jobs, check;
+    int only_set, only_run;
+    uint64_t max_samples;
+    struct {
+        int term;
+        double frac;
+    } target[TERM_COUNT];
+    size_t ntargets;
+};
+
+static int parse_uint(const char *s, unsigned long max, unsigned long *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtoul(s, &end, 10);
+    return end == s || *end || errno || *v > max ? -EINVAL : 0;
+}
+
+/* --target K=10% (or K=0.1): the relative half-width wanted for term K. */
+static int parse_target(const char *s, struct sweep_config *cf)
+{
+    char name[8], *end;
+    const char *eq = strchr(s, '=');
+    if (!eq || eq == s || (size_t)(eq - s) >= sizeof name || cf->ntargets >= TERM_COUNT)
+        return -EINVAL;
+    memcpy(name, s, (size_t)(eq - s));
+    name[eq - s] = '\0';
+    double v = strtod(eq + 1, &end);
+    if (end == eq + 1 || !(v > 0.0))
+        return -EINVAL;
+    if (*end == '%') {
+        v /= 100.0;
+        end++;
+    }
+    int t = term_from_name(name);
+    if (*end || t < 0 || !(v < 1.0))
+        return -EINVAL;
+    cf->target[cf->ntargets].term = t;
+    cf->target[cf->ntargets++].frac = v;
+    return 0;
+}
+
+static int parse_only(const char *s, struct sweep_config *cf)
+{
+    unsigned a, b;
+    char tail;
+    if (sscanf(s, "%u:%u%c", &a, &b, &tail) != 2 || a >= TRADEOFF_MAX_SETTINGS)
+        return -EINVAL;
+    cf->only_set = (int)a;
+    cf->only_run = (int)b;
+    return 0;
+}
+
+static int sweep_opt(int c, const char *arg, struct sweep_config *cf)
+{
+    unsigned long v;
+    switch (c) {
+    case 'n':
+        return parse_uint(arg, 100000, &v) || v < 1 ? -EINVAL : (cf->runs = (unsigned)v, 0);
+    case 'B':
+        return parse_uint(arg, 100000, &v) || v < 20 ? -EINVAL : (cf->bootstrap = (unsigned)v, 0);
+    case 'w':
+        return parse_uint(arg, 256, &v) || v < 1 ? -EINVAL : (cf->workers = (unsigned)v, 0);
+    case 'm':
+        return parse_uint(arg, 1000000000, &v) || v < 16 ? -EINVAL : (cf->max_samples = v, 0);
+    case 'o':
+        cf->out = arg;
+        return 0;
+    case 'g':
+        cf->gnuplot = arg;
+        return 0;
+    case 'j':
+        cf->jobs = 1;
+        return 0;
+    case 'c':
+        cf->check = 1;
+        return 0;
+    case 'O':
+        return parse_only(arg, cf);
+    case 't':
+        return parse_target(arg, cf);
+    default:
+        return -EINVAL;
+    }
+}
+
+static void sweep_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: gyro-bench tradeoff SCENE.ini [options]   speed-accuracy trade, no bus\n"
+            "       gyro-bench merge DIR                      job files -> summary\n"
+            "       gyro-bench calibrate SCENE.ini [options]  interval coverage and bias\n"
+            "       gyro-bench plan SCENE.ini --target T=P%% [--target ...]\n"
+            "  -n, --runs M         seeded realizations per setting (tradeoff 20, calibrate 200)\n"
+            "      --bootstrap R    replicas per analysis (default 200)\n"
+            "  -o, --out DIR        job files, summary.csv, summary.md, tradeoff.png\n"
+            "                       (default tradeoff-SCENE or calibrate-SCENE)\n"
+            "      --workers N      local processes (default: all cores)\n"
+            "      --jobs           print one command per job (GNU parallel, Slurm array) and\n"
+            "                       write DIR/settings.csv; run them, then gyro-bench merge DIR\n"
+            "      --only S:R       run job S:R (setting index, run index) into DIR only\n"
+            "      --max-samples N  skip settings whose record exceeds N samples per gyro\n"
+            "                       (default %llu; also a cap of %.3g sample-replicas per run)\n"
+            "      --check          calibrate: exit 1 when a term fails the binomial/bias check\n"
+            "  -t, --target T=P%%    plan: the relative 95 %% half-width wanted for term T\n"
+            "      --gnuplot PROG   the plotting program (default gnuplot)\n"
+            "seeds: job S:R simulates with tradeoff_seed(scene seed, S, R); results do not depend\n"
+            "on where or in which order jobs run.\n",
+            (unsigned long long)TRADEOFF_MAX_SAMPLES, (double)TRADEOFF_MAX_WORK);
+}
+
+static int sweep_args(int argc, char **argv, struct sweep_config *cf)
+{
+    static const struct option opts[] = {{"runs", required_argument, 0, 'n'},
+                                         {"bootstrap", required_argument, 0, 'B'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"workers", required_argument, 0, 'w'},
+                                         {"jobs", no_argument, 0, 'j'},
+                                         {"only", required_argument, 0, 'O'},
+                                         {"max-samples", required_argument, 0, 'm'},
+                                         {"check", no_argument, 0, 'c'},
+                                         {"target", required_argument, 0, 't'},
+                                         {"gnuplot", required_argument, 0, 'g'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    int c;
+
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "n:o:t:h", opts, NULL)) != -1) {
+        if (c == 'h') {
+            sweep_usage(stdout);
+            exit(0);
+        }
+        if (sweep_opt(c, optarg, cf)) {
+            fprintf(stderr, "gyro-bench %s: invalid option %s%s%s\n", argv[0], argv[optind - 1],
+                    optarg ? " " : "", optarg ? optarg : "");
+            return -EINVAL;
+        }
+    }
+    if (optind + 1 != argc) {
+        fprintf(stderr, "gyro-bench %s: one %s expected\n", argv[0],
+                strcmp(argv[0], "merge") ? "SCENE" : "DIR");
+        return -EINVAL;
+    }
+    cf->scene = argv[optind];
+    return 0;
+}
+
+static int load_scene(const char *path, struct scene *sc)
+{
+    char err[SCENE_ERR_MAX];
+    if (scene_load(path, sc, err, sizeof err)) {
+        fprintf(stderr, "gyro-bench: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+static const char *default_out(const struct sweep_config *cf, const char *what,
+                               const struct scene *sc, char *buf, size_t size)
+{
+    if (cf->out)
+        return cf->out;
+    snprintf(buf, size, "%s-%s", what, sc->name);
+    return buf;
+}
+
+/* summary.csv, summary.md (also to stdout) and the plot of the jobs in @dir. */
+static int write_summary(const char *dir, const char *gnuplot)
+{
+    struct tradeoff_setting set[TRADEOFF_MAX_SETTINGS];
+    struct tradeoff_stat *st = NULL;
+    char scene[SCENE_NAME_MAX] = "?", err[512], path[PATH_MAX];
+    unsigned runs = 0, reps = 0;
+    size_t nset = 0;
+
+    long n = tradeoff_merge(dir, &st, NULL, NULL, err, sizeof err);
+    if (n < 0) {
+        fprintf(stderr, "gyro-bench: merge: %s\n", err);
+        return 3;
+    }
+    if (tradeoff_read_settings(dir, scene, &runs, &reps, set, &nset))
+        nset = 0; /* job files without settings.csv: no skipped list */
+    int rc = 0;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/summary.csv", dir);
+    if (!(f = fopen(path, "w")) || tradeoff_write_csv(f, st, (size_t)n) || fclose(f))
+        rc = 3;
+    snprintf(path, sizeof path, "%s/summary.md", dir);
+    if (!(f = fopen(path, "w")) || tradeoff_write_markdown(f, scene, st, (size_t)n, set, nset) ||
+        fclose(f))
+        rc = 3;
+    tradeoff_write_markdown(stdout, scene, st, (size_t)n, set, nset);
+    int perr = tradeoff_plot(dir, st, (size_t)n, gnuplot);
+    if (perr)
+        fprintf(stderr, "gyro-bench: plot: %s (data and script are in %s)\n",
+                perr == -ENOENT ? "gnuplot not found" : strerror(-perr), dir);
+    free(st);
+    if (rc)
+        fprintf(stderr, "gyro-bench: %s: cannot write the summary\n", dir);
+    return rc;
+}
+
+static void print_jobs(const char *self, const struct sweep_config *cf, const char *dir,
+                       const struct tradeoff_setting *set, size_t nset)
+{
+    for (size_t s = 0; s < nset; s++)
+        for (unsigned r = 0; r < cf->runs && !set[s].skipped; r++)
+            printf("%s tradeoff %s --runs %u --bootstrap %u --only %zu:%u --out %s\n", self,
+                   cf->scene, cf->runs, cf->bootstrap, s, r, dir);
+}
+
+static unsigned cores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (unsigned)n : 1;
+}
+
+static int cmd_tradeoff(int argc, char **argv, const char *self)
+{
+    static struct scene sc;
+    struct sweep_config cf = {.runs = 20, .bootstrap = 200, .only_set = -1, .only_run = -1};
+    struct tradeoff_setting set[TRADEOFF_MAX_SETTINGS];
+    char dirbuf[PATH_MAX];
+    int st;
+
+    if (sweep_args(argc, argv, &cf))
+        return 2;
+    if ((st = load_scene(cf.scene, &sc)) != 0)
+        return st;
+    struct tradeoff_limits lim = {.max_samples = cf.max_samples, .bootstrap = cf.bootstrap};
+    size_t nset = tradeoff_settings(&sc, &lim, set);
+    const char *dir = default_out(&cf, "tradeoff", &sc, dirbuf, sizeof dirbuf);
+    if (cf.only_set >= (int)nset || (cf.only_set >= 0 && set[cf.only_set].skipped)) {
+        fprintf(stderr, "gyro-bench: --only %d: no such setting to run\n", cf.only_set);
+        return 2;
+    }
+    if (cf.only_set < 0 &&
+        tradeoff_write_settings(dir, sc.name, cf.runs, cf.bootstrap, set, nset)) {
+        fprintf(stderr, "gyro-bench: %s: cannot write settings.csv\n", dir);
+        return 3;
+    }
+    if (cf.jobs) {
+        print_jobs(self, &cf, dir, set, nset);
+        return 0;
+    }
+    for (size_t s = 0; s < nset && cf.only_set < 0; s++)
+        if (set[s].skipped)
+            fprintf(stderr, "gyro-bench: setting %s skipped: %s\n", set[s].name, set[s].why);
+    if (tradeoff_run_jobs(&sc, set, nset, cf.runs, cf.bootstrap, cf.only_set, cf.only_run,
+                          cf.workers ? cf.workers : cores(), dir))
+        return 3;
+    return cf.only_set >= 0 ? 0 : write_summary(dir, cf.gnuplot);
+}
+
+static int cmd_merge(int argc, char **argv)
+{
+    struct sweep_config cf = {.runs = 1};
+    if (sweep_args(argc, argv, &cf))
+        return 2;
+    return write_summary(cf.scene, cf.gnuplot);
+}
+
+static int cmd_calibrate(int argc, char **argv)
+{
+    static struct scene sc;
+    struct sweep_config cf = {.runs = 200, .bootstrap = 200};
+    struct tradeoff_setting set[TRADEOFF_MAX_SETTINGS];
+    struct tradeoff_stat *st = NULL;
+    char dirbuf[PATH_MAX], err[512];
+    int rc;
+
+    if (sweep_args(argc, argv, &cf))
+        return 2;
+    if ((rc = load_scene(cf.scene, &sc)) != 0)
+        return rc;
+    struct tradeoff_limits lim = {.bootstrap = cf.bootstrap};
+    size_t nset = tradeoff_settings(&sc, &lim, set);
+    const char *dir = default_out(&cf, "calibrate", &sc, dirbuf, sizeof dirbuf);
+    if (tradeoff_write_settings(dir, sc.name, cf.runs, cf.bootstrap, set, 1) ||
+        tradeoff_run_jobs(&sc, set, nset, cf.runs, cf.bootstrap, 0, -1,
+                          cf.workers ? cf.workers : cores(), dir))
+        return 3;
+    long n = tradeoff_merge(dir, &st, NULL, NULL, err, sizeof err);
+    if (n < 0) {
+        fprintf(stderr, "gyro-bench: calibrate: %s\n", err);
+        return 3;
+    }
+    printf("Calibration of scene %s: %u seeded runs, %u bootstrap replicas, 95 %% intervals; "
+           "coverage check: covered >= k_min with P(X < k_min) < %g at p = %.2f; bias check: "
+           "|bias| <= %.2f SE.\n\n",
+           sc.name, cf.runs, cf.bootstrap, CALIB_ALPHA, CALIB_P, CALIB_Z);
+    size_t bad = calib_table(stdout, st, (size_t)n);
+    free(st);
+    return cf.check && bad ? 1 : 0;
+}
+
+/* The analysis time of @n samples per gyro, s: one timed job of the scene (<= 2^16 samples)
+ * scaled by n (R + 1), the bootstrap's work. NaN when the timing job fails. */
+static double analysis_time(const struct scene *sc, unsigned reps, uint64_t n)
+{
+    struct tradeoff_setting s = {.name = "timing", .length_x = 1.0, .b_generator = -1};
+    static struct tradeoff_row rows[SCENE_MAX_GYROS * TERM_COUNT];
+    size_t nr;
+    uint64_t len = scene_record_len(sc);
+    if (len > 65536)
+        s.length_x = 65536.0 / (double)len;
+    if (tradeoff_job(sc, &s, 0, 0, reps, rows, &nr) || nr == 0)
+        return NAN;
+    return rows[0].analysis_s * (double)n / (double)rows[0].samples;
+}
+
+static void plan_gyro(const struct scene *sc, const struct scene_gyro *g,
+                      const struct sweep_config *cf, uint64_t *n_max)
+{
+    double tau0 = scene_record_tau0(sc);
+    uint64_t len = scene_record_len(sc);
+    for (size_t k = 0; k < cf->ntargets; k++) {
+        enum term t = (enum term)cf->target[k].term;
+        struct plan_term now;
+        uint64_t n;
+        if (!(g->terms & TERM_BIT(t)))
+            continue;
+        int e1 = plan_term(g, tau0, len, t, 0.95, &now);
+        int e2 = plan_length(g, tau0, t, 0.95, cf->target[k].frac, &n);
+        printf("gyro %s %s: at the scene's %.4g s: +-%.3g %% (EDF %.3g at tau %.4g s); "
+               "target +-%.3g %%: ",
+               g->name, term_name(t), (double)len * tau0, e1 ? NAN : 100.0 * now.halfwidth,
+               e1 ? NAN : now.edf_eff, e1 ? NAN : (double)now.m_best * tau0,
+               100.0 * cf->target[k].frac);
+        if (e2) {
+            printf("%s\n", e2 == -ERANGE ? "not reached within 1e9 samples" : "not computable");
+            continue;
+        }
+        printf("record %.4g s (%.4g min, %llu samples)\n", (double)n * tau0, (double)n * tau0 / 60,
+               (unsigned long long)n);
+        if (n > *n_max)
+            *n_max = n;
+    }
+}
+
+static int cmd_plan(int argc, char **argv)
+{
+    static struct scene sc;
+    struct sweep_config cf = {.bootstrap = 200};
+    struct busload_result bl;
+    char line[BUSLOAD_MSG_MAX];
+    uint64_t n_max = 0;
+    int rc;
+
+    if (sweep_args(argc, argv, &cf))
+        return 2;
+    if (cf.ntargets == 0) {
+        fprintf(stderr, "gyro-bench plan: at least one --target TERM=PCT%% needed\n");
+        return 2;
+    }
+    if ((rc = load_scene(cf.scene, &sc)) != 0)
+        return rc;
+    printf("plan for scene %s: relative half-width of the 95 %% interval of each coefficient, "
+           "EDF model (plan.h: conservative for N)\n",
+           sc.name);
+    for (size_t i = 0; i < sc.ngyros; i++)
+        plan_gyro(&sc, &sc.gyro[i], &cf, &n_max);
+    if (n_max) {
+        double t = analysis_time(&sc, cf.bootstrap, n_max);
+        printf("analysis of the longest record (%llu samples per gyro, %zu gyros, %u bootstrap "
+               "replicas): about %.3g s on this machine (one timed run, scaled by length)\n",
+               (unsigned long long)n_max, sc.ngyros, cf.bootstrap, t);
+    }
+    if (busload_scene(&sc, sc.bitrate_bps, &bl) == 0 && busload_format(&bl, line, sizeof line) >= 0)
+        printf("bus: %s\n", line);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     struct config cf = {.iface = "vcan0", .restart_ms = -1};
     struct sigaction sa = {.sa_handler = on_signal};
     char dir[PATH_MAX];
 
+    gsl_set_error_handler_off();
+    if (argc >= 2 && strcmp(argv[1], "tradeoff") == 0)
+        return cmd_tradeoff(argc - 1, argv + 1, argv[0]);
+    if (argc >= 2 && strcmp(argv[1], "merge") == 0)
+        return cmd_merge(argc - 1, argv + 1);
+    if (argc >= 2 && strcmp(argv[1], "calibrate") == 0)
+        return cmd_calibrate(argc - 1, argv + 1);
+    if (argc >= 2 && strcmp(argv[1], "plan") == 0)
+        return cmd_plan(argc - 1, argv + 1);
     if (parse_args(argc, argv, &cf)) {
         usage(stderr);
         return 2;
