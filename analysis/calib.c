@@ -23,7 +23,7 @@ unsigned calib_k_min(unsigned n, double p, double alpha)
 
 unsigned calib_k_max(unsigned n, double p, double alpha)
 {
-    unsigned k = n + 1;
+    unsigned k = n;
     while (k > 0 && gsl_cdf_binomial_Q(k - 1, p, n) < alpha) /* P(X > k - 1) */
         k--;
     return k;

@@ -7,10 +7,10 @@
  * p) with p = the nominal confidence 0.95 (independent runs: every run has its own seed):
  *   k_min(n, alpha) the largest k with P(X < k) < alpha: a count below it is evidence at
  *                   level alpha that the coverage is below nominal (n = 50, alpha = 0.001:
- *                   k_min = 41, i.e. at least 41/50 = 82 %);
+ *                   k_min = 42, i.e. at least 42/50 = 84 %: P(X < 42) = 0.00076);
  *   k_max(n, alpha) the smallest k with P(X > k) < alpha: above it, evidence that the
- *                   intervals are too wide (n = 50: none exists, P(X = 50) = 0.077; over-
- *                   coverage cannot be shown with 50 runs).
+ *                   intervals are too wide (n = 50: k_max = 50, as P(X = 50) = 0.077:
+ *                   over-coverage cannot be shown with 50 runs; n = 200: 200 as well).
  * Bias: the mean relative error (estimate - effective) / effective over the runs, its
  * standard error sd / sqrt(n); |bias| > z SE (z = 3.29: two-sided 0.1 %) fails.
  * The range the table prints beside the coverage is the central binomial 95 % range of X
@@ -33,7 +33,7 @@
 /** calib_k_min() - as above; 0 when even k = 1 fails P(X < 1) < alpha. */
 unsigned calib_k_min(unsigned n, double p, double alpha);
 
-/** calib_k_max() - as above; n + 1 when none exists (no count is too high to be chance). */
+/** calib_k_max() - as above; n when no count is too high to be chance. */
 unsigned calib_k_max(unsigned n, double p, double alpha);
 
 /**

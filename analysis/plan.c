@@ -6,8 +6,6 @@
 #include <errno.h>
 #include <math.h>
 
-#include <gsl/gsl_cdf.h>
-
 #include "analyze.h"
 #include "edf.h"
 #include "model.h"
@@ -21,11 +19,13 @@ static void effective_coef(const struct scene_gyro *g, double tau0, double c[TER
         c[TERM_N] = analyze_effective_n(g->coef[TERM_N], g->lsb_dps, tau0);
 }
 
+/* The relative half-width of a coefficient whose square has @d degrees of freedom. */
 static double halfwidth(double d, double conf)
 {
-    double ql = gsl_cdf_chisq_Pinv((1.0 - conf) / 2.0, d);
-    double qh = gsl_cdf_chisq_Pinv((1.0 + conf) / 2.0, d);
-    return (sqrt(d / ql) - sqrt(d / qh)) / 2.0;
+    double lo, hi;
+    if (d < 0.05 || edf_interval(1.0, d, conf, &lo, &hi) != 0) /* below: GSL's inverse fails */
+        return INFINITY;
+    return (sqrt(hi) - sqrt(lo)) / 2.0;
 }
 
 int plan_term(const struct scene_gyro *g, double tau0, uint64_t n, enum term t, double conf,
@@ -61,7 +61,7 @@ static double hw_at(const struct scene_gyro *g, double tau0, enum term t, double
 {
     struct plan_term p;
     int err = plan_term(g, tau0, n, t, conf, &p);
-    return err ? INFINITY : p.halfwidth;
+    return err || !isfinite(p.halfwidth) ? INFINITY : p.halfwidth; /* tiny EDF: NaN */
 }
 
 int plan_length(const struct scene_gyro *g, double tau0, enum term t, double conf, double target,
@@ -72,7 +72,7 @@ int plan_length(const struct scene_gyro *g, double tau0, enum term t, double con
     if (err == -EINVAL || !(target > 0.0))
         return -EINVAL;
     uint64_t lo = 16, hi = 16;
-    while (hw_at(g, tau0, t, conf, hi) > target) {
+    while (!(hw_at(g, tau0, t, conf, hi) <= target)) {
         if (hi >= PLAN_MAX_SAMPLES)
             return -ERANGE;
         lo = hi;
@@ -80,7 +80,7 @@ int plan_length(const struct scene_gyro *g, double tau0, enum term t, double con
     }
     while (hi - lo > lo / 100 + 1) { /* hw not quite monotone (EDF steps): the first found */
         uint64_t mid = lo + (hi - lo) / 2;
-        if (hw_at(g, tau0, t, conf, mid) > target)
+        if (!(hw_at(g, tau0, t, conf, mid) <= target))
             lo = mid;
         else
             hi = mid;
