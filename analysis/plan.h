@@ -11,11 +11,12 @@
  * planner takes the most informative point, d_eff = max over m of d(m) s(m)^2, and the
  * chi-square interval of c_t^2 with d_eff degrees of freedom; the relative half-width of
  * c_t is (sqrt(d_eff / chi2_{(1-c)/2}) - sqrt(d_eff / chi2_{(1+c)/2})) / 2.
- * One point ignores what the neighbouring points add (the fit combines them): for a term
- * that dominates many octaves (N) the planner is conservative; for a term seen only at
- * the longest tau (K, B) the longest points carry nearly all of it. How far it is from the
+ * One point ignores what the neighbouring points add (the fit combines them) and what the
+ * other fitted terms take away (their covariance with this one). How far it is from the
  * bootstrap intervals of real runs is measured in tests/unit/test_plan.c (README, "The
- * speed-accuracy trade").
+ * speed-accuracy trade"): within 25 % for quick.ini's N and K and calib-b.ini's B; for
+ * calib-b.ini's N (SENS_AVG M = 2: no points below 16 samples, B fitted beside it) the
+ * prediction is 17-25 % too narrow, i.e. the planned record is too short by up to ~1.6x.
  * Coefficients are the effective ones (N with the rounding noise, analyze.h); the record
  * is the analyzer's (scene_record_tau0(), scene_record_len()); a decimated record (host
  * reads) is planned with the plain basis, not model_basis_decim().

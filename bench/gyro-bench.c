@@ -661,7 +661,7 @@ static int cmd_plan(int argc, char **argv)
     if ((rc = load_scene(cf.scene, &sc)) != 0)
         return rc;
     printf("plan for scene %s: relative half-width of the 95 %% interval of each coefficient, "
-           "EDF model (plan.h: conservative for N)\n",
+           "EDF model (plan.h: within ~25 %% of the bootstrap on the tested scenes)\n",
            sc.name);
     for (size_t i = 0; i < sc.ngyros; i++)
         plan_gyro(&sc, &sc.gyro[i], &cf, &n_max);
