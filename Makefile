@@ -4,6 +4,7 @@
 #   make demo     install what is missing, build, bring up vcan (native or sandbox), run the quick scene
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
+#   make check-stats     interval coverage and bias over 200 seeds (quick.ini, calib-b.ini)
 #   make format   clang-format every C file in place
 #
 # Libraries come from pkg-config; every object lands in build/, binaries in bin/.
@@ -41,7 +42,7 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes fuzz
+.PHONY: all demo test unit deps format clean check-extremes check-stats fuzz
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -103,6 +104,19 @@ build/rel/check_extremes: tests/extremes/check_extremes.c build/rel/libgyrobench
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
+
+# The calibration of the 95 % intervals (analysis/calib.h): 200 seeded runs of each scene,
+# 200 bootstrap replicas, on all cores; exit 1 when a term fails the binomial or bias check.
+# About 5 min of CPU; the tables land in build/check-stats/*.txt too.
+CHECK_STATS_RUNS ?= 200
+check-stats: all
+	@mkdir -p build/check-stats
+	bin/gyro-bench calibrate config/quick.ini --runs $(CHECK_STATS_RUNS) --check \
+		--out build/check-stats/quick >build/check-stats/quick.txt; st=$$?; \
+		cat build/check-stats/quick.txt; exit $$st
+	bin/gyro-bench calibrate config/calib-b.ini --runs $(CHECK_STATS_RUNS) --check \
+		--out build/check-stats/calib-b >build/check-stats/calib-b.txt; st=$$?; \
+		cat build/check-stats/calib-b.txt; exit $$st
 
 # libFuzzer targets (clang): the frame decoders via the stream, the log reader, the scene
 # parser, the CSV/raw reader. Each runs FUZZ_TIME seconds from its seeds (tests/fuzz/seeds,

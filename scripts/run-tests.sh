@@ -71,6 +71,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script cli tests/integration/test_cli.sh
   run_script reports tests/integration/test_reports.sh
   run_script characterize tests/integration/test_characterize.sh
+  run_script stats tests/integration/test_stats.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
   echo "== vcan-setup"
