@@ -427,23 +427,26 @@ static int sweep_args(int argc, char **argv, struct sweep_config *cf)
                                          {"gnuplot", required_argument, 0, 'g'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
-    int c;
+    int c, li = -1;
 
     optind = 1;
-    while ((c = getopt_long(argc, argv, "n:o:t:h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "n:o:t:h", opts, &li)) != -1) {
         if (c == 'h') {
             sweep_usage(stdout);
             exit(0);
         }
-        if (sweep_opt(c, optarg, cf)) {
-            fprintf(stderr, "gyro-bench %s: invalid option %s%s%s\n", argv[0], argv[optind - 1],
-                    optarg ? " " : "", optarg ? optarg : "");
+        if (c == '?' || sweep_opt(c, optarg, cf)) {
+            if (c != '?')
+                fprintf(stderr, "gyro-bench %s: invalid value '%s' of %s%s (gyro-bench %s -h)\n",
+                        argv[0], optarg ? optarg : "", li >= 0 ? "--" : "-",
+                        li >= 0 ? opts[li].name : (char[]){(char)c, '\0'}, argv[0]);
             return -EINVAL;
         }
+        li = -1;
     }
     if (optind + 1 != argc) {
-        fprintf(stderr, "gyro-bench %s: one %s expected\n", argv[0],
-                strcmp(argv[0], "merge") ? "SCENE" : "DIR");
+        fprintf(stderr, "gyro-bench %s: one %s expected (gyro-bench %s -h)\n", argv[0],
+                strcmp(argv[0], "merge") ? "SCENE" : "DIR", argv[0]);
         return -EINVAL;
     }
     cf->scene = argv[optind];
