@@ -486,18 +486,23 @@ static int write_summary(const char *dir, const char *gnuplot)
         fprintf(stderr, "gyro-bench: merge: %s\n", err);
         return 3;
     }
+    char label[SCENE_NAME_MAX + 64];
     if (tradeoff_read_settings(dir, scene, &runs, &reps, set, &nset))
         nset = 0; /* job files without settings.csv: no skipped list */
+    snprintf(label, sizeof label, "%s (%u runs per setting, %u bootstrap replicas)", scene, runs,
+             reps);
+    if (!nset)
+        snprintf(label, sizeof label, "? (no settings.csv)");
     int rc = 0;
     FILE *f;
     snprintf(path, sizeof path, "%s/summary.csv", dir);
     if (!(f = fopen(path, "w")) || tradeoff_write_csv(f, st, (size_t)n) || fclose(f))
         rc = 3;
     snprintf(path, sizeof path, "%s/summary.md", dir);
-    if (!(f = fopen(path, "w")) || tradeoff_write_markdown(f, scene, st, (size_t)n, set, nset) ||
+    if (!(f = fopen(path, "w")) || tradeoff_write_markdown(f, label, st, (size_t)n, set, nset) ||
         fclose(f))
         rc = 3;
-    tradeoff_write_markdown(stdout, scene, st, (size_t)n, set, nset);
+    tradeoff_write_markdown(stdout, label, st, (size_t)n, set, nset);
     int perr = tradeoff_plot(dir, st, (size_t)n, gnuplot);
     if (perr)
         fprintf(stderr, "gyro-bench: plot: %s (data and script are in %s)\n",
