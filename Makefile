@@ -6,6 +6,7 @@
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
 #   make bench    speed, side by side with references and bounds (BENCHMARKS.md; ~11 min)
 #   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
+#   make check-stats     interval coverage and bias over 200 seeds (quick.ini, calib-b.ini)
 #   make format   clang-format every C file in place
 #
 # Libraries come from pkg-config; every object lands in build/, binaries in bin/.
@@ -43,8 +44,8 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes fuzz man install uninstall bench \
-        bench-large
+.PHONY: all demo test unit deps format clean check-extremes check-stats fuzz man install \
+        uninstall bench bench-large
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -143,6 +144,18 @@ uninstall:
 	rm -f $(patsubst bin/%,$(DESTDIR)$(PREFIX)/bin/%,$(BINS)) $(DESTDIR)$(PREFIX)/bin/vcan-setup
 	rm -f $(patsubst man/%,$(SHARE)/man/man1/%,$(MAN_PAGES))
 	rm -rf $(SHARE)/gyrobench $(SHARE)/doc/gyrobench
+# The calibration of the 95 % intervals (analysis/calib.h): 200 seeded runs of each scene,
+# 200 bootstrap replicas, on all cores; exit 1 when a term fails the binomial or bias check.
+# About 5 min of CPU; the tables land in build/check-stats/*.txt too.
+CHECK_STATS_RUNS ?= 200
+check-stats: all
+	@mkdir -p build/check-stats
+	bin/gyro-bench calibrate config/quick.ini --runs $(CHECK_STATS_RUNS) --check \
+		--out build/check-stats/quick >build/check-stats/quick.txt; st=$$?; \
+		cat build/check-stats/quick.txt; exit $$st
+	bin/gyro-bench calibrate config/calib-b.ini --runs $(CHECK_STATS_RUNS) --check \
+		--out build/check-stats/calib-b >build/check-stats/calib-b.txt; st=$$?; \
+		cat build/check-stats/calib-b.txt; exit $$st
 
 # libFuzzer targets (clang): the frame decoders via the stream, the log reader, the scene
 # parser, the CSV/raw reader. Each runs FUZZ_TIME seconds from its seeds (tests/fuzz/seeds,

@@ -74,6 +74,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script man tests/integration/test_man.sh
   run_script hostile tests/integration/test_hostile.sh
   run_script hardening tests/integration/test_hardening.sh
+  run_script stats tests/integration/test_stats.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
   echo "== vcan-setup"
