@@ -13,8 +13,8 @@
 
 const char *capture_end_name(enum capture_end e)
 {
-    static const char *const names[] = {"end-of-run frame", "complete", "idle", "no frames",
-                                        "stopped"};
+    static const char *const names[] = {"end-of-run frame", "complete", "idle",
+                                        "no frames",        "stopped",  "save failed"};
     return (unsigned)e < sizeof names / sizeof names[0] ? names[e] : "?";
 }
 
@@ -78,6 +78,7 @@ int capture_run(int fd, struct stream *st, const struct capture_options *opt,
         if (n < 0)
             return n;
         if (n > 0) {
+            int hook = opt->on_batch ? opt->on_batch(opt->arg, fr, n) : 0;
             int err = feed_batch(st, fr, n);
             if (err)
                 return err;
@@ -86,7 +87,13 @@ int capture_run(int fd, struct stream *st, const struct capture_options *opt,
             last = now_ms();
             if (done < 0 && opt->samples && stream_complete(st, opt->samples))
                 done = last;
+            if (hook) {
+                cs->end = CAPTURE_HOOK_FAILED;
+                return hook;
+            }
         }
+        if (opt->on_tick)
+            opt->on_tick(opt->arg, st, cs);
         if (should_end(st, opt, cs, last, start, done))
             break;
     }

@@ -4,7 +4,9 @@
  * fit the scene's noise terms, and check them against what the scene injected.
  *
  * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable;
- * 2 usage or scene error; 3 I/O or bus error (including a gyro with no data).
+ * 2 usage or scene error; 3 I/O or bus error (including a gyro with no data, and a --save
+ * file that could not be written); 4 the capture was stopped by SIGINT or SIGTERM (the
+ * report, marked partial, was written from what was received).
  */
 #include <errno.h>
 #include <math.h>
@@ -14,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <gsl/gsl_errno.h>
@@ -25,6 +28,8 @@
 #include "input.h"
 #include "junit.h"
 #include "plot.h"
+#include "progress.h"
+#include "savelog.h"
 #include "j1939.h"
 #include "logread.h"
 #include "scene.h"
@@ -32,14 +37,15 @@
 #include "terms.h"
 
 /* A source (socket, log) that could not be opened: exit 3, and no analysis of nothing. */
-#define SOURCE_UNREADABLE 4
+#define SOURCE_UNREADABLE 5
+/* A capture stopped by SIGINT/SIGTERM: the report is partial. */
+#define EXIT_STOPPED 4
 
-static volatile sig_atomic_t stop_flag;
+static volatile sig_atomic_t stop_flag; /* the signal that stopped the capture, or 0 */
 
 static void on_signal(int sig)
 {
-    (void)sig;
-    stop_flag = 1;
+    stop_flag = sig;
 }
 
 struct config {
@@ -56,8 +62,11 @@ struct config {
     int ready_fd;
     int idle_ms, start_ms, rcvbuf;
     int quiet;
-    double speed; /* the sender's pace (gyro-sim --speed): ARI period tau0 / speed */
-    int fast;     /* the sender was unpaced: no ARI loss detection by time */
+    int progress;        /* --progress: 1 forced; else on when stderr is a terminal */
+    const char *save;    /* --save FILE: the live capture as a candump -L log */
+    const char *partial; /* why the capture was cut short (report "partial"), or NULL */
+    double speed;        /* the sender's pace (gyro-sim --speed): ARI period tau0 / speed */
+    int fast;            /* the sender was unpaced: no ARI loss detection by time */
     struct analyzer_options ao;
 };
 
@@ -102,14 +111,20 @@ static void usage(FILE *f)
             "      --start-timeout SEC  give up when no frame comes (default 30)\n"
             "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
             "      --ready-fd FD      write one byte to FD once the socket is bound\n"
+            "      --save FILE        live: save every frame received as a candump -L log\n"
+            "                         (kernel receive times, 6 digits), written per batch;\n"
+            "                         a write error stops the capture (exit 3)\n"
+            "      --progress         live: a progress line on stderr even when it is not a\n"
+            "                         terminal (default: only on a terminal, not with -q)\n"
             "      --speed X          the sender paced at X times real time (gyro-sim --speed;\n"
             "                         default 1): J1939 ARI losses are receive-time gaps of\n"
             "                         more than 1.5 periods of tau0 / X\n"
             "      --fast             the sender was unpaced (gyro-sim --fast): ARI losses only\n"
             "                         from the end-of-run frame's count\n"
-            "  -q, --quiet            no table on stdout\n"
+            "  -q, --quiet            no table on stdout, no progress line\n"
             "  -h, --help, --version\n"
             "exit: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene error, 3 I/O or bus\n"
+            "      (or --save failed), 4 stopped by SIGINT/SIGTERM (partial report written)\n"
             "examples: gyro-analyze --scene config/quick.ini --iface vcan0 --report out.json\n"
             "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");
 }
@@ -196,7 +211,9 @@ enum {
     OPT_JSON,
     OPT_VIB_HZ,
     OPT_SPEED,
-    OPT_FAST
+    OPT_FAST,
+    OPT_SAVE,
+    OPT_PROGRESS
 };
 
 static int parse_terms(const char *s, unsigned *mask)
@@ -358,6 +375,12 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_FAST:
         cf->fast = 1;
         return 0;
+    case OPT_SAVE:
+        cf->save = arg;
+        return 0;
+    case OPT_PROGRESS:
+        cf->progress = 1;
+        return 0;
     default:
         return parse_input_opt(c, arg, cf);
     }
@@ -372,6 +395,10 @@ static int check_args(const struct config *cf, int extra)
     }
     if (!cf->file && !cf->scene_path) {
         fprintf(stderr, "gyro-analyze: --iface and --log need --scene\n");
+        return -EINVAL;
+    }
+    if ((cf->save || cf->progress) && !cf->iface) {
+        fprintf(stderr, "gyro-analyze: --save and --progress are for a live capture (--iface)\n");
         return -EINVAL;
     }
     if (cf->raw && cf->in.format == INPUT_CSV) {
@@ -430,6 +457,8 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"vib-hz", required_argument, 0, OPT_VIB_HZ},
                                          {"speed", required_argument, 0, OPT_SPEED},
                                          {"fast", no_argument, 0, OPT_FAST},
+                                         {"save", required_argument, 0, OPT_SAVE},
+                                         {"progress", no_argument, 0, OPT_PROGRESS},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;
@@ -472,38 +501,135 @@ static void check_controller(const char *iface, const struct canif_status *cs, c
             iface, canif_state_name(cs->state), when, cs->txerr, cs->rxerr);
 }
 
-static int capture_live(struct config *cf, struct stream *st, uint64_t samples, int64_t *drops,
-                        struct canif_status *ctrl)
-{
-    struct capture_options co = {
-        .samples = samples, .idle_ms = cf->idle_ms, .start_ms = cf->start_ms};
-    struct capture_stats cs;
-    int fd = cansock_open(cf->iface, cf->rcvbuf, true), err;
+/* The live capture's hooks: the --save log and the progress line. */
+struct live {
+    struct savelog *save; /* NULL: no --save */
+    int save_err;         /* its first write error */
+    struct progress *pr;  /* NULL: no progress line */
+};
 
+static int live_batch(void *arg, const struct cansock_frame *fr, int n)
+{
+    struct live *lv = arg;
+    if (!lv->save)
+        return 0;
+    lv->save_err = savelog_write(lv->save, fr, n);
+    return lv->save_err;
+}
+
+static int64_t mono_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (int64_t)t.tv_sec * 1000 + t.tv_nsec / 1000000;
+}
+
+static void live_tick(void *arg, const struct stream *st, const struct capture_stats *cs)
+{
+    struct live *lv = arg;
+    if (lv->pr)
+        progress_update(lv->pr, st, cs, mono_ms(), 0);
+}
+
+/* --save FILE opened before the capture. Return: 0, or SOURCE_UNREADABLE after a message. */
+static int open_save(const struct config *cf, struct savelog *sl)
+{
+    int err = savelog_open(sl, cf->save, cf->iface);
+    if (err) {
+        fprintf(stderr, "gyro-analyze: %s: cannot save the capture: %s\n", cf->save,
+                strerror(-err));
+        return SOURCE_UNREADABLE;
+    }
+    return 0;
+}
+
+/* The end of the --save log: a message on a write or close error. Return: 0 or 3. */
+static int close_save(struct config *cf, struct live *lv)
+{
+    if (!lv->save)
+        return 0;
+    int err = savelog_close(lv->save);
+    if (lv->save_err || err) {
+        fprintf(stderr,
+                "gyro-analyze: %s: cannot write the saved capture: %s (capture stopped after "
+                "%llu frames saved; the frames received are analyzed)\n",
+                cf->save, strerror(-(lv->save_err ? lv->save_err : err)),
+                (unsigned long long)lv->save->frames);
+        if (lv->save_err)
+            cf->partial = "save failed";
+        return 3;
+    }
+    if (!cf->quiet)
+        fprintf(stderr, "gyro-analyze: %s: %llu frames saved\n", cf->save,
+                (unsigned long long)lv->save->frames);
+    return 0;
+}
+
+static int capture_live(struct config *cf, const struct scene *sc, struct stream *st,
+                        int64_t *drops, struct canif_status *ctrl)
+{
+    static struct savelog sl;
+    static struct progress pr;
+    const char *names[SCENE_MAX_GYROS];
+    struct live lv = {0};
+    struct capture_options co = {.samples = scene_record_len(sc),
+                                 .idle_ms = cf->idle_ms,
+                                 .start_ms = cf->start_ms,
+                                 .on_batch = live_batch,
+                                 .on_tick = live_tick,
+                                 .arg = &lv};
+    struct capture_stats cs;
+    int fd, err, st_save;
+
+    if (cf->save && open_save(cf, &sl))
+        return SOURCE_UNREADABLE;
+    lv.save = cf->save ? &sl : NULL;
+    fd = cansock_open(cf->iface, cf->rcvbuf, true);
     if (fd < 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot open CAN socket: %s%s\n", cf->iface,
                 strerror(-fd), cansock_hint(fd));
+        close_save(cf, &lv);
         return SOURCE_UNREADABLE;
     }
     if (canif_status(cf->iface, ctrl) == 0)
         check_controller(cf->iface, ctrl, "before the capture");
+    for (size_t i = 0; i < sc->ngyros; i++)
+        names[i] = sc->gyro[i].name;
+    if (cf->progress || (!cf->quiet && isatty(STDERR_FILENO))) {
+        progress_init(&pr, stderr, names, co.samples, mono_ms());
+        lv.pr = &pr;
+    }
     signal_ready(cf->ready_fd);
     err = capture_run(fd, st, &co, &stop_flag, &cs);
     *drops = cansock_drops(fd);
     cansock_close(fd);
+    if (lv.pr) {
+        progress_update(lv.pr, st, &cs, mono_ms(), 1);
+        progress_end(lv.pr);
+    }
+    st_save = close_save(cf, &lv);
     if (canif_status(cf->iface, ctrl) == 0)
         check_controller(cf->iface, ctrl, "at the end of the capture");
     if (!cf->quiet)
         fprintf(stderr, "gyro-analyze: %s: %llu frames in %llu batches, ended by %s\n", cf->iface,
                 (unsigned long long)cs.frames, (unsigned long long)cs.batches,
                 capture_end_name(cs.end));
-    if (err) {
+    if (cs.end == CAPTURE_STOPPED) {
+        cf->partial = stop_flag == SIGTERM ? "SIGTERM" : "SIGINT";
+        fprintf(stderr, "gyro-analyze: %s: capture stopped by %s: the report is partial\n",
+                cf->iface, cf->partial);
+    }
+    if (err && cs.end != CAPTURE_HOOK_FAILED) {
         fprintf(stderr,
                 "gyro-analyze: %s: capture failed: %s (the frames received so far "
                 "are analyzed)\n",
                 cf->iface, strerror(-err));
         return 3;
     }
+    if (st_save)
+        return st_save;
+    if (cs.end == CAPTURE_STOPPED)
+        return EXIT_STOPPED;
     return cs.end == CAPTURE_NO_START ? 3 : 0;
 }
 
@@ -521,6 +647,11 @@ static int read_log(struct config *cf, struct stream *st)
     }
     r = logread_stream(f, cf->log, st, &ls, err, sizeof err);
     fclose(f);
+    if (!r && ls.truncated)
+        fprintf(stderr,
+                "gyro-analyze: %s:%llu: warning: the last line is cut (a write interrupted): "
+                "left out\n",
+                cf->log, (unsigned long long)ls.lines);
     if (r) {
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EINVAL ? 2 : 3;
@@ -635,6 +766,10 @@ static int finish(struct config *cf, const struct scene *sc, struct stream *st, 
             rep.g[i].typical = &typ;
     rep.drops = drops;
     rep.controller = ctrl;
+    rep.partial = cf->partial;
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) == 0)
+        rep.peak_rss_kib = ru.ru_maxrss; /* Linux: KiB */
     if (write_outputs(cf, &rep))
         return 3;
     int code = analyzer_exit_code(&rep);
@@ -700,8 +835,7 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: cannot set up the stream\n", cf->scene_path);
         return 2;
     }
-    status =
-        cf->iface ? capture_live(cf, &st, scene_record_len(sc), &drops, &ctrl) : read_log(cf, &st);
+    status = cf->iface ? capture_live(cf, sc, &st, &drops, &ctrl) : read_log(cf, &st);
     if (status == SOURCE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)

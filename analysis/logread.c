@@ -78,6 +78,11 @@ int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_
         if (r)
             break;
         r = feed_line(line, st, ls, &why);
+        if (r == -EINVAL && line[len - 1] != '\n' && feof(f)) {
+            ls->truncated = 1; /* a cut final line: left out, the caller warns */
+            r = 0;
+            break;
+        }
         if (r == -EINVAL)
             snprintf(err, errsz, "%s:%llu: %s", name, (unsigned long long)ls->lines, why);
         if (r)

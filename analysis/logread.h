@@ -5,6 +5,10 @@
  * counted; error and remote frames go to the stream's counters; CAN FD frames are counted
  * as foreign (the raw-mirror format is classic CAN). A malformed line stops the read with
  * a message naming the file and line; what was read before it stays in the stream.
+ * One exception: a malformed last line without its '\n' is a write cut short (a writer
+ * killed mid-write, a full disk): it is not fed, it is counted in truncated, and the read
+ * succeeds (the caller warns). A cut that still parses (data cut at a byte boundary) is
+ * read as the short frame it is (a gyro's: a bad frame). savelog.h never writes either.
  */
 #ifndef GB_LOGREAD_H
 #define GB_LOGREAD_H
@@ -22,6 +26,7 @@ struct logread_stats {
     uint64_t frames;
     uint64_t skipped; /* comments, blank lines, DROPCOUNT */
     uint64_t fd_frames;
+    uint64_t truncated; /* 1: the last line was cut (no '\n', malformed) and left out */
 };
 
 /**

@@ -142,6 +142,15 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
 
+/* Samples of all gyros (timeline positions), for bytes per sample. */
+static uint64_t total_samples(const struct report *r)
+{
+    uint64_t n = 0;
+    for (size_t i = 0; r->st && i < r->st->ngyros; i++)
+        n += r->st->g[i].n;
+    return n;
+}
+
 static void text_bus(FILE *f, const struct report *r)
 {
     fprintf(f, "bus: foreign frames %llu, error frames %llu, remote frames %llu, socket drops ",
@@ -169,8 +178,14 @@ int report_text(FILE *f, const struct report *r)
             r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
             r->fit ? r->fit : "scene", 100.0 * r->confidence, r->bootstrap);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
+    if (r->partial)
+        fprintf(f, "partial: the capture was cut short (%s): the record ends early\n", r->partial);
     if (r->st)
         text_bus(f, r);
+    if (r->peak_rss_kib > 0 && total_samples(r))
+        fprintf(f, "resources: peak RSS %ld KiB, %.1f bytes per sample (%llu samples)\n",
+                r->peak_rss_kib, (double)r->peak_rss_kib * 1024.0 / (double)total_samples(r),
+                (unsigned long long)total_samples(r));
     for (size_t i = 0; i < r->ngyros; i++)
         text_gyro(f, &r->g[i]);
     fprintf(f, "verdict: %s\n", report_overall(r));
@@ -335,6 +350,15 @@ static json_t *json_bus(const struct report *r)
     return bus;
 }
 
+static json_t *json_resources(const struct report *r)
+{
+    if (r->peak_rss_kib <= 0)
+        return json_null();
+    uint64_t n = total_samples(r);
+    return json_pack("{s:I,s:o}", "peak_rss_kib", (json_int_t)r->peak_rss_kib, "bytes_per_sample",
+                     n ? json_real((double)r->peak_rss_kib * 1024.0 / (double)n) : json_null());
+}
+
 static json_t *json_report(const struct report *r)
 {
     json_t *root = json_pack("{s:s,s:i,s:s,s:I,s:s,s:s,s:s,s:f,s:i}", "schema", "gyrobench-report",
@@ -342,6 +366,9 @@ static json_t *json_report(const struct report *r)
                              (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
                              "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
                              "bootstrap_replicas", (int)r->bootstrap);
+    json_object_set_new(root, "partial", json_boolean(r->partial != NULL));
+    json_object_set_new(root, "partial_reason", r->partial ? json_string(r->partial) : json_null());
+    json_object_set_new(root, "resources", json_resources(r));
     json_object_set_new(root, "bus", json_bus(r));
     json_t *gyros = json_array();
     for (size_t i = 0; i < r->ngyros; i++)

@@ -7,6 +7,10 @@
  *   "scene": "quick", "seed": 1, "source": "vcan0" | "log:FILE",
  *   "verdict": "pass" | "fail" | "unidentifiable" | "none" | "error",
  *   "confidence": 0.95, "bootstrap_replicas": 200,
+ *   "partial": false | true (a live capture cut short: SIGINT/SIGTERM or --save failed),
+ *   "partial_reason": null | "SIGINT" | "SIGTERM" | "save failed",
+ *   "resources": null | {"peak_rss_kib": 10240 (getrusage ru_maxrss, the whole process),
+ *                        "bytes_per_sample": 4.2 (peak RSS bytes / samples of all gyros)},
  *   "bus": {"foreign_frames": 0, "error_frames": 0, "remote_frames": 0,
  *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720},
  *   "gyros": [{
@@ -78,7 +82,11 @@ struct report {
     size_t ngyros;
     struct report_gyro g[STREAM_MAX_GYROS];
     enum verdict verdict;
-    int failed; /* some gyro could not be analyzed */
+    int failed;          /* some gyro could not be analyzed */
+    const char *partial; /* the capture was cut short: why ("SIGINT", "SIGTERM", "save
+                            failed"), or NULL (complete) */
+    long peak_rss_kib;   /* the analyzer's peak resident set (getrusage), KiB; 0: not
+                            reported */
 };
 
 /** report_overall() - the run's verdict name: "error" when failed, else verdict_name(). */

@@ -307,6 +307,78 @@ static void test_capture_stop_flag(void **state)
     pair_close(&p);
 }
 
+/* The hooks: on_batch sees every frame before the stream does; its error stops the
+   capture after that batch was fed (CAPTURE_HOOK_FAILED, the error returned); on_tick
+   runs after every batch. */
+struct hook_rec {
+    uint64_t frames, batches, ticks;
+    uint64_t fail_after; /* fail the batch that takes frames past this (0: never) */
+};
+
+static int rec_batch(void *arg, const struct cansock_frame *fr, int n)
+{
+    struct hook_rec *h = arg;
+    (void)fr;
+    h->frames += (uint64_t)n;
+    h->batches++;
+    return h->fail_after && h->frames > h->fail_after ? -ENOSPC : 0;
+}
+
+static void rec_tick(void *arg, const struct stream *st, const struct capture_stats *cs)
+{
+    struct hook_rec *h = arg;
+    (void)st;
+    (void)cs;
+    h->ticks++;
+}
+
+static void test_capture_hooks(void **state)
+{
+    struct pair p;
+    struct hook_rec h = {0};
+    struct capture_options o = {.samples = 0,
+                                .idle_ms = 2000,
+                                .start_ms = 2000,
+                                .on_batch = rec_batch,
+                                .on_tick = rec_tick,
+                                .arg = &h};
+    struct capture_stats cs;
+
+    (void)state;
+    pair_open(&p);
+    send_run(p.sv[1], 100);
+    send_end(p.sv[1], 100);
+    assert_int_equal(capture_run(p.sv[0], &p.st, &o, NULL, &cs), 0);
+    assert_int_equal(cs.end, CAPTURE_END_FRAME);
+    assert_int_equal(h.frames, 201); /* every frame, the end-of-run frame included */
+    assert_int_equal(h.batches, cs.batches);
+    assert_true(h.ticks >= cs.batches);
+    pair_close(&p);
+}
+
+static void test_capture_hook_failure_stops(void **state)
+{
+    struct pair p;
+    struct hook_rec h = {.fail_after = 10};
+    struct capture_options o = {
+        .samples = 0, .idle_ms = 2000, .start_ms = 2000, .on_batch = rec_batch, .arg = &h};
+    struct capture_stats cs;
+
+    (void)state;
+    pair_open(&p);
+    send_run(p.sv[1], 100);
+    send_end(p.sv[1], 100);
+    assert_int_equal(capture_run(p.sv[0], &p.st, &o, NULL, &cs), -ENOSPC);
+    assert_int_equal(cs.end, CAPTURE_HOOK_FAILED);
+    assert_string_equal(capture_end_name(cs.end), "save failed");
+    assert_int_equal(h.batches, cs.batches); /* no batch after the failing one */
+    assert_true(cs.frames > 10 && cs.frames < 201);
+    /* the failing batch was still fed: the stream has what was received */
+    assert_int_equal(p.st.g[0].frames + p.st.g[1].frames, cs.frames);
+    assert_false(p.st.ended);
+    pair_close(&p);
+}
+
 static void test_capture_odd_messages_skipped(void **state)
 {
     struct pair p;
@@ -405,6 +477,8 @@ int main(void)
         cmocka_unit_test(test_capture_idle),
         cmocka_unit_test(test_capture_no_start),
         cmocka_unit_test(test_capture_stop_flag),
+        cmocka_unit_test(test_capture_hooks),
+        cmocka_unit_test(test_capture_hook_failure_stops),
         cmocka_unit_test(test_capture_odd_messages_skipped),
         cmocka_unit_test(test_capture_peer_closed),
         cmocka_unit_test(test_capture_dead_descriptor),

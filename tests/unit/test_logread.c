@@ -218,6 +218,40 @@ static void test_logread_malformed_line_names_it(void **state)
     }
 }
 
+/* A writer killed mid-line (or a full disk) leaves a cut last line without '\n': it is
+   left out and counted in truncated, the read succeeds; the same cut line followed by
+   '\n', or not the last, is still a malformed line. */
+static void test_logread_truncated_last_line(void **state)
+{
+    static const char *const cut[] = {"(1700000000.0000", "(1700000000.000004) vca",
+                                      "(1700000000.000004) vcan0 250#800"};
+    (void)state;
+    for (size_t i = 0; i < sizeof cut / sizeof cut[0]; i++) {
+        char text[1024] = "", with_nl[1100];
+        struct stream st;
+        struct logread_stats ls;
+        char err[256] = "";
+
+        append_sample(text, sizeof text, GX, 5, 0, 1700000000u, 1);
+        append_sample(text, sizeof text, GX, 6, 1, 1700000000u, 2);
+        snprintf(with_nl, sizeof with_nl, "%s%s\n", text, cut[i]);
+        strcat(text, cut[i]);
+        assert_int_equal(stream_init(&st, ids2, 2, END, 1000), 0);
+        assert_int_equal(read_text(text, strlen(text), &st, &ls, err, sizeof err), 0);
+        assert_int_equal(ls.truncated, 1);
+        assert_int_equal(ls.lines, 3);
+        assert_int_equal(ls.frames, 2);
+        assert_int_equal(st.g[0].frames, 2);
+        stream_free(&st);
+
+        assert_int_equal(stream_init(&st, ids2, 2, END, 1000), 0);
+        assert_int_equal(read_text(with_nl, strlen(with_nl), &st, &ls, err, sizeof err), -EINVAL);
+        assert_int_equal(strncmp(err, "NAME:3: ", 8), 0);
+        assert_int_equal(ls.truncated, 0);
+        stream_free(&st);
+    }
+}
+
 static void test_logread_nul_byte_names_line(void **state)
 {
     char text[1024] = "";
@@ -443,6 +477,7 @@ int main(void)
         cmocka_unit_test(test_logread_skipped_lines),
         cmocka_unit_test(test_logread_fd_error_remote_counted),
         cmocka_unit_test(test_logread_malformed_line_names_it),
+        cmocka_unit_test(test_logread_truncated_last_line),
         cmocka_unit_test(test_logread_nul_byte_names_line),
         cmocka_unit_test(test_logread_long_line_rejected),
         cmocka_unit_test(test_logread_empty_file),
