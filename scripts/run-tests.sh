@@ -81,6 +81,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script interop ./vcan-setup --auto vcan0 -- tests/integration/test_interop.sh
   echo "== a real controller driver (slcan on a pty): bit rate and state via libsocketcan"
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
+  echo "== durable capture: --save, full disk, SIGINT/SIGTERM/SIGKILL, progress line"
+  run_script durable ./vcan-setup --auto vcan0 -- tests/integration/test_durable.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
