@@ -3,6 +3,7 @@
 #   make          build bin/gyro-sim, bin/gyro-analyze, bin/gyro-bench (strict warnings)
 #   make demo     install what is missing, build, bring up vcan (native or sandbox), run the quick scene
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
+#   make soak     three gyros over vcan for >= 10 min (SOAK_S), nothing lost, peak RSS reported
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
 #   make format   clang-format every C file in place
 #
@@ -41,7 +42,7 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
-.PHONY: all demo test unit deps format clean check-extremes fuzz
+.PHONY: all demo test unit deps format clean check-extremes fuzz soak
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -95,6 +96,15 @@ test: deps
 
 unit: $(TESTS)
 	@scripts/run-tests.sh --unit-only $(TESTS)
+
+# The soak test (tests/integration/test_soak.sh): SOAK_S seconds of wall time at least,
+# three gyros at 256 Hz paced at SOAK_SPEED x real time; make test runs a 60 s version.
+SOAK_S     ?= 600
+SOAK_SPEED ?= 4
+soak: deps
+	@$(MAKE) --no-print-directory WERROR=1 all
+	GB_SOAK_S=$(SOAK_S) GB_SOAK_SPEED=$(SOAK_SPEED) ./vcan-setup --auto vcan0 -- \
+		tests/integration/test_soak.sh
 
 # The exact estimator at n = 2^31 counts (4 GiB): release flags, no sanitizers, ~1 min.
 build/rel/check_extremes: tests/extremes/check_extremes.c build/rel/libgyrobench.a

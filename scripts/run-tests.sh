@@ -83,6 +83,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
   echo "== durable capture: --save, full disk, SIGINT/SIGTERM/SIGKILL, progress line"
   run_script durable ./vcan-setup --auto vcan0 -- tests/integration/test_durable.sh
+  echo "== soak, one minute (make soak: ten): three gyros, nothing lost, peak RSS"
+  run_script soak env GB_SOAK_S=60 ./vcan-setup --auto vcan0 -- tests/integration/test_soak.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"

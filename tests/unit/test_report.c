@@ -386,16 +386,18 @@ static bool has_line(const char *text, const char *prefix, const char *a, const 
     return false;
 }
 
+/* The text report of rep, malloc'ed. */
+static char *text_of(void)
+{
+    char *buf = text_of();
+    return buf;
+}
+
 static void test_report_text(void **state)
 {
     (void)state;
     fill();
-    char *buf = NULL;
-    size_t size = 0;
-    FILE *f = open_memstream(&buf, &size);
-    assert_non_null(f);
-    assert_int_equal(report_text(f, &rep), 0);
-    assert_int_equal(fclose(f), 0);
+    char *buf = text_of();
     print_message("%s", buf);
     assert_true(has_line(buf, "gyrobench: scene quick", "vcan0", "200 replicas"));
     assert_true(has_line(buf, "bus: foreign frames 7", "socket drops 0", "end of run seen"));
@@ -414,13 +416,41 @@ static void test_report_text(void **state)
     rep.g[0].error = "no frames received";
     rep.failed = 1;
     rep.drops = -1;
-    f = open_memstream(&buf, &size);
-    assert_non_null(f);
-    assert_int_equal(report_text(f, &rep), 0);
-    assert_int_equal(fclose(f), 0);
+    buf = text_of();
     assert_true(has_line(buf, "bus:", "socket drops n/a", NULL));
     assert_true(has_line(buf, "    analysis failed: no frames received", NULL, NULL));
     assert_true(has_line(buf, "verdict: error", NULL, NULL));
+    free(buf);
+}
+
+/* A capture cut short and the resources: JSON "partial", "partial_reason",
+   "resources" {peak_rss_kib, bytes_per_sample = KiB * 1024 / timeline samples}; the
+   text says partial and prints them; a complete run without resources has false/null. */
+static void test_report_partial_and_resources(void **state)
+{
+    (void)state;
+    fill();
+    json_t *root = write_and_load();
+    assert_true(json_is_false(get(root, "partial")));
+    check_null(root, "partial_reason");
+    check_null(root, "resources");
+    json_decref(root);
+
+    st.g[0].n = 30720;
+    rep.partial = "SIGTERM";
+    rep.peak_rss_kib = 9000;
+    root = write_and_load();
+    assert_true(json_is_true(get(root, "partial")));
+    check_str(root, "partial_reason", "SIGTERM");
+    json_t *res = get(root, "resources");
+    check_int(res, "peak_rss_kib", 9000);
+    check_real(res, "bytes_per_sample", 9000.0 * 1024.0 / 30720.0);
+    json_decref(root);
+
+    char *buf = text_of();
+    assert_true(has_line(buf, "partial: the capture was cut short (SIGTERM)", NULL, NULL));
+    assert_true(
+        has_line(buf, "resources: peak RSS 9000 KiB", "300.0 bytes per sample", "(30720 samples)"));
     free(buf);
 }
 
@@ -453,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_report_json_failed_gyro),
         cmocka_unit_test(test_report_json_unwritable),
         cmocka_unit_test(test_report_text),
+        cmocka_unit_test(test_report_partial_and_resources),
         cmocka_unit_test(test_report_exit_code),
     };
     return cmocka_run_group_tests_name("report", tests, setup, teardown);
