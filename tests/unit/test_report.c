@@ -389,7 +389,12 @@ static bool has_line(const char *text, const char *prefix, const char *a, const 
 /* The text report of rep, malloc'ed. */
 static char *text_of(void)
 {
-    char *buf = text_of();
+    char *buf = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&buf, &size);
+    assert_non_null(f);
+    assert_int_equal(report_text(f, &rep), 0);
+    assert_int_equal(fclose(f), 0);
     return buf;
 }
 
