@@ -70,10 +70,14 @@ int savelog_open(struct savelog *sl, const char *path, const char *iface)
 
 int savelog_write(struct savelog *sl, const struct cansock_frame *fr, int n)
 {
-    struct timespec now;
+    struct timespec now = {0};
     size_t done = 0;
 
-    clock_gettime(CLOCK_REALTIME, &now);
+    for (int i = 0; i < n; i++)
+        if (!fr[i].ts.tv_sec && !fr[i].ts.tv_nsec) { /* a frame without a kernel time */
+            clock_gettime(CLOCK_REALTIME, &now);
+            break;
+        }
     ssize_t len = savelog_format(sl->iface, fr, n, &now, sl->buf, sizeof sl->buf);
     if (len < 0)
         return (int)len;
