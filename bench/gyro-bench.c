@@ -73,7 +73,8 @@ static void usage(FILE *f)
             "  -q, --quiet          no summaries from the two nodes\n"
             "  -h, --help, --version\n"
             "exit: the analyzer's: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene,\n"
-            "      3 I/O or bus error (the simulator failing: 2 if it refused the scene, else 3)\n"
+            "      3 I/O or bus error, 4 stopped by a signal (partial report); the simulator\n"
+            "      failing: 2 if it refused the scene, else 3\n"
             "example: gyro-bench run config/quick.ini --iface vcan0 --speed 8\n"
             "without a bus: gyro-bench tradeoff|merge|calibrate|plan (gyro-bench tradeoff -h)\n");
 }
