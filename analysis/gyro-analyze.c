@@ -528,16 +528,12 @@ static int read_log(struct config *cf, struct stream *st)
     return 0;
 }
 
-/* Raw gyros by their 11-bit id, J1939 gyros by their ARI id and axis. */
+/* Raw gyros by their 11- or 29-bit id, J1939 gyros by their ARI id and axis. */
 static int open_stream(const struct config *cf, const struct scene *sc, struct stream *st)
 {
     uint32_t ids[SCENE_MAX_GYROS];
-    for (size_t i = 0; i < sc->ngyros; i++) {
-        const struct scene_gyro *g = &sc->gyro[i];
-        ids[i] = g->format == SCENE_FMT_J1939
-                     ? CAN_EFF_FLAG | j1939_id(g->j1939_priority, J1939_PGN_ARI, g->j1939_sa)
-                     : g->can_id;
-    }
+    for (size_t i = 0; i < sc->ngyros; i++)
+        ids[i] = scene_gyro_id(&sc->gyro[i]); /* FRAME_ID_EXT is CAN_EFF_FLAG */
     int err = stream_init(st, ids, sc->ngyros, sc->end_id, scene_record_len(sc) + 256);
     for (size_t i = 0; i < sc->ngyros && !err; i++)
         if (sc->gyro[i].format == SCENE_FMT_J1939)

@@ -99,11 +99,12 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                 (unsigned long long)s->bad_frames, (unsigned long long)s->saturated);
     else if (s)
         fprintf(f,
-                "gyro %s  id 0x%03X  frames %llu  lost %llu  crc errors %llu  duplicates %llu  "
+                "gyro %s  id 0x%0*X%s  frames %llu  lost %llu  crc errors %llu  duplicates %llu  "
                 "saturated %llu\n",
-                g->name, s->can_id, (unsigned long long)s->frames, (unsigned long long)s->lost,
-                (unsigned long long)s->crc_errors, (unsigned long long)s->duplicates,
-                (unsigned long long)s->saturated);
+                g->name, (s->can_id & CAN_EFF_FLAG) ? 8 : 3, (unsigned)(s->can_id & CAN_EFF_MASK),
+                (s->can_id & CAN_EFF_FLAG) ? " (29-bit)" : "", (unsigned long long)s->frames,
+                (unsigned long long)s->lost, (unsigned long long)s->crc_errors,
+                (unsigned long long)s->duplicates, (unsigned long long)s->saturated);
     else
         fprintf(f, "gyro %s\n", g->name);
     if (s && s->ari)
@@ -263,11 +264,13 @@ static json_t *json_counters(const struct report_gyro *g)
     const struct stream_gyro *s = g->sg;
     if (!s)
         return json_pack("{s:s}", "name", g->name);
-    return json_pack("{s:s,s:I,s:I,s:I,s:I,s:I,s:I,s:I}", "name", g->name, "can_id",
-                     (json_int_t)s->can_id, "frames", (json_int_t)s->frames, "lost_samples",
-                     (json_int_t)s->lost, "duplicates", (json_int_t)s->duplicates, "crc_errors",
-                     (json_int_t)s->crc_errors, "bad_frames", (json_int_t)s->bad_frames,
-                     "saturated", (json_int_t)s->saturated);
+    return json_pack("{s:s,s:I,s:s,s:I,s:I,s:I,s:I,s:I,s:I}", "name", g->name, "can_id",
+                     (json_int_t)(s->can_id & CAN_EFF_MASK), "id_format",
+                     (s->can_id & CAN_EFF_FLAG) ? "extended" : "standard", "frames",
+                     (json_int_t)s->frames, "lost_samples", (json_int_t)s->lost, "duplicates",
+                     (json_int_t)s->duplicates, "crc_errors", (json_int_t)s->crc_errors,
+                     "bad_frames", (json_int_t)s->bad_frames, "saturated",
+                     (json_int_t)s->saturated);
 }
 
 /* "typical": {"value", "source"} for a characterized term with a typical value, else null. */

@@ -10,7 +10,8 @@
  *   "bus": {"foreign_frames": 0, "error_frames": 0, "remote_frames": 0,
  *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720},
  *   "gyros": [{
- *     "name": "X", "can_id": 592, "frames": 30720, "lost_samples": 0,
+ *     "name": "X", "can_id": 592, "id_format": "standard" | "extended",
+ *     "frames": 30720, "lost_samples": 0,
  *     "duplicates": 0, "crc_errors": 0, "bad_frames": 0, "saturated": 0,
  *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326, "mean_dps": 0.0001,
  *     "verdict": "pass", "error": null | "message",

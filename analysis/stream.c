@@ -68,6 +68,8 @@ static uint64_t decimated_advance(const struct stream *s, const struct stream_gy
 
 #include "j1939.h"
 
+_Static_assert(FRAME_ID_EXT == CAN_EFF_FLAG, "frame.h's 29-bit flag is SocketCAN's");
+
 /* An ARI receive-time gap slot until stream_finish() (no ARI count is this low). */
 #define STREAM_GAP ((int16_t)(INT16_MIN + 1))
 
@@ -91,10 +93,10 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
     for (size_t i = 0; i < nids; i++) {
         bool eff = (ids[i] & CAN_EFF_FLAG) != 0;
         unsigned sa;
-        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0 || !ari_id(ids[i], &sa)
+        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0
                 : ids[i] > CAN_SFF_MASK || ids[i] == end_id)
             return -EINVAL;
-        for (size_t j = 0; j < i && !eff; j++)
+        for (size_t j = 0; j < i && !ari_id(ids[i], &sa); j++)
             if (ids[j] == ids[i])
                 return -EINVAL;
         s->g[i].can_id = ids[i];
@@ -351,13 +353,13 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         s->remote_frames++;
         return 0;
     }
-    if (can_id & CAN_EFF_FLAG)
-        return feed_ari(s, can_id, data, len, ts);
     if (can_id == s->end_id) {
         feed_end(s, can_id, data, len);
         return 0;
     }
     i = stream_gyro_index(s, can_id);
+    if (i < 0 && (can_id & CAN_EFF_FLAG))
+        return feed_ari(s, can_id, data, len, ts);
     if (i < 0) {
         s->foreign++;
         return 0;

@@ -3,7 +3,8 @@
  * estimator reads.
  *
  * Every frame is classified exactly once:
- *   - an id of a scene gyro with a valid raw-mirror payload: a sample. The 8-bit
+ *   - an id of a scene gyro with a valid raw-mirror payload: a sample (11-bit, or 29-bit
+ *     with CAN_EFF_FLAG: a raw gyro's id is looked for before an ARI's). The 8-bit
  *     sequence counter places it on the timeline; a jump of d > 1 records d - 1 lost
  *     samples (stored as AVAR_MISSING, never interpolated); the same counter twice in a
  *     row is a duplicate (dropped, counted). A loss of exactly 256k frames is invisible
@@ -113,9 +114,10 @@ struct stream {
 };
 
 /**
- * stream_init() - an empty stream for the gyros with these CAN ids: 11-bit ids (raw
- * mirror, distinct, not end_id), or J1939 ARI ids (29-bit, PGN 61482) with CAN_EFF_FLAG
- * set (several gyros share one; stream_set_ari() then names each one's axis).
+ * stream_init() - an empty stream for the gyros with these CAN ids: raw-mirror ids
+ * (11-bit, not end_id, or 29-bit with CAN_EFF_FLAG; distinct), or J1939 ARI ids (29-bit,
+ * PGN 61482) with CAN_EFF_FLAG set (several gyros share one; stream_set_ari() then names
+ * each one's axis).
  * Return: 0, or -EINVAL (too many gyros, bad or duplicated id, max_samples 0).
  */
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
@@ -173,7 +175,10 @@ uint64_t stream_expected_len(const struct stream *s, uint64_t reads);
  */
 bool stream_complete(const struct stream *s, uint64_t samples);
 
-/** stream_gyro_index() - the index of the gyro with this 11-bit id, or -1. */
+/**
+ * stream_gyro_index() - the index of the raw gyro with this id (11-bit, or CAN_EFF_FLAG |
+ * 29-bit), or -1.
+ */
 int stream_gyro_index(const struct stream *s, uint32_t id);
 
 #endif

@@ -104,18 +104,32 @@ static double load_of(double bits, double rate, double bitrate)
     return rate * bits / bitrate;
 }
 
-/* The frames of one sample period: raw-mirror frames (11-bit) and J1939 ARI (29-bit). */
+/*
+ * The frames of one read period: raw-mirror frames (11- or 29-bit id), J1939 ARI
+ * (29-bit), and each housekeeping frame's share 1 / P (one every P reads, scene.h).
+ */
 static void period_frames(const struct scene *sc, struct busload_result *r)
 {
     struct scene_ari ari[SCENE_MAX_GYROS];
-    size_t nraw = 0;
+    size_t nari = scene_ari_messages(sc, ari);
+    double bits = (double)nari * (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, true, true);
 
-    for (size_t i = 0; i < sc->ngyros; i++)
-        nraw += sc->gyro[i].format == SCENE_FMT_RAW;
-    r->frames_per_period = nraw + scene_ari_messages(sc, ari);
-    r->period_bits = (double)nraw * (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true) +
-                     (double)(r->frames_per_period - nraw) *
-                         (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, true, true);
+    r->frames_per_period = nari;
+    r->hk_frames_per_period = 0.0;
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        double fb = (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, g->extended, true);
+        if (g->format != SCENE_FMT_RAW)
+            continue;
+        r->frames_per_period++;
+        bits += fb;
+        if (g->has_housekeeping) {
+            double share = 1.0 / (double)scene_housekeeping_period(sc, g);
+            r->hk_frames_per_period += share;
+            bits += fb * share;
+        }
+    }
+    r->period_bits = bits;
 }
 
 /* The SMPL_PRD value with the highest rate whose load fits; -1 if none. */
@@ -152,7 +166,7 @@ int busload_scene(const struct scene *sc, double bitrate, struct busload_result 
     r.rate_hz = frame_hz;
     r.frame_bits = busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true);
     period_frames(sc, &r);
-    r.frames_per_s = (double)r.frames_per_period * r.rate_hz;
+    r.frames_per_s = ((double)r.frames_per_period + r.hk_frames_per_period) * r.rate_hz;
     r.bits_per_s = r.period_bits * r.rate_hz;
     r.load = load_of(r.period_bits, r.rate_hz, bitrate);
     r.fits = r.load <= BUSLOAD_LIMIT;

@@ -89,19 +89,23 @@ double busload_fd_frame_s(unsigned data_bytes, bool extended, bool worst_case, d
 
 /** The budget of a scene on a bus, worst case. */
 struct busload_result {
-    double bitrate_bps;       /* the bus analysed */
-    size_t ngyros;            /* gyros of the scene */
-    double rate_hz;           /* frames per second and frame source: the scene's read_rate
-                                 (its sample rate unless read_rate is set: one frame per
-                                 host read) */
-    unsigned frame_bits;      /* worst-case bits of one raw-mirror frame (135) */
-    size_t frames_per_period; /* frames per read period: one per raw gyro, one per J1939
-                                 ARI message (source address) */
-    double period_bits;       /* their worst-case bits: 135 per raw frame, 160 per ARI (29-bit) */
-    double frames_per_s;      /* frames_per_period * rate_hz (the end-of-run frame left out) */
-    double bits_per_s;        /* period_bits * rate_hz */
-    double load;              /* bits_per_s / bitrate_bps: the worst-case load fraction */
-    bool fits;                /* load <= BUSLOAD_LIMIT */
+    double bitrate_bps;          /* the bus analysed */
+    size_t ngyros;               /* gyros of the scene */
+    double rate_hz;              /* frames per second and frame source: the scene's read_rate
+                                    (its sample rate unless read_rate is set: one frame per
+                                    host read) */
+    unsigned frame_bits;         /* worst-case bits of one raw-mirror frame (135) */
+    size_t frames_per_period;    /* frames per read period: one per raw gyro, one per J1939
+                                    ARI message (source address) */
+    double hk_frames_per_period; /* housekeeping frames per read period: 1 / P per gyro
+                                    with housekeeping (one every P reads, scene.h) */
+    double period_bits;          /* their worst-case bits: 135 per raw or housekeeping frame with an
+                                    11-bit id, 160 with a 29-bit id (ARI, id_format = extended) */
+    double frames_per_s;         /* (frames_per_period + hk_frames_per_period) * rate_hz (the
+                                    end-of-run frame left out) */
+    double bits_per_s;           /* period_bits * rate_hz */
+    double load;                 /* bits_per_s / bitrate_bps: the worst-case load fraction */
+    bool fits;                   /* load <= BUSLOAD_LIMIT */
     /* What would fit: */
     double max_rate_hz;     /* highest (read) rate that fits ngyros gyros at bitrate_bps */
     int max_smpl_prd;       /* the fastest SMPL_PRD whose rate (tau0 = t_B (N_S + 1), t_B =
@@ -114,9 +118,10 @@ struct busload_result {
 
 /**
  * busload_scene() - the worst-case budget of @sc on a classical CAN bus of @bitrate bit/s:
- * every raw-format gyro sends one 8-byte raw-mirror frame (11-bit id) per host read (per
- * sample period when the scene has no read_rate), every J1939 source address one 8-byte
- * ARI (29-bit id, 160 bits worst case).
+ * every raw-format gyro sends one 8-byte raw-mirror frame (11-bit id: 135 bits worst
+ * case, 29-bit with id_format = extended: 160) per host read (per sample period when the
+ * scene has no read_rate) and, with housekeeping, one 8-byte housekeeping frame (same id
+ * format) every P reads; every J1939 source address one 8-byte ARI (29-bit id, 160).
  * Return: 0, or -EINVAL (NULL pointer, or @bitrate not finite and > 0; @res untouched).
  */
 int busload_scene(const struct scene *sc, double bitrate, struct busload_result *res);

@@ -3,8 +3,8 @@
  *
  * Every field is moved with explicit shifts and masks, little-endian, so the code does
  * not depend on host byte order, struct padding or bit-field layout. The CRC is
- * CRC-8/SAE-J1850 (crc8.h) over the 11-bit CAN id as two bytes LE, then payload bytes
- * 0..6; it sits in byte 7.
+ * CRC-8/SAE-J1850 (crc8.h) over the CAN id as two bytes LE (11-bit) or four (29-bit),
+ * then payload bytes 0..6; it sits in byte 7.
  * References: Analog Devices ADIS16250 data sheet (GYRO_OUT, TEMP_OUT, SENS_AVG, STATUS
  * registers); SAE J1850 (CRC).
  */
@@ -15,7 +15,6 @@
 #include <errno.h>
 #include <stddef.h>
 
-#define FRAME_ID_MAX     0x7FFu
 #define FRAME_GYRO_DATA  0x3FFFu
 #define FRAME_TEMP_DATA  0x0FFFu
 #define FRAME_TEMP_RSVD  0x3000u
@@ -24,11 +23,19 @@
 #define FRAME_M_MASK     0x07u
 #define FRAME_B4_RSVD    0xC0u
 
-/* CRC over the id (2 bytes LE) and payload bytes 0..6. */
+bool frame_id_valid(uint32_t can_id)
+{
+    return (can_id & FRAME_ID_EXT) ? (can_id & ~FRAME_ID_EXT) <= FRAME_EFF_MAX
+                                   : can_id <= FRAME_SFF_MAX;
+}
+
+/* CRC over the id (2 bytes LE, or 4 for a 29-bit id) and payload bytes 0..6. */
 static uint8_t frame_crc(uint32_t can_id, const uint8_t *data)
 {
-    uint8_t id[2] = {(uint8_t)(can_id & 0xFFu), (uint8_t)((can_id >> 8) & 0xFFu)};
-    uint8_t reg = crc8_j1850_update(0xFFu, id, sizeof id);
+    uint32_t v = can_id & ~FRAME_ID_EXT;
+    uint8_t id[4] = {(uint8_t)(v & 0xFFu), (uint8_t)((v >> 8) & 0xFFu),
+                     (uint8_t)((v >> 16) & 0xFFu), (uint8_t)(v >> 24)};
+    uint8_t reg = crc8_j1850_update(0xFFu, id, (can_id & FRAME_ID_EXT) ? 4 : 2);
 
     reg = crc8_j1850_update(reg, data, FRAME_DLC - 1);
     return (uint8_t)(reg ^ 0xFFu);
@@ -57,14 +64,14 @@ static int frame_check(uint32_t can_id, const uint8_t *data, unsigned len)
         return -EINVAL;
     if (len != FRAME_DLC)
         return -EMSGSIZE;
-    if (can_id > FRAME_ID_MAX || frame_crc(can_id, data) != data[FRAME_DLC - 1])
+    if (!frame_id_valid(can_id) || frame_crc(can_id, data) != data[FRAME_DLC - 1])
         return -EBADMSG;
     return 0;
 }
 
 int frame_raw_encode(uint32_t can_id, const struct frame_raw *f, uint8_t out[FRAME_DLC])
 {
-    if (!f || !out || can_id > FRAME_ID_MAX)
+    if (!f || !out || !frame_id_valid(can_id))
         return -EINVAL;
     if (!range_code_valid(f->range_code) || f->filter_m > FRAME_M_MASK)
         return -EINVAL;
@@ -105,7 +112,7 @@ int frame_raw_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct 
 
 int frame_end_encode(uint32_t can_id, const struct frame_end *e, uint8_t out[FRAME_DLC])
 {
-    if (!e || !out || can_id > FRAME_ID_MAX)
+    if (!e || !out || !frame_id_valid(can_id))
         return -EINVAL;
 
     out[0] = (uint8_t)FRAME_END_TYPE;

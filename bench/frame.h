@@ -4,7 +4,13 @@
  * that knows the byte layout. Encode and decode go field by field with explicit byte
  * order (little-endian); no struct is ever laid over frame bytes.
  *
- * Raw-register mirror frame, classic CAN, 11-bit id (default 0x250 + gyro index), DLC 8:
+ * CAN ids: 11-bit (standard, <= 0x7FF) or 29-bit (extended, <= 0x1FFFFFFF; a gyro's
+ * id_format = extended). Every function here takes the id with FRAME_ID_EXT (the same
+ * bit as SocketCAN's CAN_EFF_FLAG) set for a 29-bit id. The CRC covers the id as 2 bytes
+ * LE for an 11-bit id and as 4 bytes LE (the 29-bit value, bits 31..29 zero) for a
+ * 29-bit id, so a frame cannot be taken for one of the other id format.
+ *
+ * Raw-register mirror frame, classic CAN, 11- or 29-bit id (default 0x250 + gyro index), DLC 8:
  *
  *   byte  content
  *   0-1   GYRO_OUT word verbatim, LE: bit 15 ND (new data), bit 14 EA (error/alarm),
@@ -16,10 +22,12 @@
  *   5     STATUS bits 0-5 (0 supply < 4.75 V, 1 supply > 5.25 V, 2 flash update fail,
  *         3 SPI fail, 4 over-range, 5 self-test fail), bit 6 alarm 1, bit 7 alarm 2
  *   6     sequence counter: +1 per internal sample, wraps 255 -> 0
- *   7     CRC-8/SAE-J1850 over the CAN id as 2 bytes LE, then bytes 0-6
+ *   7     CRC-8/SAE-J1850 over the CAN id (2 or 4 bytes LE, above), then bytes 0-6
  *
  * Example: +-320, -12.5 deg/s -> -171 LSB, 30 degC, M = 2, no errors, SEQ 7:
  *   250#55BF2280140007C3
+ * The same with id_format = extended, can_id = 0x1F000250 (CRC over 50 02 00 1F first):
+ *   1F000250#55BF228014000793
  *
  * End-of-run frame, classic CAN, 11-bit id (default 0x24F), DLC 8, sent by gyro-sim
  * after the last sample so that the analyzer stops by itself:
@@ -41,6 +49,9 @@
 #define FRAME_DEFAULT_BASE_ID 0x250u
 #define FRAME_DEFAULT_END_ID  0x24Fu
 #define FRAME_END_TYPE        0x45u
+#define FRAME_ID_EXT          0x80000000u /* 29-bit id flag (= CAN_EFF_FLAG) */
+#define FRAME_SFF_MAX         0x7FFu
+#define FRAME_EFF_MAX         0x1FFFFFFFu
 
 /* Output-word flag bits (GYRO_OUT, TEMP_OUT). */
 #define FRAME_WORD_ND 0x8000u
@@ -79,8 +90,9 @@ struct frame_end {
 
 /**
  * frame_raw_encode() - write the 8 payload bytes of a raw-mirror frame, CRC included.
- * @can_id: the frame's CAN id (11-bit, <= 0x7FF); it enters the CRC.
- * Return: 0, or -EINVAL for an id above 0x7FF, a range code not 1/2/4, filter_m > 7,
+ * @can_id: the frame's CAN id (11-bit <= 0x7FF, or FRAME_ID_EXT | 29-bit id); it enters
+ * the CRC.
+ * Return: 0, or -EINVAL for an id out of its range, a range code not 1/2/4, filter_m > 7,
  * TEMP_OUT bits 13..12 set, or a NULL pointer.
  */
 int frame_raw_encode(uint32_t can_id, const struct frame_raw *f, uint8_t out[FRAME_DLC]);
@@ -89,7 +101,7 @@ int frame_raw_encode(uint32_t can_id, const struct frame_raw *f, uint8_t out[FRA
  * frame_raw_decode() - parse a raw-mirror payload.
  * @len: the frame's data length; must be FRAME_DLC.
  * Return: 0; -EMSGSIZE when len != 8; -EBADMSG when the CRC does not match, or @can_id
- * is above 0x7FF (no such frame can have been encoded); -EPROTO when the CRC matches but
+ * is out of range (no such frame can have been encoded); -EPROTO when the CRC matches but
  * a field is invalid (range code not 1/2/4, byte 4 bits 6-7 or TEMP_OUT bits 13..12
  * set); -EINVAL for a NULL pointer. @f is written only when 0 is returned.
  */
@@ -97,17 +109,20 @@ int frame_raw_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct 
 
 /**
  * frame_end_encode() - write an end-of-run payload.
- * Return: 0, or -EINVAL for id > 0x7FF or a NULL pointer.
+ * Return: 0, or -EINVAL for an id out of range (as frame_raw_encode()) or a NULL pointer.
  */
 int frame_end_encode(uint32_t can_id, const struct frame_end *e, uint8_t out[FRAME_DLC]);
 
 /**
  * frame_end_decode() - parse an end-of-run payload.
- * Return: 0; -EMSGSIZE (len != 8); -EBADMSG (CRC, or id > 0x7FF); -EPROTO (byte 0 is not
+ * Return: 0; -EMSGSIZE (len != 8); -EBADMSG (CRC, or id out of range); -EPROTO (byte 0 is not
  * FRAME_END_TYPE, or reserved byte 6 is not 0); -EINVAL (NULL pointer). @e is written
  * only when 0 is returned.
  */
 int frame_end_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_end *e);
+
+/** frame_id_valid() - true for an 11-bit id, or FRAME_ID_EXT | a 29-bit id. */
+bool frame_id_valid(uint32_t can_id);
 
 /** frame_gyro_counts() - the 14-bit two's-complement rate of a GYRO_OUT word, in LSB. */
 int16_t frame_gyro_counts(uint16_t word);
@@ -131,6 +146,15 @@ double frame_range_dps(unsigned range_code);
  * 0 if invalid.
  */
 double frame_range_lsb(unsigned range_code);
+
+/* Housekeeping registers: SUPPLY_OUT and AUX_ADC LSB (V), ANGL_OUT LSB (deg). */
+#define FRAME_SUPPLY_LSB_V     1.8315e-3
+#define FRAME_AUX_LSB_V        0.6105e-3
+#define FRAME_ANGLE_LSB_DEG    0.03663
+#define FRAME_ANGLE_WRAP       16384u /* ANGL_OUT is 14-bit unsigned: modulo 2^14 */
+#define FRAME_SUPPLY_NOMINAL_V 5.0
+#define FRAME_SUPPLY_LOW_V     4.75 /* STATUS bit 0 below */
+#define FRAME_SUPPLY_HIGH_V    5.25 /* STATUS bit 1 above */
 
 /* TEMP_OUT scale: degC per LSB and the temperature at 0 LSB. */
 #define FRAME_TEMP_LSB_C  0.1453

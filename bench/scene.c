@@ -107,6 +107,11 @@ enum gyro_key {
     GK_J1939_AXIS,
     GK_J1939_SA,
     GK_J1939_PRIORITY,
+    GK_ID_FORMAT,
+    GK_HOUSEKEEPING,
+    GK_HOUSEKEEPING_ID,
+    GK_SUPPLY,
+    GK_AUX_ADC,
     GK_COUNT
 };
 
@@ -254,7 +259,7 @@ static int get_quantity(struct parse_state *st, const struct key_def *k, const c
 }
 
 /* Units of the device error keys (kinds units.c lacks): canonical = value * mul. */
-enum err_kind { EK_TEMP_SLOPE, EK_TEMPCO, EK_FRACTION, EK_FRACTION_FS };
+enum err_kind { EK_TEMP_SLOPE, EK_TEMPCO, EK_FRACTION, EK_FRACTION_FS, EK_VOLTAGE };
 
 static const struct err_unit {
     enum err_kind kind;
@@ -270,6 +275,8 @@ static const struct err_unit {
     {EK_FRACTION, "%", 1e-2},
     {EK_FRACTION, "ppm", 1e-6},
     {EK_FRACTION_FS, "%FS", 1e-2},
+    {EK_VOLTAGE, "V", 1.0},
+    {EK_VOLTAGE, "mV", 1e-3},
 };
 
 static const char *const err_kind_example[] = {
@@ -277,6 +284,7 @@ static const char *const err_kind_example[] = {
     [EK_TEMPCO] = "a bias temperature coefficient; write e.g. 0.01 deg/s/degC (or deg/h/degC)",
     [EK_FRACTION] = "a fraction; write e.g. 0.5 % (or ppm)",
     [EK_FRACTION_FS] = "a fraction of full scale; write e.g. 0.1 %FS",
+    [EK_VOLTAGE] = "a voltage; write e.g. 5.0 V (or mV)",
 };
 
 /* The unit text after the number: blanks dropped, UTF-8 "°" as "deg"; 0 if too long. */
@@ -447,7 +455,7 @@ static int gk_can_id(struct parse_state *st, const struct key_def *k, const char
 {
     unsigned long long v = 0;
 
-    if (get_uint(st, k, value, MAX_CAN_ID, &v))
+    if (get_uint(st, k, value, FRAME_EFF_MAX, &v)) /* 11-bit ones: check_ids() */
         return -EINVAL;
     st->g->can_id = (uint32_t)v;
     return 0;
@@ -733,6 +741,57 @@ static int gk_j1939_uint(struct parse_state *st, const struct key_def *k, const 
     return 0;
 }
 
+static int gk_id_format(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    if (strcmp(value, "standard") == 0)
+        st->g->extended = false;
+    else if (strcmp(value, "extended") == 0)
+        st->g->extended = true;
+    else
+        return fail(st, "%s = '%.40s': want standard (11-bit) or extended (29-bit)", k->name,
+                    value);
+    return 0;
+}
+
+/* housekeeping: the housekeeping frame's rate (checked against read_rate at the end). */
+static int gk_housekeeping(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    double hz;
+
+    if (get_quantity(st, k, value, UNIT_FREQ, &hz))
+        return -EINVAL;
+    if (!(hz > 0.0 && hz <= MAX_RATE_HZ))
+        return fail(st, "%s = '%.40s': want > 0 and <= %g Hz", k->name, value, MAX_RATE_HZ);
+    st->g->has_housekeeping = true;
+    st->g->housekeeping_hz = hz;
+    return 0;
+}
+
+static int gk_housekeeping_id(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    unsigned long long v = 0;
+
+    if (get_uint(st, k, value, FRAME_EFF_MAX, &v)) /* 11-bit ones: check_ids() */
+        return -EINVAL;
+    st->g->housekeeping_id = (uint32_t)v;
+    return 0;
+}
+
+/* supply and aux_adc: a voltage the 12-bit register can hold (frame.h). */
+static int gk_voltage(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    bool supply = k->arg == GK_SUPPLY;
+    double max = 4095.0 * (supply ? FRAME_SUPPLY_LSB_V : FRAME_AUX_LSB_V), v;
+
+    if (get_err_quantity(st, k, value, EK_VOLTAGE, &v))
+        return -EINVAL;
+    if (!(v >= 0.0 && v <= max))
+        return fail(st, "%s = '%.40s': want 0..%.4f V (%s, 12 bits)", k->name, value, max,
+                    supply ? "SUPPLY_OUT" : "AUX_ADC");
+    *(supply ? &st->g->supply_v : &st->g->aux_adc_v) = v;
+    return 0;
+}
+
 static const struct key_def scene_keys[SK_COUNT] = {
     [SK_NAME] = {"name", sk_name, 0},
     [SK_RATE] = {"rate", sk_rate, 0},
@@ -771,6 +830,11 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_J1939_AXIS] = {"j1939_axis", gk_j1939_axis, 0},
     [GK_J1939_SA] = {"j1939_sa", gk_j1939_uint, GK_J1939_SA},
     [GK_J1939_PRIORITY] = {"j1939_priority", gk_j1939_uint, GK_J1939_PRIORITY},
+    [GK_ID_FORMAT] = {"id_format", gk_id_format, 0},
+    [GK_HOUSEKEEPING] = {"housekeeping", gk_housekeeping, 0},
+    [GK_HOUSEKEEPING_ID] = {"housekeeping_id", gk_housekeeping_id, 0},
+    [GK_SUPPLY] = {"supply", gk_voltage, GK_SUPPLY},
+    [GK_AUX_ADC] = {"aux_adc", gk_voltage, GK_AUX_ADC},
 };
 
 static const char scene_key_list[] =
@@ -778,7 +842,8 @@ static const char scene_key_list[] =
 static const char gyro_key_list[] =
     "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, G, V, profile, "
     "b_generator, temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, "
-    "gyro_off, format, j1939_axis, j1939_sa, j1939_priority";
+    "gyro_off, format, j1939_axis, j1939_sa, j1939_priority, id_format, housekeeping, "
+    "housekeeping_id, supply, aux_adc";
 
 /* ---- sections ---------------------------------------------------------------------- */
 
@@ -804,6 +869,7 @@ static void gyro_defaults(struct scene_gyro *g, size_t index, int line)
     g->gyro_scale = GYRO_SCALE_DEFAULT;
     g->j1939_sa = J1939_DEFAULT_SA;
     g->j1939_priority = J1939_ARI_PRIORITY;
+    g->supply_v = FRAME_SUPPLY_NOMINAL_V;
     g->line = line;
 }
 
@@ -1043,25 +1109,76 @@ static int check_vibration(struct parse_state *st)
     return 0;
 }
 
+/* Every id a scene sends, with what sends it (for messages). */
+struct wire_id {
+    uint32_t id; /* FRAME_ID_EXT | 29-bit id, or an 11-bit id */
+    const char *what;
+    const char *gyro; /* NULL: the scene's end_id */
+    int line;
+};
+
+static int fail_id_range(struct parse_state *st, int line, const char *key,
+                         const struct scene_gyro *g, uint32_t id)
+{
+    return fail_at(st, line,
+                   "%s: 0x%X of [gyro %s] does not fit 11 bits (<= 0x7FF); write "
+                   "id_format = extended for a 29-bit id",
+                   key, (unsigned)id, g->name);
+}
+
+/* A gyro's raw and housekeeping ids into @w (*@n of them), checked for their id format. */
+static int gyro_wire_ids(struct parse_state *st, size_t i, struct wire_id *w, size_t *n)
+{
+    const struct scene_gyro *g = &st->sc->gyro[i];
+    const int *kl = st->gyro_key_line[i];
+    int line = kl[GK_CAN_ID] ? kl[GK_CAN_ID] : g->line;
+    int hline = kl[GK_HOUSEKEEPING_ID] ? kl[GK_HOUSEKEEPING_ID] : line;
+
+    if (!g->extended && g->can_id > MAX_CAN_ID)
+        return fail_id_range(st, line, "can_id", g, g->can_id);
+    w[(*n)++] = (struct wire_id){scene_gyro_id(g), "can_id", g->name, line};
+    if (!g->has_housekeeping)
+        return 0;
+    if (!g->extended && g->housekeeping_id > MAX_CAN_ID)
+        return fail_id_range(st, hline, "housekeeping_id", g, g->housekeeping_id);
+    w[(*n)++] = (struct wire_id){scene_gyro_housekeeping_id(g), "housekeeping_id", g->name, hline};
+    return 0;
+}
+
+/* No two frames of the scene on one id: raw, housekeeping, end-of-run and ARI ids. */
 static int check_ids(struct parse_state *st)
 {
     const struct scene *sc = st->sc;
+    struct wire_id w[2 * SCENE_MAX_GYROS + 1];
+    size_t n = 0;
 
     if (sc->ngyros == 0)
         return fail_at(st, 0, "no [gyro NAME] section");
+    w[n++] = (struct wire_id){sc->end_id, "end_id", NULL, st->scene_key_line[SK_END_ID]};
     for (size_t i = 0; i < sc->ngyros; i++) {
         const struct scene_gyro *g = &sc->gyro[i];
-        int line = st->gyro_key_line[i][GK_CAN_ID] ? st->gyro_key_line[i][GK_CAN_ID] : g->line;
-        if (g->format != SCENE_FMT_RAW)
-            continue;
-        if (g->can_id == sc->end_id)
-            return fail_at(st, line, "can_id: 0x%03X of [gyro %s] equals end_id",
-                           (unsigned)g->can_id, g->name);
-        for (size_t j = 0; j < i; j++)
-            if (sc->gyro[j].format == SCENE_FMT_RAW && sc->gyro[j].can_id == g->can_id)
-                return fail_at(st, line, "can_id: 0x%03X of [gyro %s] is already used by [gyro %s]",
-                               (unsigned)g->can_id, g->name, sc->gyro[j].name);
+        if (g->format == SCENE_FMT_RAW && gyro_wire_ids(st, i, w, &n))
+            return -EINVAL;
     }
+    for (size_t a = 1; a < n; a++)
+        for (size_t b = 0; b < a; b++) {
+            if (w[a].id != w[b].id)
+                continue;
+            if (!w[b].gyro)
+                return fail_at(st, w[a].line, "%s: 0x%03X of [gyro %s] equals end_id", w[a].what,
+                               (unsigned)w[a].id, w[a].gyro);
+            return fail_at(
+                st, w[a].line, "%s: 0x%03X of [gyro %s] is already used by [gyro %s] (its %s)",
+                w[a].what, (unsigned)(w[a].id & ~FRAME_ID_EXT), w[a].gyro, w[b].gyro, w[b].what);
+        }
+    for (size_t a = 1; a < n; a++)
+        for (size_t i = 0; i < sc->ngyros; i++) {
+            const struct scene_gyro *g = &sc->gyro[i];
+            if (g->format == SCENE_FMT_J1939 && scene_gyro_id(g) == w[a].id)
+                return fail_at(st, w[a].line,
+                               "%s: 0x%08X of [gyro %s] is the J1939 ARI id of [gyro %s]",
+                               w[a].what, (unsigned)(w[a].id & ~FRAME_ID_EXT), w[a].gyro, g->name);
+        }
     return 0;
 }
 
@@ -1072,6 +1189,24 @@ static int stray_j1939_key(const struct parse_state *st, size_t i)
     for (size_t j = 0; j < sizeof keys / sizeof keys[0]; j++)
         if (st->gyro_key_line[i][keys[j]])
             return st->gyro_key_line[i][keys[j]];
+    return 0;
+}
+
+/* A raw gyro's housekeeping keys: the id only with a rate, the rate at most read_rate. */
+static int check_housekeeping(struct parse_state *st, size_t i)
+{
+    const struct scene_gyro *g = &st->sc->gyro[i];
+    const int *kl = st->gyro_key_line[i];
+
+    if (kl[GK_HOUSEKEEPING_ID] && !g->has_housekeeping)
+        return fail_at(st, kl[GK_HOUSEKEEPING_ID],
+                       "housekeeping_id: [gyro %s] has no housekeeping rate (housekeeping = 1 Hz)",
+                       g->name);
+    if (g->has_housekeeping && g->housekeeping_hz > st->sc->read_rate_hz)
+        return fail_at(st, kl[GK_HOUSEKEEPING],
+                       "housekeeping: %g Hz for [gyro %s] is above the read rate %g Hz (one "
+                       "housekeeping frame per read at most)",
+                       g->housekeeping_hz, g->name, st->sc->read_rate_hz);
     return 0;
 }
 
@@ -1087,8 +1222,14 @@ static int check_formats(struct parse_state *st)
         if (g->format != SCENE_FMT_J1939) {
             if (stray)
                 return fail_at(st, stray, "[gyro %s]: j1939_* keys need format = j1939", g->name);
+            if (check_housekeeping(st, i))
+                return -EINVAL;
             continue;
         }
+        for (int k = GK_ID_FORMAT; k <= GK_HOUSEKEEPING_ID; k++)
+            if (kl[k])
+                return fail_at(st, kl[k], "%s: [gyro %s] has format = j1939 (raw format only)",
+                               gyro_keys[k].name, g->name);
         if (kl[GK_CAN_ID])
             return fail_at(st, kl[GK_CAN_ID],
                            "can_id: [gyro %s] has format = j1939, whose id is j1939_priority << 26 "
@@ -1302,10 +1443,35 @@ uint64_t scene_record_len(const struct scene *sc)
     return scene_decimates(sc) ? sc->reads : sc->samples;
 }
 
+uint32_t scene_gyro_id(const struct scene_gyro *g)
+{
+    if (g->format == SCENE_FMT_J1939)
+        return FRAME_ID_EXT | j1939_id(g->j1939_priority, J1939_PGN_ARI, g->j1939_sa);
+    return g->extended ? FRAME_ID_EXT | g->can_id : g->can_id;
+}
+
+uint64_t scene_housekeeping_period(const struct scene *sc, const struct scene_gyro *g)
+{
+    double read_hz = sc->read_rate_hz > 0.0 ? sc->read_rate_hz : sc->rate_hz;
+    double p;
+
+    if (!g->has_housekeeping || !(g->housekeeping_hz > 0.0))
+        return 0;
+    p = floor(read_hz / g->housekeeping_hz + 0.5);
+    return p < 1.0 ? 1 : (uint64_t)p;
+}
+
+uint32_t scene_gyro_housekeeping_id(const struct scene_gyro *g)
+{
+    uint32_t id = g->housekeeping_id ? g->housekeeping_id : g->can_id + SCENE_HOUSEKEEPING_OFFSET;
+
+    return g->extended ? FRAME_ID_EXT | id : id;
+}
+
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id)
 {
     for (size_t i = 0; sc && i < sc->ngyros; i++)
-        if (sc->gyro[i].format == SCENE_FMT_RAW && sc->gyro[i].can_id == can_id)
+        if (sc->gyro[i].format == SCENE_FMT_RAW && scene_gyro_id(&sc->gyro[i]) == can_id)
             return &sc->gyro[i];
     return NULL;
 }

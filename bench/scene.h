@@ -46,6 +46,14 @@
  *   j1939_axis     = yaw            ; format = j1939: pitch, roll or yaw (required)
  *   j1939_sa       = 0x80           ; format = j1939: source address 0..0xFD (default 0x80)
  *   j1939_priority = 3              ; format = j1939: 0..7 (default 3, the ARI default)
+ *   id_format      = standard       ; raw format: standard (11-bit can_id, default) or
+ *                                   ; extended (29-bit, can_id up to 0x1FFFFFFF)
+ *   housekeeping   = 1 Hz           ; raw format: a housekeeping frame (frame.h) at this
+ *                                   ; rate (absent: none); at most read_rate
+ *   housekeeping_id = 0x260         ; its id (default can_id + 0x10), same id_format
+ *   supply         = 5.0 V          ; SUPPLY_OUT (default 5.0 V, 0..7.4999 V); below
+ *                                   ; 4.75 V / above 5.25 V sets STATUS bit 0 / 1 (EA)
+ *   aux_adc        = 0 V            ; AUX_ADC (default 0 V, 0..2.4999 V)
  *
  * J1939 ARI (format = j1939, j1939.h): the gyros with the same j1939_sa share one ARI
  * message (29-bit id j1939_priority << 26 | 61482 << 8 | j1939_sa), one axis each (the
@@ -53,6 +61,11 @@
  * is the ARI rate (the PGN's nominal period is 10 ms = 100 Hz; other rates are sent as
  * asked). Checks: the j1939_* keys only with format = j1939; j1939_axis required there;
  * no can_id there (the id is the J1939 one); one gyro per SA and axis; one priority per SA.
+ *
+ * Ids: every id the scene sends is distinct: raw (can_id), housekeeping, end_id and ARI
+ * ids (an 11-bit and a 29-bit id of the same number are different ids). The housekeeping
+ * frame goes out with the read j = 0, P, 2P, ... (P = round(read_rate / housekeeping)),
+ * after that read's raw frame: its rate is read_rate / P.
  *
  * The device error keys are optional and neutral when absent (sim/adis.h has the model
  * and its order: errors on the physical rate, tempco, SENS_AVG, GYRO_SCALE, GYRO_OFF,
@@ -106,11 +119,12 @@
 
 #include "terms.h"
 
-#define SCENE_MAX_GYROS   16
-#define SCENE_NAME_MAX    64
-#define SCENE_ERR_MAX     256
-#define SCENE_PROFILE_MAX 128
-#define SCENE_ORIGIN_MAX  512
+#define SCENE_MAX_GYROS           16
+#define SCENE_NAME_MAX            64
+#define SCENE_ERR_MAX             256
+#define SCENE_PROFILE_MAX         128
+#define SCENE_ORIGIN_MAX          512
+#define SCENE_HOUSEKEEPING_OFFSET 0x10u /* default housekeeping_id = can_id + 0x10 */
 
 /** How the bias instability (B) is generated. */
 enum scene_b_generator {
@@ -155,6 +169,12 @@ struct scene_gyro {
     unsigned j1939_axis;      /* J1939_PITCH/ROLL/YAW (format = j1939) */
     unsigned j1939_sa;        /* source address, default 0x80 */
     unsigned j1939_priority;  /* 0..7, default 3 */
+    bool extended;            /* id_format = extended: can_id and housekeeping_id 29-bit */
+    bool has_housekeeping;    /* housekeeping given */
+    double housekeeping_hz;   /* housekeeping frame rate, Hz */
+    uint32_t housekeeping_id; /* 0: can_id + SCENE_HOUSEKEEPING_OFFSET */
+    double supply_v;          /* SUPPLY_OUT, V (default 5.0) */
+    double aux_adc_v;         /* AUX_ADC, V (default 0) */
 };
 
 /** A whole scene. */
@@ -233,7 +253,22 @@ struct scene_ari {
  */
 size_t scene_ari_messages(const struct scene *sc, struct scene_ari *msg);
 
-/** scene_find_gyro() - the raw-format gyro with this CAN id, or NULL. */
+/**
+ * scene_gyro_id() - the id gyro @g's samples are sent on, as frame.h takes it: can_id
+ * (FRAME_ID_EXT set with id_format = extended), or FRAME_ID_EXT | its J1939 ARI id.
+ */
+uint32_t scene_gyro_id(const struct scene_gyro *g);
+
+/**
+ * scene_housekeeping_period() - P: gyro @g sends its housekeeping frame with the reads
+ * 0, P, 2P, ...: round(read_rate / housekeeping), at least 1; 0 without housekeeping.
+ */
+uint64_t scene_housekeeping_period(const struct scene *sc, const struct scene_gyro *g);
+
+/** scene_gyro_housekeeping_id() - the housekeeping frame's id (FRAME_ID_EXT as above). */
+uint32_t scene_gyro_housekeeping_id(const struct scene_gyro *g);
+
+/** scene_find_gyro() - the raw-format gyro with this id (scene_gyro_id()), or NULL. */
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id);
 
 #endif

@@ -198,7 +198,7 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
             f.temp_out &= (uint16_t)~FRAME_WORD_ND;
         }
         /* The scene validated every id and field, so encoding cannot fail. */
-        (void)frame_raw_encode(sc->gyro[i].can_id, &f, out[i]);
+        (void)frame_raw_encode(scene_gyro_id(&sc->gyro[i]), &f, out[i]);
         if (raw)
             raw[i] = f;
     }
@@ -276,7 +276,8 @@ int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
     for (size_t i = 0; i < r->sc->ngyros; i++) {
         if (r->sc->gyro[i].format != SCENE_FMT_RAW)
             continue;
-        fr[*n] = (struct simrun_frame){.id = r->sc->gyro[i].can_id, .len = FRAME_DLC};
+        fr[*n] = (struct simrun_frame){
+            .id = r->sc->gyro[i].can_id, .extended = r->sc->gyro[i].extended, .len = FRAME_DLC};
         memcpy(fr[*n].data, out[i], FRAME_DLC);
         (*n)++;
     }

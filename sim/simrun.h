@@ -50,7 +50,7 @@ void simrun_destroy(struct simrun *r);
 
 /**
  * simrun_step() - the next host read of every gyro: @out[i] gets gyro i's 8 payload bytes
- * (its CAN id is sc->gyro[i].can_id). @raw (may be NULL) gets the decoded fields.
+ * (its CAN id is scene_gyro_id(&sc->gyro[i])). @raw (may be NULL) gets the decoded fields.
  * Return: 0, or -ENODATA once sc->reads reads have been made (the internal samples after
  * the last read, if any, are not simulated).
  */
@@ -70,7 +70,7 @@ uint64_t simrun_index(const struct simrun *r);
 /** One frame to send. */
 struct simrun_frame {
     uint32_t id;   /* 11-bit, or 29-bit when extended */
-    bool extended; /* 29-bit id (J1939) */
+    bool extended; /* 29-bit id (J1939, id_format = extended) */
     uint8_t len;   /* payload bytes */
     uint8_t data[SIMRUN_FRAME_MAX];
 };

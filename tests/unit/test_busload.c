@@ -401,6 +401,29 @@ static void test_busload_j1939_ari(void **state)
     assert_abs(r.max_rate_hz, 0.8 * 250e3 / 455, 1e-9);
 }
 
+/* 29-bit raw ids cost 160 bits; housekeeping every P reads adds its share 1 / P. */
+static void test_busload_extended_and_housekeeping(void **state)
+{
+    struct scene sc;
+    struct busload_result r;
+    (void)state;
+
+    load_scene("[scene]\nrate = 256 Hz\nduration = 100 s\n"
+               "[gyro X]\nid_format = extended\ncan_id = 0x1F000250\nhousekeeping = 1 Hz\n"
+               "[gyro Y]\nhousekeeping = 2 Hz\n"
+               "[gyro Z]\n",
+               &sc);
+    assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[0]), 256);
+    assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[1]), 128);
+    assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[2]), 0);
+    assert_int_equal(busload_scene(&sc, 500e3, &r), 0);
+    assert_int_equal(r.frames_per_period, 3);
+    assert_abs(r.hk_frames_per_period, 1.0 / 256 + 1.0 / 128, 1e-15);
+    assert_abs(r.period_bits, 160 + 135 + 135 + 160.0 / 256 + 135.0 / 128, 1e-12);
+    assert_abs(r.frames_per_s, 3 * 256 + 1 + 2, 1e-9);
+    assert_abs(r.bits_per_s, 256.0 * (160 + 135 + 135) + 160 + 2 * 135, 1e-9);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +440,7 @@ int main(void)
         cmocka_unit_test(test_busload_bad_arguments),
         cmocka_unit_test(test_busload_parse_bitrate),
         cmocka_unit_test(test_busload_j1939_ari),
+        cmocka_unit_test(test_busload_extended_and_housekeeping),
     };
     return cmocka_run_group_tests_name("busload", tests, NULL, NULL);
 }

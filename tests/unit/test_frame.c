@@ -298,6 +298,39 @@ static void test_frame_reserved_bits_are_eproto(void **state)
     assert_memory_equal(b, example, FRAME_DLC);
 }
 
+/* 29-bit ids: the frame.h example, the id's 4 bytes in the CRC, no confusion of formats. */
+static void test_frame_extended_id(void **state)
+{
+    static const uint8_t ext[FRAME_DLC] = {0x55, 0xBF, 0x22, 0x80, 0x14, 0x00, 0x07, 0x93};
+    const uint32_t xid = FRAME_ID_EXT | 0x1F000250u;
+    struct frame_raw f = example_fields();
+    struct frame_end e = {.ngyros = 2, .samples = 70000}, e2;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(frame_raw_encode(xid, &f, b), 0);
+    assert_memory_equal(b, ext, FRAME_DLC);
+    round_trip(xid, &f);
+    round_trip(FRAME_ID_EXT | FRAME_EFF_MAX, &f);
+    round_trip(FRAME_ID_EXT, &f);
+    for (unsigned bit = 0; bit < 29; bit++)
+        assert_int_equal(frame_raw_decode(xid ^ (1u << bit), ext, FRAME_DLC, &f), -EBADMSG);
+    /* 0x250 as a 29-bit id is another frame than 0x250 as an 11-bit id */
+    assert_int_equal(frame_raw_encode(FRAME_ID_EXT | ID, &f, b), 0);
+    assert_int_equal(frame_raw_decode(ID, b, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_raw_decode(FRAME_ID_EXT | ID, example, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_raw_encode(FRAME_ID_EXT | (FRAME_EFF_MAX + 1), &f, b), -EINVAL);
+    assert_int_equal(frame_raw_decode(FRAME_ID_EXT | 0x20000000u, ext, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_end_encode(xid, &e, b), 0);
+    assert_int_equal(frame_end_decode(xid, b, FRAME_DLC, &e2), 0);
+    assert_int_equal(e2.samples, 70000);
+    assert_int_equal(frame_end_decode(xid & ~FRAME_ID_EXT, b, FRAME_DLC, &e2), -EBADMSG);
+    assert_true(frame_id_valid(0x7FF));
+    assert_false(frame_id_valid(0x800));
+    assert_true(frame_id_valid(FRAME_ID_EXT | 0x800));
+    assert_false(frame_id_valid(0x40000000u));
+}
+
 static void test_frame_encode_rejects_bad_input(void **state)
 {
     struct frame_raw f = example_fields();
@@ -395,6 +428,7 @@ int main(void)
         cmocka_unit_test(test_frame_wrong_len),
         cmocka_unit_test(test_frame_bad_range_code_is_eproto),
         cmocka_unit_test(test_frame_reserved_bits_are_eproto),
+        cmocka_unit_test(test_frame_extended_id),
         cmocka_unit_test(test_frame_encode_rejects_bad_input),
         cmocka_unit_test(test_frame_end_round_trip),
         cmocka_unit_test(test_frame_end_type_checked),

@@ -525,7 +525,31 @@ static const struct bad bad_scenes[] = {
      "j1939_axis"}, /* two yaws from SA 0x80 */
     {HDR GX "format = j1939\nj1939_axis = yaw\n[gyro Y]\nformat = j1939\nj1939_axis = roll\n"
             "j1939_priority = 6\n",
-     11, "j1939_priority"}, /* one ARI, two priorities */
+     11, "j1939_priority"},                                 /* one ARI, two priorities */
+    {HDR GX "can_id = 0x800\n", 6, "id_format = extended"}, /* 11-bit by default */
+    {HDR GX "id_format = extended\ncan_id = 0x20000000\n", 7, "can_id"}, /* > 29 bits */
+    {HDR GX "id_format = long\n", 6, "id_format"},                       /* unknown word */
+    {HDR GX "[gyro Y]\nid_format = extended\ncan_id = 0x250\n"
+            "[gyro Z]\nid_format = extended\ncan_id = 0x250\n",
+     11, "can_id"}, /* two 29-bit 0x250 */
+    {HDR GX "format = j1939\nj1939_axis = yaw\n[gyro Y]\nid_format = extended\n"
+            "can_id = 0x0CF02A80\n",
+     10, "ARI"}, /* a 29-bit raw id on the ARI's */
+    {HDR GX "format = j1939\nj1939_axis = yaw\nid_format = extended\n", 8, "id_format"},
+    {HDR GX "format = j1939\nj1939_axis = yaw\nhousekeeping = 1 Hz\n", 8, "housekeeping"},
+    {HDR GX "housekeeping_id = 0x300\n", 6, "housekeeping"}, /* id without a rate */
+    {HDR GX "housekeeping = 0 Hz\n", 6, "housekeeping"},     /* not > 0 */
+    {HDR GX "housekeeping = 1 s\n", 6, "housekeeping"},      /* not a frequency */
+    {HDR GX "housekeeping = 300 Hz\n", 6, "read rate"},      /* above read_rate */
+    {HDR GX "housekeeping = 1 Hz\n[gyro Y]\ncan_id = 0x260\n", 8,
+     "its housekeeping_id"}, /* on X's hk */
+    {HDR GX "housekeeping = 1 Hz\nhousekeeping_id = 0x24F\n", 7, "end_id"},
+    {HDR GX "housekeeping = 1 Hz\nhousekeeping_id = 0x800\n", 7, "housekeeping_id"},
+    {HDR GX "supply = 7.6 V\n", 6, "supply"}, /* beyond 12 bits */
+    {HDR GX "supply = -1 V\n", 6, "supply"},
+    {HDR GX "supply = 5\n", 6, "supply"}, /* no unit */
+    {HDR GX "aux_adc = 2.6 V\n", 6, "aux_adc"},
+    {HDR GX "aux_adc = 1 A\n", 6, "aux_adc"},
 };
 
 static void check_bad(size_t i, const struct bad *b)
@@ -579,6 +603,37 @@ static void test_scene_gm_and_vibration(void **state)
 }
 
 /* format = j1939: defaults, ARI grouping by SA, and raw ids free of the j1939 gyros'. */
+/* id_format, the housekeeping keys and their defaults, supply and aux_adc units. */
+static void test_scene_id_format_and_housekeeping(void **state)
+{
+    struct scene sc;
+    (void)state;
+
+    expect_ok(HDR "[gyro X]\n"
+                  "[gyro Y]\nid_format = extended\ncan_id = 0x250\nhousekeeping = 1 Hz\n"
+                  "supply = 4700 mV\naux_adc = 1.25 V\n"
+                  "[gyro Z]\nid_format = standard\nhousekeeping = 4 Hz\nhousekeeping_id = 0x300\n",
+              &sc);
+    assert_false(sc.gyro[0].extended);
+    assert_false(sc.gyro[0].has_housekeeping);
+    assert_abs(sc.gyro[0].supply_v, 5.0, 0);
+    assert_abs(sc.gyro[0].aux_adc_v, 0.0, 0);
+    assert_int_equal(scene_gyro_id(&sc.gyro[0]), 0x250);
+    assert_true(sc.gyro[1].extended);
+    assert_int_equal(scene_gyro_id(&sc.gyro[1]), FRAME_ID_EXT | 0x250);
+    assert_int_equal(scene_gyro_housekeeping_id(&sc.gyro[1]), FRAME_ID_EXT | 0x260);
+    assert_abs(sc.gyro[1].housekeeping_hz, 1.0, 0);
+    assert_abs(sc.gyro[1].supply_v, 4.7, 1e-15);
+    assert_abs(sc.gyro[1].aux_adc_v, 1.25, 0);
+    assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[1]), 256);
+    assert_int_equal(scene_gyro_housekeeping_id(&sc.gyro[2]), 0x300);
+    assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[2]), 64);
+    assert_ptr_equal(scene_find_gyro(&sc, FRAME_ID_EXT | 0x250), &sc.gyro[1]);
+    assert_ptr_equal(scene_find_gyro(&sc, 0x250), &sc.gyro[0]);
+    expect_ok(HDR "[gyro X]\nid_format = extended\ncan_id = 0x1FFFFFFF\n", &sc);
+    assert_int_equal(scene_gyro_id(&sc.gyro[0]), FRAME_ID_EXT | 0x1FFFFFFF);
+}
+
 static void test_scene_j1939_keys_and_ari_messages(void **state)
 {
     struct scene sc;
@@ -781,6 +836,7 @@ int main(void)
         cmocka_unit_test(test_scene_load_file_errors),
         cmocka_unit_test(test_scene_parse_origin_default_name),
         cmocka_unit_test(test_scene_find_gyro_by_can_id),
+        cmocka_unit_test(test_scene_id_format_and_housekeeping),
         cmocka_unit_test(test_scene_read_rate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

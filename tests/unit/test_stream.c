@@ -464,6 +464,40 @@ static void test_stream_max_samples_bounds_timeline(void **state)
     stream_free(&s);
 }
 
+/*
+ * A 29-bit raw gyro beside an 11-bit one of the same number: each frame goes to its own
+ * gyro, and a payload whose CRC was made for the other id format is a CRC error.
+ */
+static void test_stream_extended_raw_id(void **state)
+{
+    const uint32_t xid = CAN_EFF_FLAG | GX;
+    const uint32_t ids[] = {GX, xid};
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(stream_init(&s, ids, 2, END, 100), 0);
+    assert_int_equal(stream_gyro_index(&s, xid), 1);
+    assert_int_equal(stream_gyro_index(&s, GX), 0);
+    feed_sample(&s, xid, 100, 0);
+    feed_sample(&s, xid, 101, 1);
+    feed_sample(&s, GX, -5, 0);
+    mk_raw(GX, 7, 2, 0, true, b); /* the 11-bit CRC on the 29-bit id */
+    assert_int_equal(stream_feed(&s, xid, b, FRAME_DLC, NULL), 0);
+    mk_raw(xid, 7, 1, 0, true, b); /* and the other way round */
+    assert_int_equal(stream_feed(&s, GX, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.g[1].frames, 2);
+    assert_int_equal(s.g[1].counts[1], 101);
+    assert_int_equal(s.g[1].crc_errors, 1);
+    assert_int_equal(s.g[0].frames, 1);
+    assert_int_equal(s.g[0].counts[0], -5);
+    assert_int_equal(s.g[0].crc_errors, 1);
+    mk_raw(CAN_EFF_FLAG | 0x1FFFFFFFu, 7, 1, 0, true, b); /* another 29-bit id: foreign */
+    assert_int_equal(stream_feed(&s, CAN_EFF_FLAG | 0x1FFFFFFFu, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.foreign, 1);
+    stream_free(&s);
+}
+
 static void test_stream_init_rejects(void **state)
 {
     struct stream s;
@@ -485,8 +519,10 @@ static void test_stream_init_rejects(void **state)
 
     const uint32_t too_big[] = {0x250, 0x800};
     assert_int_equal(stream_init(&s, too_big, 2, END, 10), -EINVAL);
-    const uint32_t eff[] = {0x250 | CAN_EFF_FLAG};
-    assert_int_equal(stream_init(&s, eff, 1, END, 10), -EINVAL);
+    const uint32_t eff_bad[] = {0x250 | CAN_EFF_FLAG | CAN_RTR_FLAG};
+    assert_int_equal(stream_init(&s, eff_bad, 1, END, 10), -EINVAL);
+    const uint32_t eff_dup[] = {0x250 | CAN_EFF_FLAG, 0x250 | CAN_EFF_FLAG};
+    assert_int_equal(stream_init(&s, eff_dup, 2, END, 10), -EINVAL);
     const uint32_t dup[] = {0x250, 0x251, 0x250};
     assert_int_equal(stream_init(&s, dup, 3, END, 10), -EINVAL);
     const uint32_t is_end[] = {0x250, END};
@@ -980,7 +1016,8 @@ static void test_stream_ari_init_rejects(void **state)
     const uint32_t not_ari[] = {CAN_EFF_FLAG | 0x0CF02B80u};
     (void)state;
 
-    assert_int_equal(stream_init(&s, not_ari, 1, END, 10), -EINVAL);
+    assert_int_equal(stream_init(&s, not_ari, 1, END, 10), 0);    /* a 29-bit raw id */
+    assert_int_equal(stream_set_ari(&s, 0, J1939_ROLL), -EINVAL); /* but not an ARI */
     assert_int_equal(stream_init(&s, ids, 3, END, 10), 0);
     assert_int_equal(stream_set_ari(&s, 0, J1939_ROLL), 0);
     assert_int_equal(stream_set_ari(&s, 1, J1939_ROLL), -EINVAL); /* same SA and axis */
@@ -1012,6 +1049,7 @@ int main(void)
         cmocka_unit_test(test_stream_finish_appends_shortfall),
         cmocka_unit_test(test_stream_max_samples_bounds_timeline),
         cmocka_unit_test(test_stream_init_rejects),
+        cmocka_unit_test(test_stream_extended_raw_id),
         cmocka_unit_test(test_stream_complete),
         cmocka_unit_test(test_stream_values_exact),
         cmocka_unit_test(test_stream_property_random_drops),
