@@ -90,6 +90,34 @@ static void text_ari(FILE *f, const struct stream_gyro *s)
     fputc('\n', f);
 }
 
+/*
+ * The housekeeping line: supply min/max (V), AUX_ADC (V), the final ANGL_OUT (deg), and
+ * ANGL_OUT's advance against the integral of the GYRO_OUT counts received (deg).
+ */
+static void text_hk(FILE *f, const struct report_gyro *g)
+{
+    const struct stream_gyro *s = g->sg;
+    double adv, integ, d = stream_hk_angle_check(s, g->lsb, g->tau0, &adv, &integ);
+
+    fprintf(f,
+            "    housekeeping: frames %llu (crc errors %llu, bad %llu), supply %.4f..%.4f V, "
+            "AUX_ADC %.4f V, final ANGL_OUT %.5g deg\n",
+            (unsigned long long)s->hk_frames, (unsigned long long)s->hk_crc_errors,
+            (unsigned long long)s->hk_bad_frames, s->hk_supply_min * FRAME_SUPPLY_LSB_V,
+            s->hk_supply_max * FRAME_SUPPLY_LSB_V, s->hk_aux * FRAME_AUX_LSB_V,
+            s->hk_angl_last * FRAME_ANGLE_LSB_DEG);
+    if (isnan(d))
+        fprintf(f, "    ANGL_OUT vs integral of GYRO_OUT: n/a (%s)\n",
+                s->hk_frames < 2  ? "fewer than 2 housekeeping frames"
+                : s->hk_unaligned ? "housekeeping not aligned with the samples"
+                                  : "samples lost between the housekeeping frames");
+    else
+        fprintf(f,
+                "    ANGL_OUT advance %.6g deg - integral of GYRO_OUT %.6g deg = %.3g deg "
+                "(ANGL_OUT LSB 0.03663 deg)\n",
+                adv, integ, d);
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -109,6 +137,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
         fprintf(f, "gyro %s\n", g->name);
     if (s && s->ari)
         text_ari(f, s);
+    if (s && s->has_hk)
+        text_hk(f, g);
     if (!g->ar) {
         fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
         return;
@@ -292,6 +322,20 @@ static json_t *json_gyro(const struct report_gyro *g)
                       "lost_by_time", (json_int_t)g->sg->lost_by_time, "late_frames",
                       (json_int_t)g->sg->late, "gaps_undone", (json_int_t)g->sg->gaps_undone,
                       "fom_seen", (json_int_t)g->sg->fom_seen));
+    }
+    if (g->sg && g->sg->has_hk) {
+        const struct stream_gyro *s = g->sg;
+        double adv, integ, d = stream_hk_angle_check(s, g->lsb, g->tau0, &adv, &integ);
+        json_t *hk = json_pack(
+            "{s:I,s:I,s:I,s:I,s:f,s:f,s:f,s:f,s:f,s:f}", "frames", (json_int_t)s->hk_frames,
+            "crc_errors", (json_int_t)s->hk_crc_errors, "bad_frames", (json_int_t)s->hk_bad_frames,
+            "unaligned", (json_int_t)s->hk_unaligned, "supply_min_v",
+            s->hk_supply_min * FRAME_SUPPLY_LSB_V, "supply_max_v",
+            s->hk_supply_max * FRAME_SUPPLY_LSB_V, "aux_adc_v", s->hk_aux * FRAME_AUX_LSB_V,
+            "angle_final_deg", s->hk_angl_last * FRAME_ANGLE_LSB_DEG, "angle_advance_deg", adv,
+            "angle_integral_deg", integ);
+        json_object_set_new(hk, "angle_diff_deg", real_or_null(d));
+        json_object_set_new(o, "housekeeping", hk);
     }
     json_object_set_new(o, "tau0_s", json_real(g->tau0));
     json_object_set_new(o, "lsb_dps", json_real(g->lsb));

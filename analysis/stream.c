@@ -208,6 +208,7 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     }
     g->last_seq = f->seq;
     g->frames++;
+    g->count_sum += frame_gyro_counts(f->gyro_out);
     g->status_seen |= f->status;
     g->last_temp = frame_temp_counts(f->temp_out);
     if (!nd)
@@ -338,6 +339,82 @@ static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t
     }
 }
 
+int stream_set_housekeeping(struct stream *s, size_t i, uint32_t id)
+{
+    bool eff = (id & CAN_EFF_FLAG) != 0;
+
+    if (!s || i >= s->ngyros || s->g[i].ari || (eff && (id & ~(CAN_EFF_FLAG | CAN_EFF_MASK))) ||
+        (!eff && id > CAN_SFF_MASK))
+        return -EINVAL;
+    s->g[i].hk_id = id;
+    s->g[i].has_hk = true;
+    return 0;
+}
+
+/* The gyro whose housekeeping id this is, or NULL. */
+static struct stream_gyro *hk_gyro(struct stream *s, uint32_t id)
+{
+    for (size_t i = 0; i < s->ngyros; i++)
+        if (s->g[i].has_hk && s->g[i].hk_id == id)
+            return &s->g[i];
+    return NULL;
+}
+
+/* ANGL_OUT's step from @from to @to counts, taken in -8192..8191 (it wraps at 2^14). */
+static int64_t angle_step(unsigned from, unsigned to)
+{
+    int64_t d = ((int64_t)to - (int64_t)from) & (FRAME_ANGLE_WRAP - 1);
+
+    return d >= (int64_t)FRAME_ANGLE_WRAP / 2 ? d - FRAME_ANGLE_WRAP : d;
+}
+
+static void feed_hk(const struct stream *s, struct stream_gyro *g, uint32_t id, const uint8_t *data,
+                    uint8_t len)
+{
+    struct frame_hk h;
+    int r = frame_hk_decode(id, data, len, &h);
+    unsigned supply, angl;
+
+    if (r) {
+        g->hk_crc_errors += r == -EBADMSG;
+        g->hk_bad_frames += r != -EBADMSG;
+        return;
+    }
+    supply = h.supply_out & 0x0FFFu;
+    angl = h.angl_out & (FRAME_ANGLE_WRAP - 1);
+    if (g->last_seq < 0 || h.seq != (unsigned)g->last_seq || stream_decimates(s))
+        g->hk_unaligned++;
+    if (g->hk_frames == 0) {
+        g->hk_supply_min = g->hk_supply_max = supply;
+        g->hk_sum_first = g->count_sum;
+        g->hk_lost_first = g->lost;
+    } else {
+        g->hk_angl_advance += angle_step(g->hk_angl_last, angl);
+    }
+    g->hk_supply_min = supply < g->hk_supply_min ? supply : g->hk_supply_min;
+    g->hk_supply_max = supply > g->hk_supply_max ? supply : g->hk_supply_max;
+    g->hk_aux = h.aux_adc & 0x0FFFu;
+    g->hk_angl_last = angl;
+    g->hk_sum_last = g->count_sum;
+    g->hk_lost_last = g->lost;
+    g->hk_frames++;
+}
+
+double stream_hk_angle_check(const struct stream_gyro *g, double lsb_dps, double tau0_s,
+                             double *advance_deg, double *integral_deg)
+{
+    double adv = (double)g->hk_angl_advance * FRAME_ANGLE_LSB_DEG;
+    double integral = (double)(g->hk_sum_last - g->hk_sum_first) * lsb_dps * tau0_s;
+
+    if (advance_deg)
+        *advance_deg = adv;
+    if (integral_deg)
+        *integral_deg = integral;
+    if (g->hk_frames < 2 || g->hk_unaligned || g->hk_lost_last != g->hk_lost_first)
+        return NAN;
+    return adv - integral;
+}
+
 int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
                 const struct timespec *ts)
 {
@@ -358,6 +435,10 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         return 0;
     }
     i = stream_gyro_index(s, can_id);
+    if (i < 0 && (g = hk_gyro(s, can_id)) != NULL) {
+        feed_hk(s, g, can_id, data, len);
+        return 0;
+    }
     if (i < 0 && (can_id & CAN_EFF_FLAG))
         return feed_ari(s, can_id, data, len, ts);
     if (i < 0) {

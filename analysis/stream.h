@@ -12,6 +12,7 @@
  *   - the same id with a bad CRC: crc_errors; with a wrong length or invalid fields:
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
+ *   - a raw gyro's housekeeping id (stream_set_housekeeping()): its hk_* counters.
  *   - a J1939 ARI (29-bit id, PGN 61482) from the source address of a gyro set with
  *     stream_set_ari(): a sample of that gyro's axis, in counts of 1/128 deg/s
  *     (j1939_rate_counts(): raw - 32000), whatever the priority. ARI has no sequence
@@ -90,7 +91,24 @@ struct stream_gyro {
     size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
     uint64_t gap_late;             /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
-    int16_t *counts; /* the timeline: GYRO_OUT counts or AVAR_MISSING */
+    int64_t count_sum; /* raw: sum of the GYRO_OUT counts of the samples accepted (clipped
+                          ones included), for the ANGL_OUT check */
+    /* housekeeping frames (stream_set_housekeeping()) */
+    uint32_t hk_id; /* its id (CAN_EFF_FLAG for 29-bit); has_hk says if any */
+    bool has_hk;
+    uint64_t hk_frames;                    /* valid housekeeping frames */
+    uint64_t hk_crc_errors;                /* bad CRC */
+    uint64_t hk_bad_frames;                /* wrong length, reserved bits set */
+    uint64_t hk_unaligned;                 /* frames whose counter is not that of the last raw frame
+                                              (or a decimating host): no angle check across them */
+    unsigned hk_supply_min, hk_supply_max; /* SUPPLY_OUT counts (1.8315 mV) */
+    unsigned hk_aux;                       /* AUX_ADC counts (0.6105 mV) of the last frame */
+    unsigned hk_angl_last;                 /* ANGL_OUT counts (0.03663 deg) of the last frame */
+    int64_t hk_angl_advance; /* ANGL_OUT's advance from the first frame to the last, unwrapped
+                                (each step taken in -8192..8191 counts), counts */
+    int64_t hk_sum_first, hk_sum_last;    /* count_sum at the first and the last frame */
+    uint64_t hk_lost_first, hk_lost_last; /* lost at the first and the last frame */
+    int16_t *counts;                      /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
 };
 
@@ -131,6 +149,27 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
  * already has this source address and axis).
  */
 int stream_set_ari(struct stream *s, size_t i, unsigned axis);
+
+/**
+ * stream_set_housekeeping() - raw gyro @i also sends housekeeping frames (frame.h) on
+ * @id (11-bit, or CAN_EFF_FLAG | 29-bit). Each valid one updates the hk_* counters: supply
+ * min/max, AUX_ADC and ANGL_OUT; its counter must equal the gyro's last raw frame's
+ * (gyro-sim sends it right after that frame), else hk_unaligned counts it.
+ * Return: 0, or -EINVAL (@i out of range, an ARI gyro, a bad id).
+ */
+int stream_set_housekeeping(struct stream *s, size_t i, uint32_t id);
+
+/**
+ * stream_hk_angle_check() - ANGL_OUT against the integral of the received GYRO_OUT
+ * counts, between the first and the last housekeeping frame of @g: *@advance_deg =
+ * hk_angl_advance x 0.03663 deg, *@integral_deg = (hk_sum_last - hk_sum_first) x @lsb_dps x
+ * @tau0_s (the device's internal sample period), both may be NULL.
+ * Return: advance - integral in deg; NaN when not available: fewer than 2 housekeeping
+ * frames, a sample lost between them, or an unaligned frame. ANGL_OUT floors, so an
+ * exact device gives |difference| < 0.03663 deg (one ANGL_OUT LSB).
+ */
+double stream_hk_angle_check(const struct stream_gyro *g, double lsb_dps, double tau0_s,
+                             double *advance_deg, double *integral_deg);
 
 /** stream_free() - release the timelines; the counters stay readable. NULL does nothing. */
 void stream_free(struct stream *s);

@@ -1,5 +1,6 @@
 /*
- * frame.c - encode/decode of the gyrobench CAN frames (see frame.h for the byte tables).
+ * frame.c - encode/decode of the gyrobench CAN frames (see frame.h for the byte tables):
+ * raw mirror, housekeeping, end of run.
  *
  * Every field is moved with explicit shifts and masks, little-endian, so the code does
  * not depend on host byte order, struct padding or bit-field layout. The CRC is
@@ -143,6 +144,41 @@ int frame_end_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct 
     return 0;
 }
 
+int frame_hk_encode(uint32_t can_id, const struct frame_hk *h, uint8_t out[FRAME_DLC])
+{
+    if (!h || !out || !frame_id_valid(can_id))
+        return -EINVAL;
+    if ((h->supply_out & FRAME_TEMP_RSVD) || (h->aux_adc & FRAME_TEMP_RSVD))
+        return -EINVAL;
+
+    put_le16(&out[0], h->supply_out);
+    put_le16(&out[2], h->aux_adc);
+    put_le16(&out[4], h->angl_out);
+    out[6] = h->seq;
+    out[7] = frame_crc(can_id, out);
+    return 0;
+}
+
+int frame_hk_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_hk *h)
+{
+    int rc = frame_check(can_id, data, len);
+    uint16_t supply, aux;
+
+    if (rc)
+        return rc;
+    if (!h)
+        return -EINVAL;
+    supply = get_le16(&data[0]);
+    aux = get_le16(&data[2]);
+    if ((supply & FRAME_TEMP_RSVD) || (aux & FRAME_TEMP_RSVD))
+        return -EPROTO;
+    h->supply_out = supply;
+    h->aux_adc = aux;
+    h->angl_out = get_le16(&data[4]);
+    h->seq = data[6];
+    return 0;
+}
+
 int16_t frame_gyro_counts(uint16_t word)
 {
     int v = (int)(word & FRAME_GYRO_DATA);
@@ -183,6 +219,20 @@ uint16_t frame_gyro_word(int counts, bool nd, bool ea)
 uint16_t frame_temp_word(int counts, bool nd, bool ea)
 {
     return (uint16_t)(clamp_bits(counts, -2048, 2047, FRAME_TEMP_DATA) | flag_bits(nd, ea));
+}
+
+uint16_t frame_u12_word(int counts, bool nd, bool ea)
+{
+    return (uint16_t)(clamp_bits(counts, 0, 4095, FRAME_TEMP_DATA) | flag_bits(nd, ea));
+}
+
+uint16_t frame_angle_word(int64_t counts, bool nd, bool ea)
+{
+    int64_t m = counts % (int64_t)FRAME_ANGLE_WRAP;
+
+    if (m < 0)
+        m += FRAME_ANGLE_WRAP;
+    return (uint16_t)((unsigned)m | flag_bits(nd, ea));
 }
 
 double frame_range_dps(unsigned range_code)

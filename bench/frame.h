@@ -29,6 +29,25 @@
  * The same with id_format = extended, can_id = 0x1F000250 (CRC over 50 02 00 1F first):
  *   1F000250#55BF228014000793
  *
+ * Housekeeping frame, classic CAN, DLC 8, the gyro's id format, id housekeeping_id
+ * (default can_id + 0x10), sent with one read in P (scene.h) right after that read's
+ * raw-mirror frame: the ADIS16250's slow output registers, words verbatim as the device
+ * holds them (bit 15 ND, bit 14 EA as in GYRO_OUT):
+ *
+ *   byte  content
+ *   0-1   SUPPLY_OUT word LE: bits 11..0 supply voltage, 12-bit unsigned, 1.8315 mV/LSB
+ *         (bits 13..12 zero)
+ *   2-3   AUX_ADC word LE: bits 11..0 auxiliary ADC input, 12-bit unsigned, 0.6105 mV/LSB
+ *         (bits 13..12 zero)
+ *   4-5   ANGL_OUT word LE: bits 13..0 integrated angle, 14-bit unsigned, 0.03663 deg/LSB,
+ *         wrapping 16383 -> 0 (600.1 deg a turn of the counter)
+ *   6     sequence counter of the internal sample the words belong to (= byte 6 of the
+ *         raw-mirror frame sent just before it)
+ *   7     CRC-8/SAE-J1850 over the CAN id (2 or 4 bytes LE, above), then bytes 0-6
+ *
+ * Example: 5.0 V (2730 LSB), AUX 0 V, ANGL_OUT 100 LSB (3.663 deg), SEQ 7, id 0x260:
+ *   260#AA8A0080648007FF
+ *
  * End-of-run frame, classic CAN, 11-bit id (default 0x24F), DLC 8, sent by gyro-sim
  * after the last sample so that the analyzer stops by itself:
  *
@@ -82,6 +101,14 @@ struct frame_raw {
     uint8_t seq;        /* sequence counter */
 };
 
+/** One housekeeping frame's fields, words verbatim (ND, EA and data). */
+struct frame_hk {
+    uint16_t supply_out; /* SUPPLY_OUT word: ND, EA, 12-bit data */
+    uint16_t aux_adc;    /* AUX_ADC word: ND, EA, 12-bit data */
+    uint16_t angl_out;   /* ANGL_OUT word: ND, EA, 14-bit data */
+    uint8_t seq;         /* the internal sample's sequence counter */
+};
+
 /** The end-of-run frame's fields. */
 struct frame_end {
     uint8_t ngyros;
@@ -123,6 +150,27 @@ int frame_end_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct 
 
 /** frame_id_valid() - true for an 11-bit id, or FRAME_ID_EXT | a 29-bit id. */
 bool frame_id_valid(uint32_t can_id);
+
+/**
+ * frame_hk_encode() - write a housekeeping payload, CRC included.
+ * Return: 0, or -EINVAL for an id out of range, SUPPLY_OUT or AUX_ADC bits 13..12 set,
+ * or a NULL pointer.
+ */
+int frame_hk_encode(uint32_t can_id, const struct frame_hk *h, uint8_t out[FRAME_DLC]);
+
+/**
+ * frame_hk_decode() - parse a housekeeping payload.
+ * Return: 0; -EMSGSIZE (len != 8); -EBADMSG (CRC, or id out of range); -EPROTO (SUPPLY_OUT
+ * or AUX_ADC bits 13..12 set); -EINVAL (NULL pointer). @h is written only when 0 is
+ * returned.
+ */
+int frame_hk_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_hk *h);
+
+/** frame_u12_word() - a SUPPLY_OUT or AUX_ADC word from counts (0..4095, clamped) and flags. */
+uint16_t frame_u12_word(int counts, bool nd, bool ea);
+
+/** frame_angle_word() - an ANGL_OUT word: @counts modulo 2^14 (wrapping), and flags. */
+uint16_t frame_angle_word(int64_t counts, bool nd, bool ea);
 
 /** frame_gyro_counts() - the 14-bit two's-complement rate of a GYRO_OUT word, in LSB. */
 int16_t frame_gyro_counts(uint16_t word);

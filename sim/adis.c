@@ -52,6 +52,10 @@ struct adis {
     int temp_counts; /* TEMP_OUT data (constant unless the temperature ramps) */
     uint64_t k;      /* samples stepped so far: the index of the next one */
     uint8_t seq;
+    uint8_t supply_status; /* STATUS supply bits of the configured supply */
+    int64_t count_sum;     /* sum of the GYRO_OUT counts output so far (ANGL_OUT) */
+    uint8_t last_seq;      /* counter of the last sample output */
+    bool last_ea;          /* its EA */
 };
 
 /* Pairwise sum of v[0..n-1], n a power of two; exact for n equal values. */
@@ -114,6 +118,10 @@ static bool errors_ok(const struct adis_config *cfg)
         return false;
     if (cfg->has_gyro_scale && cfg->gyro_scale > ADIS_GYRO_SCALE_MAX)
         return false;
+    if (cfg->has_supply && !(cfg->supply_v >= 0.0 && cfg->supply_v <= ADIS_SUPPLY_MAX_V))
+        return false;
+    if (!(cfg->aux_adc_v >= 0.0 && cfg->aux_adc_v <= ADIS_AUX_MAX_V))
+        return false;
     return cfg->gyro_off >= ADIS_GYRO_OFF_MIN && cfg->gyro_off <= ADIS_GYRO_OFF_MAX;
 }
 
@@ -148,6 +156,10 @@ struct adis *adis_create(const struct adis_config *cfg)
     d->lsb = frame_range_lsb(cfg->range_code);
     d->fs_dps = frame_range_dps(cfg->range_code);
     d->temp_counts = temp_counts(cfg->temp_c);
+    if (cfg->has_supply && cfg->supply_v < FRAME_SUPPLY_LOW_V)
+        d->supply_status = FRAME_ST_SUPPLY_LOW;
+    if (cfg->has_supply && cfg->supply_v > FRAME_SUPPLY_HIGH_V)
+        d->supply_status = FRAME_ST_SUPPLY_HIGH;
     return d;
 }
 
@@ -272,8 +284,11 @@ void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
     w = sensor_rate(d, rate_dps);
     y = registers(d, filter_push(d, w));
     counts = adis_quantize(y, d->lsb, d->cfg.sat_counts, &over);
-    out->status = over ? (uint8_t)FRAME_ST_OVER_RANGE : (uint8_t)0;
+    out->status = (uint8_t)((over ? FRAME_ST_OVER_RANGE : 0u) | d->supply_status);
     ea = out->status != 0;
+    d->count_sum += counts;
+    d->last_seq = d->seq;
+    d->last_ea = ea;
     out->gyro_out = frame_gyro_word(counts, true, ea);
     out->temp_out = frame_temp_word(d->temp_counts, true, ea);
     out->range_code = (uint8_t)d->cfg.range_code;
@@ -281,4 +296,46 @@ void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
     out->seq = d->seq;
     d->seq = (uint8_t)(d->seq + 1u);
     d->k++;
+}
+
+/*
+ * ANGL_OUT counts of the sum S of the GYRO_OUT counts: floor(S lsb tau0 / 0.03663). At
+ * +-160 and +-320 deg/s the rate LSB is 1 and 2 angle LSB exactly, so S times that integer
+ * is exact and the only rounding is the one product with tau0 (none at all when tau0 is a
+ * power of two, as 1/256 s); at +-80 (0.01832, not 0.03663 / 2) the ratio is a double.
+ */
+static int64_t angle_counts(const struct adis *d)
+{
+    double units;
+
+    switch (d->cfg.range_code) {
+    case FRAME_RANGE_160:
+        units = (double)d->count_sum;
+        break;
+    case FRAME_RANGE_320:
+        units = (double)(2 * d->count_sum);
+        break;
+    default:
+        units = (double)d->count_sum * (d->lsb / FRAME_ANGLE_LSB_DEG);
+        break;
+    }
+    return (int64_t)floor(units * d->cfg.tau0_s);
+}
+
+static int volt_counts(double v, double lsb)
+{
+    return (int)nearbyint(v / lsb);
+}
+
+int adis_housekeeping(const struct adis *d, bool nd, struct frame_hk *out)
+{
+    double supply = d && d->cfg.has_supply ? d->cfg.supply_v : FRAME_SUPPLY_NOMINAL_V;
+
+    if (!d || !out)
+        return -EINVAL;
+    out->supply_out = frame_u12_word(volt_counts(supply, FRAME_SUPPLY_LSB_V), nd, d->last_ea);
+    out->aux_adc = frame_u12_word(volt_counts(d->cfg.aux_adc_v, FRAME_AUX_LSB_V), nd, d->last_ea);
+    out->angl_out = frame_angle_word(angle_counts(d), nd, d->last_ea);
+    out->seq = d->last_seq;
+    return 0;
 }

@@ -46,7 +46,15 @@
  *      round-to-nearest((T_k - 25) / 0.1453) clamped to -2048..2047, ND set, EA as
  *      GYRO_OUT;
  *   9. the sequence counter counts internal samples: the first frame has 0, wrapping
- *      255 -> 0.
+ *      255 -> 0;
+ *  10. housekeeping registers (adis_housekeeping()): SUPPLY_OUT = round(supply_v /
+ *      1.8315 mV) and AUX_ADC = round(aux_adc_v / 0.6105 mV), constant; a supply below
+ *      4.75 V or above 5.25 V sets STATUS bit 0 or 1 (and so EA) in every sample;
+ *      ANGL_OUT integrates the rate the device outputs: with S the sum of the GYRO_OUT
+ *      counts of the samples output so far (an exact int64), ANGL_OUT = floor(S lsb
+ *      tau0_s / 0.03663 deg) modulo 2^14, scaled once from S (no rounding accumulates;
+ *      see adis.c for the exact cases). Saturated samples enter with their clipped counts,
+ *      as the device's own integrator would see them. tau0_s must be > 0 for an angle.
  * Every optional setting at its neutral value (0, has_gyro_scale false or gyro_scale
  * 0x0800) skips or is exact in its step: the output is bit-identical to a device without it.
  * Rate quantization adds white rate noise of variance lsb^2/12 per sample (effective
@@ -68,10 +76,12 @@
 #define ADIS_GYRO_SCALE_MAX   0x0FFFu
 
 /* Limits of the error model, checked by adis_create() (and by the scene reader). */
-#define ADIS_SCALE_ERROR_MAX  0.5 /* |scale_error| < 50 % */
-#define ADIS_ASYMMETRY_MAX    0.5 /* |asymmetry| < 50 % */
-#define ADIS_NONLINEARITY_MAX 0.1 /* nonlinearity 0..10 % of FS */
-#define ADIS_TEMPCO_MAX       1.0 /* |tempco| < 1 deg/s/degC */
+#define ADIS_SCALE_ERROR_MAX  0.5                         /* |scale_error| < 50 % */
+#define ADIS_ASYMMETRY_MAX    0.5                         /* |asymmetry| < 50 % */
+#define ADIS_NONLINEARITY_MAX 0.1                         /* nonlinearity 0..10 % of FS */
+#define ADIS_TEMPCO_MAX       1.0                         /* |tempco| < 1 deg/s/degC */
+#define ADIS_SUPPLY_MAX_V     (4095 * FRAME_SUPPLY_LSB_V) /* 12-bit SUPPLY_OUT */
+#define ADIS_AUX_MAX_V        (4095 * FRAME_AUX_LSB_V)    /* 12-bit AUX_ADC */
 
 /**
  * Device settings. Fields after temp_c are optional: zero (has_gyro_scale false) is no
@@ -91,6 +101,9 @@ struct adis_config {
     bool has_gyro_scale;       /* false: GYRO_SCALE at its default 0x0800 */
     unsigned gyro_scale;       /* GYRO_SCALE register, 0..0x0FFF (when has_gyro_scale) */
     int gyro_off;              /* GYRO_OFF register, -2048..2047 LSB (0.018315 deg/s) */
+    bool has_supply;           /* false: the nominal 5.0 V (no supply STATUS bit) */
+    double supply_v;           /* supply voltage, 0..ADIS_SUPPLY_MAX_V (when has_supply) */
+    double aux_adc_v;          /* AUX_ADC input, 0..ADIS_AUX_MAX_V */
 };
 
 struct adis;
@@ -101,7 +114,8 @@ struct adis;
  * sat_counts not 1..8191, filter_m > 7, temp_c not finite; a non-finite optional value;
  * temp_slope_c_per_s not 0 without a finite tau0_s > 0, tau0_s < 0; |scale_error| or
  * |asymmetry| >= 0.5, nonlinearity not 0..0.1, |tempco_dps_per_c| >= 1, gyro_scale >
- * 0x0FFF, gyro_off not -2048..2047) or ENOMEM.
+ * 0x0FFF, gyro_off not -2048..2047, supply_v or aux_adc_v outside its 12-bit register)
+ * or ENOMEM.
  */
 struct adis *adis_create(const struct adis_config *cfg);
 
@@ -116,6 +130,13 @@ double adis_lsb(const struct adis *d);
  * error), the frame fields out (caller-owned; all six fields written). NULL does nothing.
  */
 void adis_step(struct adis *d, double rate_dps, struct frame_raw *out);
+
+/**
+ * adis_housekeeping() - the housekeeping registers after the last adis_step() (step 10):
+ * SUPPLY_OUT, AUX_ADC, ANGL_OUT with ND = @nd and EA of that sample, and its sequence
+ * counter. Return: 0, or -EINVAL for a NULL pointer.
+ */
+int adis_housekeeping(const struct adis *d, bool nd, struct frame_hk *out);
 
 /**
  * adis_filter_rate() - steps 0-1 of adis_step() (the error model and the SENS_AVG filter)

@@ -271,7 +271,7 @@ static FILE *open_truth(const char *path)
 static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
                struct pacing *pc, FILE *truth)
 {
-    struct simrun_frame fr[SCENE_MAX_GYROS];
+    struct simrun_frame fr[SIMRUN_FRAMES_MAX];
     struct frame_raw raw[SCENE_MAX_GYROS];
     size_t nfr = 0;
     int err = 0;

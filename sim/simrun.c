@@ -29,6 +29,7 @@ struct simrun {
     const struct scene *sc;
     uint64_t index; /* internal samples stepped */
     uint64_t reads; /* host reads made (frames per gyro) */
+    bool fresh;     /* the last read returned a new internal sample */
     bool truth;
     struct simrun_gyro g[SCENE_MAX_GYROS];
     size_t nari; /* J1939 ARI messages (scene_ari_messages()) */
@@ -84,6 +85,9 @@ static int gyro_init(struct simrun_gyro *g, const struct scene *sc, unsigned i, 
         .has_gyro_scale = true,
         .gyro_scale = sg->gyro_scale,
         .gyro_off = sg->gyro_off,
+        .has_supply = true,
+        .supply_v = sg->supply_v,
+        .aux_adc_v = sg->aux_adc_v,
     };
 
     memcpy(np.coef, sg->coef, sizeof np.coef);
@@ -189,6 +193,7 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
         return -ENODATA;
     uint64_t k = readout_sample(sc->rate_hz, read_hz, r->reads);
     bool fresh = r->index <= k;
+    r->fresh = fresh;
     while (r->index <= k)
         sample_step(r);
     for (size_t i = 0; i < sc->ngyros; i++) {
@@ -263,6 +268,27 @@ static void ari_frame(const struct simrun *r, const struct scene_ari *m,
     (void)j1939_ari_encode(&a, fr->data); /* rates finite, FOMs 0..2: cannot fail */
 }
 
+/* The read just made is one of gyro @g's housekeeping reads 0, P, 2P, ... (scene.h). */
+static bool hk_due(const struct simrun *r, const struct scene_gyro *g)
+{
+    uint64_t p = scene_housekeeping_period(r->sc, g);
+
+    return p && (r->reads - 1) % p == 0;
+}
+
+/* Gyro @i's housekeeping frame after the read just made. */
+static void hk_frame(const struct simrun *r, size_t i, struct simrun_frame *fr)
+{
+    const struct scene_gyro *g = &r->sc->gyro[i];
+    uint32_t id = scene_gyro_housekeeping_id(g);
+    struct frame_hk h;
+
+    (void)adis_housekeeping(r->g[i].dev, r->fresh, &h);
+    *fr =
+        (struct simrun_frame){.id = id & ~FRAME_ID_EXT, .extended = g->extended, .len = FRAME_DLC};
+    (void)frame_hk_encode(id, &h, fr->data); /* valid id, 12-bit words: cannot fail */
+}
+
 int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
                        struct frame_raw *raw_out)
 {
@@ -280,6 +306,8 @@ int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
             .id = r->sc->gyro[i].can_id, .extended = r->sc->gyro[i].extended, .len = FRAME_DLC};
         memcpy(fr[*n].data, out[i], FRAME_DLC);
         (*n)++;
+        if (hk_due(r, &r->sc->gyro[i]))
+            hk_frame(r, i, &fr[(*n)++]);
     }
     for (size_t k = 0; k < r->nari; k++)
         ari_frame(r, &r->ari[k], raw, &fr[(*n)++]);

@@ -65,7 +65,8 @@ int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 /** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 
-#define SIMRUN_FRAME_MAX 64 /* payload bytes of the longest frame a run sends */
+#define SIMRUN_FRAME_MAX  64                    /* payload bytes of the longest frame a run sends */
+#define SIMRUN_FRAMES_MAX (2 * SCENE_MAX_GYROS) /* frames of one read, at most */
 
 /** One frame to send. */
 struct simrun_frame {
@@ -77,8 +78,10 @@ struct simrun_frame {
 
 /**
  * simrun_step_frames() - simrun_step() (@raw, SCENE_MAX_GYROS long or NULL, gets the
- * device fields), then the read's frames in @fr (SCENE_MAX_GYROS long; *@n of them): one raw-mirror
- * frame per format = raw gyro (gyro order), then one J1939 ARI per source address
+ * device fields), then the read's frames in @fr (SIMRUN_FRAMES_MAX long; *@n of them): one
+ * raw-mirror frame per format = raw gyro (gyro order), each followed by its housekeeping frame
+ * (frame.h) when the read is one of its housekeeping reads (scene.h: reads 0, P, 2P, ...;
+ * ND as the raw frame's), then one J1939 ARI per source address
  * (scene_ari_messages() order). ARI content per axis: the rate GYRO_OUT counts x LSB in deg/s,
  * re-quantized by the encoder to 1/128 deg/s; FOM 2 when the sample is over range (STATUS bit 4;
  * the encoder also sends 2 beyond +-250 deg/s), 1 when EA is set for another reason (any other

@@ -772,6 +772,102 @@ static void test_adis_filter_rate(void **state)
     adis_destroy(d2);
 }
 
+/*
+ * ANGL_OUT = floor(S lsb tau0 / 0.03663) mod 2^14, S the sum of the output counts: exact
+ * integers at +-160 (rate LSB = angle LSB) and +-320 (2 angle LSB) with tau0 = 1/256 s, both
+ * signs, through several wraps; within one angle LSB of S lsb tau0 at +-80.
+ */
+static void test_housekeeping_angle(void **state)
+{
+    static const struct {
+        unsigned range;
+        double dps;
+        int64_t per; /* angle LSB per count */
+    } cases[] = {
+        {FRAME_RANGE_160, 10.0, 1}, {FRAME_RANGE_320, 10.0, 2}, {FRAME_RANGE_320, -7.3, 2}};
+    struct frame_raw f;
+    struct frame_hk h;
+    (void)state;
+
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        struct adis_config cfg = base_config(cases[c].range, 0, SAT);
+        cfg.tau0_s = 1.0 / 256.0;
+        struct adis *d = make_cfg(&cfg);
+        int64_t sum = 0;
+        for (int64_t k = 0; k < 40000; k++) { /* 273 x 40000 / 256 = 42656 LSB: 2 wraps */
+            adis_step(d, cases[c].dps, &f);
+            sum += frame_gyro_counts(f.gyro_out);
+            assert_int_equal(adis_housekeeping(d, true, &h), 0);
+            int64_t want = sum * cases[c].per;
+            want = (want >= 0 ? want / 256 : -((-want + 255) / 256)) & 0x3FFF; /* floor */
+            assert_int_equal(h.angl_out, FRAME_WORD_ND | want);
+            assert_int_equal(h.seq, f.seq);
+        }
+        adis_destroy(d);
+    }
+    struct adis_config cfg = base_config(FRAME_RANGE_80, 0, SAT);
+    cfg.tau0_s = 0.01;
+    struct adis *d = make_cfg(&cfg);
+    int64_t sum = 0;
+    for (int k = 0; k < 1000; k++) { /* 5 deg/s for 10 s: 50 deg, no wrap */
+        adis_step(d, 5.0, &f);
+        sum += frame_gyro_counts(f.gyro_out);
+        adis_housekeeping(d, false, &h);
+        double angle = (double)sum * 0.01832 * 0.01;
+        assert_false(h.angl_out & FRAME_WORD_ND);
+        assert_true(h.angl_out * FRAME_ANGLE_LSB_DEG <= angle + 1e-9);
+        assert_true(angle - h.angl_out * FRAME_ANGLE_LSB_DEG < FRAME_ANGLE_LSB_DEG);
+    }
+    adis_destroy(d);
+}
+
+/* SUPPLY_OUT and AUX_ADC counts, the supply STATUS bits (and EA) in every sample. */
+static void test_housekeeping_supply(void **state)
+{
+    static const struct {
+        bool has;
+        double v;
+        uint8_t status;
+        unsigned counts;
+    } cases[] = {{false, 0.0, 0, 2730},
+                 {true, 5.0, 0, 2730},
+                 {true, 4.75, 0, 2594},
+                 {true, 4.7, FRAME_ST_SUPPLY_LOW, 2566},
+                 {true, 5.3, FRAME_ST_SUPPLY_HIGH, 2894},
+                 {true, 0.0, FRAME_ST_SUPPLY_LOW, 0}};
+    struct frame_raw f;
+    struct frame_hk h;
+    (void)state;
+
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        struct adis_config cfg = base_config(FRAME_RANGE_320, 0, SAT);
+        cfg.has_supply = cases[c].has;
+        cfg.supply_v = cases[c].v;
+        cfg.aux_adc_v = 1.2;
+        struct adis *d = make_cfg(&cfg);
+        for (int k = 0; k < 3; k++) {
+            adis_step(d, 0.0, &f);
+            assert_int_equal(f.status, cases[c].status);
+            assert_int_equal((f.gyro_out & FRAME_WORD_EA) != 0, cases[c].status != 0);
+            adis_housekeeping(d, true, &h);
+            assert_int_equal(h.supply_out & 0x0FFF, cases[c].counts);
+            assert_int_equal(h.aux_adc & 0x0FFF, 1966); /* 1.2 V / 0.6105 mV = 1965.6 */
+            assert_int_equal((h.supply_out & FRAME_WORD_EA) != 0, cases[c].status != 0);
+        }
+        adis_destroy(d);
+    }
+    struct adis_config cfg = base_config(FRAME_RANGE_320, 0, SAT);
+    cfg.has_supply = true;
+    cfg.supply_v = 7.6;
+    assert_null(adis_create(&cfg));
+    cfg.supply_v = 5.0;
+    cfg.aux_adc_v = 2.6;
+    assert_null(adis_create(&cfg));
+    cfg.aux_adc_v = -0.1;
+    assert_null(adis_create(&cfg));
+    assert_int_equal(adis_housekeeping(NULL, true, &h), -EINVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -797,6 +893,8 @@ int main(void)
         cmocka_unit_test(test_gyro_off),
         cmocka_unit_test(test_tempco_ramp),
         cmocka_unit_test(test_create_rejects_error_model),
+        cmocka_unit_test(test_housekeeping_angle),
+        cmocka_unit_test(test_housekeeping_supply),
     };
 
     gsl_set_error_handler_off();

@@ -331,6 +331,52 @@ static void test_frame_extended_id(void **state)
     assert_false(frame_id_valid(0x40000000u));
 }
 
+/* The housekeeping frame: frame.h's example, round trip, CRC over the id, checks. */
+static void test_frame_housekeeping(void **state)
+{
+    static const uint8_t ex[FRAME_DLC] = {0xAA, 0x8A, 0x00, 0x80, 0x64, 0x80, 0x07, 0xFF};
+    struct frame_hk h = {
+        .supply_out = frame_u12_word(2730, true, false),
+        .aux_adc = frame_u12_word(0, true, false),
+        .angl_out = frame_angle_word(100, true, false),
+        .seq = 7,
+    };
+    struct frame_hk o;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(frame_hk_encode(0x260, &h, b), 0);
+    assert_memory_equal(b, ex, FRAME_DLC);
+    assert_int_equal(frame_hk_decode(0x260, ex, FRAME_DLC, &o), 0);
+    assert_int_equal(o.supply_out, 0x8AAA);
+    assert_int_equal(o.aux_adc, 0x8000);
+    assert_int_equal(o.angl_out, 0x8064);
+    assert_int_equal(o.seq, 7);
+    assert_int_equal(frame_hk_decode(0x261, ex, FRAME_DLC, &o), -EBADMSG);
+    assert_int_equal(frame_hk_decode(FRAME_ID_EXT | 0x260, ex, FRAME_DLC, &o), -EBADMSG);
+    assert_int_equal(frame_hk_decode(0x260, ex, 7, &o), -EMSGSIZE);
+    for (unsigned i = 0; i < 8 * FRAME_DLC; i++) {
+        memcpy(b, ex, FRAME_DLC);
+        b[i / 8] ^= (uint8_t)(1u << (i % 8));
+        assert_int_equal(frame_hk_decode(0x260, b, FRAME_DLC, &o), -EBADMSG);
+    }
+    /* wrapping and clamping */
+    assert_int_equal(frame_angle_word(16384, false, false), 0);
+    assert_int_equal(frame_angle_word(-1, false, false), 16383);
+    assert_int_equal(frame_angle_word(-16385, false, true), FRAME_WORD_EA | 16383);
+    assert_int_equal(frame_u12_word(5000, false, false), 4095);
+    assert_int_equal(frame_u12_word(-3, false, false), 0);
+    /* reserved bits 13..12 of the 12-bit words */
+    h.aux_adc |= 0x1000;
+    assert_int_equal(frame_hk_encode(0x260, &h, b), -EINVAL);
+    memcpy(b, ex, FRAME_DLC);
+    b[1] |= 0x20;
+    recrc(0x260, b);
+    assert_int_equal(frame_hk_decode(0x260, b, FRAME_DLC, &o), -EPROTO);
+    assert_int_equal(frame_hk_encode(0x800, &h, b), -EINVAL);
+    assert_int_equal(frame_hk_decode(0x260, ex, FRAME_DLC, NULL), -EINVAL);
+}
+
 static void test_frame_encode_rejects_bad_input(void **state)
 {
     struct frame_raw f = example_fields();
@@ -429,6 +475,7 @@ int main(void)
         cmocka_unit_test(test_frame_bad_range_code_is_eproto),
         cmocka_unit_test(test_frame_reserved_bits_are_eproto),
         cmocka_unit_test(test_frame_extended_id),
+        cmocka_unit_test(test_frame_housekeeping),
         cmocka_unit_test(test_frame_encode_rejects_bad_input),
         cmocka_unit_test(test_frame_end_round_trip),
         cmocka_unit_test(test_frame_end_type_checked),

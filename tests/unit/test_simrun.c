@@ -464,10 +464,68 @@ static void test_simrun_ari_matches_device(void **state)
     simrun_destroy(b);
 }
 
+/*
+ * id_format = extended and housekeeping: the raw frame on its 29-bit id (4-byte CRC), the
+ * housekeeping frame right after it on reads 0, P, 2P, ... with the sample's counter, the
+ * supply bit of a low supply, and ANGL_OUT = floor(S / 256) (+-160, 100 Hz is no power of
+ * two: checked within one LSB) of the counts S sent so far.
+ */
+static void test_simrun_extended_and_housekeeping(void **state)
+{
+    struct scene sc;
+    struct simrun_frame fr[SIMRUN_FRAMES_MAX];
+    size_t n = 0;
+    int64_t sum[2] = {0, 0};
+    unsigned hk[2] = {0, 0};
+    (void)state;
+
+    parse(HDR "[gyro X]\nid_format = extended\ncan_id = 0x1F000250\nhousekeeping = 1 Hz\n"
+              "range = 160 deg/s\nN = 0.5 deg/sqrt(s)\nprofile = constant 20 deg/s\n"
+              "[gyro Y]\nhousekeeping = 25 Hz\nhousekeeping_id = 0x300\nsupply = 4.5 V\n"
+              "[gyro Z]\n",
+          &sc);
+    struct simrun *r = create(&sc, 3);
+    for (uint64_t k = 0; k < sc.reads; k++) {
+        assert_int_equal(simrun_step_frames(r, fr, &n, NULL), 0);
+        size_t j = 0;
+        for (size_t i = 0; i < 3; i++) {
+            struct frame_raw f;
+            uint32_t id = scene_gyro_id(&sc.gyro[i]);
+            assert_int_equal(fr[j].id | (fr[j].extended ? FRAME_ID_EXT : 0u), id);
+            assert_int_equal(frame_raw_decode(id, fr[j].data, fr[j].len, &f), 0);
+            assert_int_equal(f.status, i == 1 ? FRAME_ST_SUPPLY_LOW : 0);
+            j++;
+            if (i == 2)
+                continue;
+            sum[i] += frame_gyro_counts(f.gyro_out);
+            if (k % (i == 0 ? 100 : 4) != 0)
+                continue;
+            struct frame_hk h;
+            uint32_t hid = scene_gyro_housekeeping_id(&sc.gyro[i]);
+            assert_int_equal(hid, i == 0 ? FRAME_ID_EXT | 0x1F000260u : 0x300u);
+            assert_int_equal(fr[j].id | (fr[j].extended ? FRAME_ID_EXT : 0u), hid);
+            assert_int_equal(frame_hk_decode(hid, fr[j].data, fr[j].len, &h), 0);
+            assert_int_equal(h.seq, f.seq);
+            assert_int_equal(h.supply_out & 0x0FFF, i == 1 ? 2457 : 2730); /* 4.5, 5.0 V */
+            if (i == 0) { /* S x 0.03663 x 0.01 / 0.03663 = S / 100, floored, mod 2^14 */
+                double want = floor((double)sum[0] / 100.0);
+                assert_true(fabs((h.angl_out & 0x3FFF) - fmod(want, 16384.0)) <= 1.0);
+            }
+            hk[i]++;
+            j++;
+        }
+        assert_int_equal(n, j);
+    }
+    assert_int_equal(hk[0], 50);   /* 50 s at 1 Hz */
+    assert_int_equal(hk[1], 1250); /* 50 s at 25 Hz */
+    simrun_destroy(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_simrun_same_seed_identical),
+        cmocka_unit_test(test_simrun_extended_and_housekeeping),
         cmocka_unit_test(test_simrun_frames_carry_own_id_crc),
         cmocka_unit_test(test_simrun_seq_counts_and_wraps),
         cmocka_unit_test(test_simrun_enodata_after_samples),

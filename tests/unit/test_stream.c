@@ -498,6 +498,75 @@ static void test_stream_extended_raw_id(void **state)
     stream_free(&s);
 }
 
+/* A housekeeping frame for gyro GX's sample @seq with ANGL_OUT @angl and SUPPLY_OUT @supply. */
+static void feed_hk(struct stream *s, unsigned angl, unsigned supply, uint8_t seq)
+{
+    struct frame_hk h = {.supply_out = frame_u12_word((int)supply, true, false),
+                         .aux_adc = frame_u12_word(100, true, false),
+                         .angl_out = frame_angle_word(angl, true, false),
+                         .seq = seq};
+    uint8_t b[FRAME_DLC];
+
+    assert_int_equal(frame_hk_encode(0x260, &h, b), 0);
+    assert_int_equal(stream_feed(s, 0x260, b, FRAME_DLC, NULL), 0);
+}
+
+/*
+ * Housekeeping: supply min/max, the wrapped ANGL_OUT advance against the sum of the counts
+ * received between the first and the last frame; n/a after a loss or a misaligned frame.
+ */
+static void test_stream_housekeeping(void **state)
+{
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+    double adv, integ;
+
+    (void)state;
+    assert_int_equal(stream_init(&s, ids2, 2, END, 100), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 0, 0x260), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 2, 0x261), -EINVAL);
+    assert_int_equal(stream_set_housekeeping(&s, 1, 0x800), -EINVAL);
+    feed_sample(&s, GX, 1000, 0);
+    feed_hk(&s, 16000, 2730, 0);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 1.0, 1.0, NULL, NULL))); /* 1 frame */
+    feed_sample(&s, GX, 300, 1);
+    feed_sample(&s, GX, 200, 2);
+    feed_hk(&s, 116, 2600, 2); /* 16000 + 500 wraps to 116 */
+    assert_int_equal(s.g[0].hk_frames, 2);
+    assert_int_equal(s.g[0].hk_angl_advance, 500);
+    assert_int_equal(s.g[0].hk_supply_min, 2600);
+    assert_int_equal(s.g[0].hk_supply_max, 2730);
+    assert_int_equal(s.g[0].hk_aux, 100);
+    assert_int_equal(s.g[0].hk_angl_last, 116);
+    /* counts after the first frame: 500; at lsb x tau0 = 0.03663 deg the same angle */
+    double d = stream_hk_angle_check(&s.g[0], 0.07326, 0.5, &adv, &integ);
+    assert_abs(adv, 500 * 0.03663, 1e-9);
+    assert_abs(integ, 500 * 0.03663, 1e-9);
+    assert_abs(d, 0.0, 1e-9);
+    /* a CRC error and a bad length are counted, not used */
+    memset(b, 0, sizeof b);
+    assert_int_equal(stream_feed(&s, 0x260, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(stream_feed(&s, 0x260, b, 5, NULL), 0);
+    assert_int_equal(s.g[0].hk_crc_errors, 1);
+    assert_int_equal(s.g[0].hk_bad_frames, 1);
+    assert_int_equal(s.foreign, 0);
+    /* a lost sample between the frames: n/a */
+    feed_sample(&s, GX, 10, 4);
+    feed_hk(&s, 126, 2730, 4);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 0.07326, 0.5, NULL, NULL)));
+    stream_free(&s);
+    /* a frame whose counter is not the last sample's: unaligned, n/a */
+    assert_int_equal(stream_init(&s, ids2, 2, END, 100), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 0, 0x260), 0);
+    feed_sample(&s, GX, 1, 0);
+    feed_hk(&s, 0, 2730, 0);
+    feed_sample(&s, GX, 1, 1);
+    feed_hk(&s, 0, 2730, 0);
+    assert_int_equal(s.g[0].hk_unaligned, 1);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 0.07326, 0.5, NULL, NULL)));
+    stream_free(&s);
+}
+
 static void test_stream_init_rejects(void **state)
 {
     struct stream s;
@@ -1050,6 +1119,7 @@ int main(void)
         cmocka_unit_test(test_stream_max_samples_bounds_timeline),
         cmocka_unit_test(test_stream_init_rejects),
         cmocka_unit_test(test_stream_extended_raw_id),
+        cmocka_unit_test(test_stream_housekeeping),
         cmocka_unit_test(test_stream_complete),
         cmocka_unit_test(test_stream_values_exact),
         cmocka_unit_test(test_stream_property_random_drops),
