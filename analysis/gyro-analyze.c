@@ -22,6 +22,7 @@
 #include "cansock.h"
 #include "canif.h"
 #include "capture.h"
+#include "decode.h"
 #include "input.h"
 #include "junit.h"
 #include "plot.h"
@@ -44,10 +45,11 @@ static void on_signal(int sig)
 
 struct config {
     const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
-    const char *typical; /* --typical FILE.ini[:GYRO] | none; NULL: the ADIS16250's */
-    int json_stdout;     /* --json */
-    const char *file;    /* --csv or --raw */
-    const char *gyro;    /* --gyro: the scene gyro a file record is compared with */
+    const char *decode_out; /* --decode-out: the log's frames as DBC signals (decode.h) */
+    const char *typical;    /* --typical FILE.ini[:GYRO] | none; NULL: the ADIS16250's */
+    int json_stdout;        /* --json */
+    const char *file;       /* --csv or --raw */
+    const char *gyro;       /* --gyro: the scene gyro a file record is compared with */
     struct input_options in;
     double rate_hz;
     int raw; /* --raw given: --format is required */
@@ -84,6 +86,8 @@ static void usage(FILE *f)
             "      --vib-hz HZ        V's known frequency for --terms with V\n"
             "  -r, --report FILE      write the JSON report there\n"
             "      --avar-out FILE    write the Allan-variance curves as CSV\n"
+            "      --decode-out FILE  with --log: each frame of the scene as DBC-named signals,\n"
+            "                         one line per frame (analysis/decode.h), for DBC checks\n"
             "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
             "      --json             the JSON report on stdout instead of the table\n"
             "      --filter M         characterization: the part ran SENS_AVG M (2^M taps)\n"
@@ -196,7 +200,8 @@ enum {
     OPT_JSON,
     OPT_VIB_HZ,
     OPT_SPEED,
-    OPT_FAST
+    OPT_FAST,
+    OPT_DECODE_OUT
 };
 
 static int parse_terms(const char *s, unsigned *mask)
@@ -331,6 +336,9 @@ static int parse_opt(int c, const char *arg, struct config *cf)
     case OPT_AVAR_OUT:
         cf->avar_out = arg;
         return 0;
+    case OPT_DECODE_OUT:
+        cf->decode_out = arg;
+        return 0;
     case OPT_JUNIT:
         cf->junit = arg;
         return 0;
@@ -386,6 +394,10 @@ static int check_args(const struct config *cf, int extra)
         fprintf(stderr, "gyro-analyze: --terms with V needs --vib-hz HZ (its known frequency)\n");
         return -EINVAL;
     }
+    if (cf->decode_out && !cf->log) {
+        fprintf(stderr, "gyro-analyze: --decode-out needs --log\n");
+        return -EINVAL;
+    }
     if (cf->file && cf->scene_path && !cf->gyro) {
         fprintf(stderr, "gyro-analyze: with --scene, a --csv/--raw record needs --gyro NAME\n");
         return -EINVAL;
@@ -430,6 +442,7 @@ static int parse_args(int argc, char **argv, struct config *cf)
                                          {"vib-hz", required_argument, 0, OPT_VIB_HZ},
                                          {"speed", required_argument, 0, OPT_SPEED},
                                          {"fast", no_argument, 0, OPT_FAST},
+                                         {"decode-out", required_argument, 0, OPT_DECODE_OUT},
                                          {"version", no_argument, 0, OPT_VERSION},
                                          {0, 0, 0, 0}};
     int c;
@@ -686,6 +699,22 @@ static int analyze_file(struct config *cf, const struct scene *sc)
     return r;
 }
 
+/* --decode-out: the log's frames as DBC signals. Return: 0, or -1 after a message. */
+static int write_decode(const struct config *cf, const struct scene *sc)
+{
+    char err[512] = "";
+    FILE *in = fopen(cf->log, "r"), *out = in ? fopen(cf->decode_out, "w") : NULL;
+    int rc = in && out ? decode_log(sc, in, cf->log, out, err, sizeof err) : -errno;
+
+    if (out && fclose(out) && !rc)
+        rc = -EIO;
+    if (in)
+        fclose(in);
+    if (rc)
+        fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-rc));
+    return rc ? -1 : 0;
+}
+
 /* A stream of CAN frames, live or from a log. */
 static int analyze_bus(struct config *cf, const struct scene *sc)
 {
@@ -698,6 +727,8 @@ static int analyze_bus(struct config *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: cannot set up the stream\n", cf->scene_path);
         return 2;
     }
+    if (cf->decode_out && write_decode(cf, sc))
+        return 3;
     status =
         cf->iface ? capture_live(cf, &st, scene_record_len(sc), &drops, &ctrl) : read_log(cf, &st);
     if (status == SOURCE_UNREADABLE)

@@ -3,7 +3,8 @@
 #
 #   scripts/deps.sh build   compiler, pkg-config and the libraries
 #   scripts/deps.sh demo    build + what vcan-setup needs (iproute2, kmod, user-mode-linux)
-#   scripts/deps.sh test    demo + cmocka, can-utils, python3, xmllint, gnuplot, clang
+#   scripts/deps.sh test    demo + cmocka, can-utils, python3 (with python3-can and
+#                           python3-canmatrix: the DBC tests), xmllint, gnuplot, clang
 #                           (integration tests, JUnit validation, plots, libFuzzer)
 #
 # As root, missing packages are installed with apt-get (after one 'apt-get update').
@@ -12,7 +13,7 @@ set -eu
 
 build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
-test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 libxml2-utils gnuplot-nox clang"
+test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 python3-can python3-canmatrix libxml2-utils gnuplot-nox clang"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;

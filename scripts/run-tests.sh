@@ -71,6 +71,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script cli tests/integration/test_cli.sh
   run_script reports tests/integration/test_reports.sh
   run_script characterize tests/integration/test_characterize.sh
+  run_script dbc tests/integration/test_dbc.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
   echo "== vcan-setup"
@@ -83,6 +84,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
+  echo "== the DBC in python3-can and canmatrix over vcan"
+  run_script dbc-vcan ./vcan-setup --auto vcan0 -- tests/integration/test_dbc_vcan.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
   run_script busrate ./vcan-setup --auto --bitrate 250k vcan0 -- tests/integration/test_busrate.sh
 fi
