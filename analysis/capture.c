@@ -28,7 +28,8 @@ static int64_t now_ms(void)
 static int feed_batch(struct stream *st, const struct cansock_frame *fr, int n)
 {
     for (int i = 0; i < n; i++) {
-        int err = stream_feed(st, fr[i].can_id, fr[i].data, fr[i].len, &fr[i].ts);
+        int err = (fr[i].fd ? stream_feed_fd : stream_feed)(st, fr[i].can_id, fr[i].data, fr[i].len,
+                                                            &fr[i].ts);
         if (err)
             return err;
     }

@@ -56,10 +56,17 @@ static void flags(struct out *o, const char *prefix, uint16_t word)
         (word & FRAME_WORD_ND) != 0);
 }
 
-static void raw_signals(struct out *o, const struct frame_raw *f, uint8_t crc)
+static void status_bits(struct out *o, uint8_t status)
 {
     static const char *const st[8] = {"SUPPLY_LOW", "SUPPLY_HIGH",    "FLASH_FAIL", "SPI_FAIL",
                                       "OVER_RANGE", "SELF_TEST_FAIL", "ALARM1",     "ALARM2"};
+
+    for (unsigned b = 0; b < 8; b++)
+        sig(o, st[b], ((unsigned)status >> b) & 1u);
+}
+
+static void raw_signals(struct out *o, const struct frame_raw *f, uint8_t crc)
+{
     char rate[24];
     int16_t c = frame_gyro_counts(f->gyro_out), t = frame_temp_counts(f->temp_out);
 
@@ -71,12 +78,40 @@ static void raw_signals(struct out *o, const struct frame_raw *f, uint8_t crc)
     sig(o, "TEMP", t);
     flags(o, "TEMP", f->temp_out);
     sig(o, "FILTER_M", f->filter_m);
-    for (unsigned b = 0; b < 8; b++)
-        sig(o, st[b], (f->status >> b) & 1u);
+    status_bits(o, f->status);
     sig(o, "SEQ", f->seq);
     sig(o, "CRC", crc);
     phys(o, rate, c * frame_range_lsb(f->range_code));
     phys(o, "TEMP", FRAME_TEMP_ZERO_C + t * FRAME_TEMP_LSB_C);
+}
+
+/* A batch frame: BATCH_RATE_<k>_<range>, BATCH_EA_<k>, BATCH_ND_<k> for k = 1..count. */
+static void batch_signals(struct out *o, const struct frame_batch *b, uint8_t crc)
+{
+    double lsb = frame_range_lsb(b->range_code);
+    char name[40];
+
+    sig(o, "BATCH_SEQ", b->seq);
+    sig(o, "BATCH_COUNT", b->count);
+    sig(o, "RANGE_CODE", b->range_code);
+    sig(o, "FILTER_M", b->filter_m);
+    status_bits(o, b->status);
+    for (unsigned k = 1; k <= b->count; k++) {
+        uint16_t w = b->gyro_out[k - 1];
+        snprintf(name, sizeof name, "BATCH_RATE_%u_%.0f", k, frame_range_dps(b->range_code));
+        sig(o, name, frame_gyro_counts(w));
+        put(o, " BATCH_EA_%u=%d BATCH_ND_%u=%d", k, (w & FRAME_WORD_EA) != 0, k,
+            (w & FRAME_WORD_ND) != 0);
+    }
+    sig(o, "TEMP", frame_temp_counts(b->temp_out));
+    flags(o, "TEMP", b->temp_out);
+    sig(o, "OVER_MASK", b->over_mask);
+    sig(o, "BATCH_CRC", crc);
+    for (unsigned k = 1; k <= b->count; k++) {
+        snprintf(name, sizeof name, "BATCH_RATE_%u_%.0f", k, frame_range_dps(b->range_code));
+        phys(o, name, frame_gyro_counts(b->gyro_out[k - 1]) * lsb);
+    }
+    phys(o, "TEMP", FRAME_TEMP_ZERO_C + frame_temp_counts(b->temp_out) * FRAME_TEMP_LSB_C);
 }
 
 static void hk_signals(struct out *o, const struct frame_hk *h, uint8_t crc)
@@ -112,7 +147,7 @@ static void ari_signals(struct out *o, const uint8_t *data)
     phys(o, "LATENCY", data[7] * J1939_LATENCY_LSB_MS);
 }
 
-/* The kind of frame @id is in @sc: "raw", "hk", "end", "ari", or NULL. */
+/* The kind of frame @id is in @sc: "raw", "hk", "end", "ari", "fd-batch", or NULL. */
 static const char *kind_of(const struct scene *sc, uint32_t id)
 {
     if (id == sc->end_id)
@@ -120,7 +155,9 @@ static const char *kind_of(const struct scene *sc, uint32_t id)
     for (size_t i = 0; i < sc->ngyros; i++) {
         const struct scene_gyro *g = &sc->gyro[i];
         if (scene_gyro_id(g) == id)
-            return g->format == SCENE_FMT_J1939 ? "ari" : "raw";
+            return g->format == SCENE_FMT_J1939      ? "ari"
+                   : g->format == SCENE_FMT_FD_BATCH ? "fd-batch"
+                                                     : "raw";
         if (g->format == SCENE_FMT_RAW && g->has_housekeeping &&
             scene_gyro_housekeeping_id(g) == id)
             return "hk";
@@ -145,7 +182,11 @@ int decode_frame(const struct scene *sc, uint32_t can_id, const uint8_t *data, u
         put(&o, "%08X %s", (unsigned)(can_id & ~FRAME_ID_EXT), kind);
     else
         put(&o, "%03X %s", (unsigned)can_id, kind);
-    if (kind[0] == 'r') {
+    if (kind[0] == 'f') {
+        struct frame_batch b;
+        if ((rc = frame_batch_decode(can_id, data, len, &b)) == 0)
+            batch_signals(&o, &b, data[len - 1]);
+    } else if (kind[0] == 'r') {
         struct frame_raw f;
         if ((rc = frame_raw_decode(can_id, data, len, &f)) == 0)
             raw_signals(&o, &f, data[7]);
@@ -189,7 +230,7 @@ int decode_log(const struct scene *sc, FILE *in, const char *name, FILE *out, ch
             rc = -EINVAL;
             break;
         }
-        if (r == 1 || f.kind != CANLOG_DATA)
+        if (r == 1 || (f.kind != CANLOG_DATA && f.kind != CANLOG_FD))
             continue;
         uint32_t id = f.can_id | (f.extended ? FRAME_ID_EXT : 0u);
         if (decode_frame(sc, id, f.data, f.len, buf, sizeof buf) == 1 &&

@@ -23,6 +23,10 @@
  *         ANGL_ND, HK_SEQ, HK_CRC
  *   end   END_TYPE, END_NGYROS, END_SAMPLES, END_CRC
  *   ari   PITCH_RATE, ROLL_RATE, YAW_RATE, PITCH_FOM, ROLL_FOM, YAW_FOM, LATENCY
+ *   fd-batch  BATCH_SEQ, BATCH_COUNT, RANGE_CODE, FILTER_M, the 8 STATUS bits as for raw,
+ *         per sample k = 1..count BATCH_RATE_<k>_80|160|320, BATCH_EA_<k>, BATCH_ND_<k>,
+ *         then TEMP, TEMP_EA, TEMP_ND, OVER_MASK, BATCH_CRC (the DBC's GYRO_X_FD8 is the
+ *         batch = 8 case)
  */
 #ifndef GB_DECODE_H
 #define GB_DECODE_H
@@ -47,8 +51,8 @@ int decode_frame(const struct scene *sc, uint32_t can_id, const uint8_t *data, u
 
 /**
  * decode_log() - every frame of a candump -L log @in (named @name in messages) through
- * decode_frame(), one line each (with '\n') to @out; lines that are not frames, FD
- * frames and frames of other ids are skipped.
+ * decode_frame(), one line each (with '\n') to @out; lines that are not frames and
+ * frames of other ids are skipped (CAN FD frames are decoded: fd-batch).
  * Return: 0; -EINVAL a malformed line (@err says "NAME:LINE: why"); -EIO a write failed.
  */
 int decode_log(const struct scene *sc, FILE *in, const char *name, FILE *out, char *err,

@@ -551,6 +551,8 @@ static int open_stream(const struct config *cf, const struct scene *sc, struct s
     for (size_t i = 0; i < sc->ngyros && !err; i++)
         if (sc->gyro[i].format == SCENE_FMT_J1939)
             err = stream_set_ari(st, i, sc->gyro[i].j1939_axis);
+        else if (sc->gyro[i].format == SCENE_FMT_FD_BATCH)
+            err = stream_set_batch(st, i);
         else if (sc->gyro[i].has_housekeeping)
             err = stream_set_housekeeping(st, i, scene_gyro_housekeeping_id(&sc->gyro[i]));
     st->seq_starts_at_zero = true;

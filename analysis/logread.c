@@ -36,12 +36,11 @@ static int feed_line(const char *line, struct stream *st, struct logread_stats *
     if (r < 0)
         return r;
     ls->frames++;
+    struct timespec ts = {.tv_sec = (time_t)f.sec, .tv_nsec = (long)f.nsec};
     if (f.kind == CANLOG_FD) {
         ls->fd_frames++;
-        st->foreign++;
-        return 0;
+        return stream_feed_fd(st, socket_id(&f), f.data, f.len, &ts);
     }
-    struct timespec ts = {.tv_sec = (time_t)f.sec, .tv_nsec = (long)f.nsec};
     return stream_feed(st, socket_id(&f), f.data, f.len, &ts);
 }
 

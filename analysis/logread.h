@@ -3,8 +3,9 @@
  *
  * Lines are parsed by canlog.h; comment, blank and DROPCOUNT lines are skipped and
  * counted; error and remote frames go to the stream's counters; CAN FD frames are counted
- * as foreign (the raw-mirror format is classic CAN). A malformed line stops the read with
- * a message naming the file and line; what was read before it stays in the stream.
+ * (fd_frames) and fed through stream_feed_fd() (fd-batch gyros; others are foreign). A malformed
+ * line stops the read with a message naming the file and line; what was read before it stays in the
+ * stream.
  */
 #ifndef GB_LOGREAD_H
 #define GB_LOGREAD_H

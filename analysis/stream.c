@@ -339,6 +339,44 @@ static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t
     }
 }
 
+int stream_set_batch(struct stream *s, size_t i)
+{
+    if (!s || i >= s->ngyros || s->g[i].ari)
+        return -EINVAL;
+    s->g[i].batch = true;
+    return 0;
+}
+
+/* A CAN FD batch frame of gyro @g: its samples through feed_sample(), oldest first. */
+static int feed_batch(struct stream *s, struct stream_gyro *g, uint32_t id, const uint8_t *data,
+                      uint8_t len)
+{
+    struct frame_batch b;
+    int r = frame_batch_decode(id, data, len, &b);
+
+    if (r == -EBADMSG)
+        g->crc_errors++;
+    else if (r < 0)
+        g->bad_frames++;
+    if (r < 0)
+        return 0;
+    g->batch_frames++;
+    for (unsigned j = 0; j < b.count && !r; j++) {
+        bool over = (b.over_mask >> j) & 1u;
+        struct frame_raw f = {
+            .gyro_out = b.gyro_out[j],
+            .temp_out = b.temp_out,
+            .range_code = b.range_code,
+            .filter_m = b.filter_m,
+            .status =
+                (uint8_t)((b.status & ~FRAME_ST_OVER_RANGE) | (over ? FRAME_ST_OVER_RANGE : 0)),
+            .seq = (uint8_t)(b.seq + j),
+        };
+        r = feed_sample(s, g, &f);
+    }
+    return r;
+}
+
 int stream_set_housekeeping(struct stream *s, size_t i, uint32_t id)
 {
     bool eff = (id & CAN_EFF_FLAG) != 0;
@@ -446,6 +484,14 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         return 0;
     }
     g = &s->g[i];
+    if (g->batch) {
+        if (ts) {
+            if (g->frames == 0)
+                g->first_ts = *ts;
+            g->last_ts = *ts;
+        }
+        return feed_batch(s, g, can_id, data, len);
+    }
     r = frame_raw_decode(can_id, data, len, &f);
     if (r == -EBADMSG) {
         g->crc_errors++;
@@ -461,6 +507,18 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         g->last_ts = *ts;
     }
     return feed_sample(s, g, &f);
+}
+
+int stream_feed_fd(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                   const struct timespec *ts)
+{
+    int i = (can_id & (CAN_ERR_FLAG | CAN_RTR_FLAG)) ? -1 : stream_gyro_index(s, can_id);
+
+    if (i < 0 || !s->g[i].batch) {
+        s->foreign++; /* only fd-batch gyros send CAN FD frames */
+        return 0;
+    }
+    return stream_feed(s, can_id, data, len, ts);
 }
 
 /*

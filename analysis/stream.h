@@ -82,6 +82,8 @@ struct stream_gyro {
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
     bool ari;                      /* a J1939 ARI axis (stream_set_ari()) */
+    bool batch;                    /* CAN FD batch frames (stream_set_batch()) */
+    uint64_t batch_frames;         /* batch: valid CAN FD frames (frames counts samples) */
     unsigned ari_axis;             /* J1939_PITCH/ROLL/YAW */
     unsigned fom_seen;             /* ARI: OR of 1 << FOM of the samples */
     uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
@@ -151,6 +153,16 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
 int stream_set_ari(struct stream *s, size_t i, unsigned axis);
 
 /**
+ * stream_set_batch() - raw gyro @i sends CAN FD batch frames (format = fd-batch,
+ * frame.h) on its id: each valid frame's k samples go on the timeline as k raw frames
+ * with counters seq, seq + 1, ... (the same gap, duplicate and over-range rules; frames
+ * counts samples, batch_frames the CAN FD frames); a bad CRC is one crc_error, a bad
+ * length or field one bad_frame (k samples' positions unknown until the next frame).
+ * Return: 0, or -EINVAL (@i out of range, an ARI gyro).
+ */
+int stream_set_batch(struct stream *s, size_t i);
+
+/**
  * stream_set_housekeeping() - raw gyro @i also sends housekeeping frames (frame.h) on
  * @id (11-bit, or CAN_EFF_FLAG | 29-bit). Each valid one updates the hk_* counters: supply
  * min/max, AUX_ADC and ANGL_OUT; its counter must equal the gyro's last raw frame's
@@ -183,6 +195,14 @@ void stream_free(struct stream *s);
  */
 int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
                 const struct timespec *ts);
+
+/**
+ * stream_feed_fd() - classify one CAN FD frame: on an fd-batch gyro's id (stream_set_batch())
+ * as stream_feed(); any other is foreign (the other formats are classic CAN).
+ * Return: as stream_feed().
+ */
+int stream_feed_fd(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                   const struct timespec *ts);
 
 /**
  * stream_finish() - at the end of the stream: settle the ARI gyros' receive-time gaps

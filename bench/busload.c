@@ -3,6 +3,7 @@
  */
 #include "busload.h"
 
+#include "frame.h"
 #include "scene.h"
 #include "units.h"
 
@@ -104,6 +105,12 @@ static double load_of(double bits, double rate, double bitrate)
     return rate * bits / bitrate;
 }
 
+/* The scene's CAN FD data-phase bit rate (a scene made by hand may leave it 0). */
+static double fd_data_bps(const struct scene *sc)
+{
+    return sc->fd_data_bitrate_bps > 0.0 ? sc->fd_data_bitrate_bps : 2e6;
+}
+
 /*
  * The frames of one read period: raw-mirror frames (11- or 29-bit id), J1939 ARI
  * (29-bit), and each housekeeping frame's share 1 / P (one every P reads, scene.h).
@@ -116,9 +123,18 @@ static void period_frames(const struct scene *sc, struct busload_result *r)
 
     r->frames_per_period = nari;
     r->hk_frames_per_period = 0.0;
+    r->fd_frames_per_period = 0.0;
     for (size_t i = 0; i < sc->ngyros; i++) {
         const struct scene_gyro *g = &sc->gyro[i];
         double fb = (double)busload_frame_bits(BUSLOAD_FRAME_BYTES, g->extended, true);
+        if (g->format == SCENE_FMT_FD_BATCH) {
+            double share = 1.0 / (double)g->batch;
+            unsigned nom = 0, dat = 0;
+            (void)busload_fd_frame_bits(frame_batch_len(g->batch), g->extended, true, &nom, &dat);
+            r->fd_frames_per_period += share;
+            bits += share * ((double)nom + (double)dat * sc->bitrate_bps / fd_data_bps(sc));
+            continue;
+        }
         if (g->format != SCENE_FMT_RAW)
             continue;
         r->frames_per_period++;
@@ -166,7 +182,8 @@ int busload_scene(const struct scene *sc, double bitrate, struct busload_result 
     r.rate_hz = frame_hz;
     r.frame_bits = busload_frame_bits(BUSLOAD_FRAME_BYTES, false, true);
     period_frames(sc, &r);
-    r.frames_per_s = ((double)r.frames_per_period + r.hk_frames_per_period) * r.rate_hz;
+    r.frames_per_s =
+        ((double)r.frames_per_period + r.hk_frames_per_period + r.fd_frames_per_period) * r.rate_hz;
     r.bits_per_s = r.period_bits * r.rate_hz;
     r.load = load_of(r.period_bits, r.rate_hz, bitrate);
     r.fits = r.load <= BUSLOAD_LIMIT;

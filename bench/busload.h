@@ -99,10 +99,14 @@ struct busload_result {
                                     ARI message (source address) */
     double hk_frames_per_period; /* housekeeping frames per read period: 1 / P per gyro
                                     with housekeeping (one every P reads, scene.h) */
+    double fd_frames_per_period; /* CAN FD batch frames per read period: 1 / batch per
+                                    fd-batch gyro */
     double period_bits;          /* their worst-case bits: 135 per raw or housekeeping frame with an
-                                    11-bit id, 160 with a 29-bit id (ARI, id_format = extended) */
-    double frames_per_s;         /* (frames_per_period + hk_frames_per_period) * rate_hz (the
-                                    end-of-run frame left out) */
+                                    11-bit id, 160 with a 29-bit id (ARI, id_format = extended); a
+                                    CAN FD batch frame counts nominal_bits + data_bits x bitrate /
+                                    fd_data_bitrate (its duration in nominal bits), 1 / batch of it */
+    double frames_per_s;         /* (frames_per_period + hk_ and fd_frames_per_period) * rate_hz
+                                    (the end-of-run frame left out) */
     double bits_per_s;           /* period_bits * rate_hz */
     double load;                 /* bits_per_s / bitrate_bps: the worst-case load fraction */
     bool fits;                   /* load <= BUSLOAD_LIMIT */
@@ -121,7 +125,9 @@ struct busload_result {
  * every raw-format gyro sends one 8-byte raw-mirror frame (11-bit id: 135 bits worst
  * case, 29-bit with id_format = extended: 160) per host read (per sample period when the
  * scene has no read_rate) and, with housekeeping, one 8-byte housekeeping frame (same id
- * format) every P reads; every J1939 source address one 8-byte ARI (29-bit id, 160).
+ * format) every P reads; every J1939 source address one 8-byte ARI (29-bit id, 160);
+ * every fd-batch gyro one CAN FD frame of frame_batch_len(batch) bytes with BRS every
+ * batch reads, its data phase at the scene's fd_data_bitrate (busload_fd_frame_bits()).
  * Return: 0, or -EINVAL (NULL pointer, or @bitrate not finite and > 0; @res untouched).
  */
 int busload_scene(const struct scene *sc, double bitrate, struct busload_result *res);

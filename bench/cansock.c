@@ -4,9 +4,9 @@
  * Receive: recvmmsg() fetches a batch per system call (a system call costs ~35 us in the
  * user-mode kernel, so batching is what keeps a capture loss-free at high rates); each
  * message carries an SCM_TIMESTAMPNS control message when timestamps are on.
- * Send: write() of one struct can_frame; ENOBUFS (a full qdisc, a real bus at capacity)
- * and EAGAIN are waited out with poll(POLLOUT) and retried, never dropped.
- * Drops: SO_MEMINFO's SK_MEMINFO_DROPS reads the kernel's per-socket drop counter at any
+ * Send: write() of one struct can_frame (or canfd_frame for more than 8 bytes); ENOBUFS (a full
+ * qdisc, a real bus at capacity) and EAGAIN are waited out with poll(POLLOUT) and retried, never
+ * dropped. Drops: SO_MEMINFO's SK_MEMINFO_DROPS reads the kernel's per-socket drop counter at any
  * time (SO_RXQ_OVFL only reports through the next queued frame).
  */
 #include "cansock.h"
@@ -58,6 +58,9 @@ int cansock_open(const char *ifname, int rcvbuf, bool timestamps)
         goto fail;
     if (timestamps && setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) < 0)
         goto fail_errno;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one) < 0 &&
+        errno != ENOPROTOOPT)
+        goto fail_errno;
     if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0)
         goto fail_errno;
     return fd;
@@ -95,7 +98,7 @@ static int wait_fd(int fd, short events, int timeout_ms)
 
 int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_ms, unsigned *odd)
 {
-    struct can_frame cf[CANSOCK_BATCH];
+    struct canfd_frame cf[CANSOCK_BATCH];
     struct iovec iov[CANSOCK_BATCH];
     struct mmsghdr mm[CANSOCK_BATCH];
     char ctl[CANSOCK_BATCH][CMSG_SPACE(sizeof(struct timespec)) + 64];
@@ -121,15 +124,18 @@ int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_m
            test): CAN_RAW never delivers one. */
         if (mm[i].msg_len == 0)
             return got ? got : -ECONNRESET;
-        if (mm[i].msg_len != sizeof(struct can_frame) || (mm[i].msg_hdr.msg_flags & MSG_TRUNC) ||
-            cf[i].len > 8) {
+        bool is_fd = mm[i].msg_len == CANFD_MTU;
+        if ((mm[i].msg_len != CAN_MTU && !is_fd) || (mm[i].msg_hdr.msg_flags & MSG_TRUNC) ||
+            cf[i].len > (is_fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN)) {
             if (odd)
                 (*odd)++;
             continue;
         }
         out[got].can_id = cf[i].can_id;
         out[got].len = cf[i].len;
-        memcpy(out[got].data, cf[i].data, 8);
+        out[got].fd = is_fd;
+        out[got].fd_flags = is_fd ? cf[i].flags : 0;
+        memcpy(out[got].data, cf[i].data, is_fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN);
         msg_timestamp(&mm[i].msg_hdr, &out[got].ts);
         got++;
     }
@@ -139,18 +145,21 @@ int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_m
 int cansock_send(int fd, uint32_t can_id, const uint8_t *data, uint8_t len, int timeout_ms,
                  uint64_t *retries)
 {
-    struct can_frame cf;
+    struct canfd_frame cf; /* a struct can_frame is its first CAN_MTU bytes */
+    size_t size = len > CAN_MAX_DLEN ? CANFD_MTU : CAN_MTU;
 
-    if (len > 8 || (len && !data))
+    if (len > CANFD_MAX_DLEN || (len && !data))
         return -EINVAL;
     memset(&cf, 0, sizeof cf);
     cf.can_id = can_id;
     cf.len = len;
+    if (len > CAN_MAX_DLEN)
+        cf.flags = CANFD_BRS;
     if (len)
         memcpy(cf.data, data, len);
     for (;;) {
-        ssize_t w = write(fd, &cf, sizeof cf);
-        if (w == (ssize_t)sizeof cf)
+        ssize_t w = write(fd, &cf, size);
+        if (w == (ssize_t)size)
             return 0;
         if (w >= 0)
             return -EIO;

@@ -17,16 +17,20 @@
 
 #define CANSOCK_BATCH 64 /* frames per recvmmsg call */
 
-/** A received classic CAN frame. */
+/** A received frame, classic or CAN FD. */
 struct cansock_frame {
-    uint32_t can_id; /* struct can_frame.can_id verbatim: flags EFF/RTR/ERR included */
-    uint8_t len;
-    uint8_t data[8];
+    uint32_t can_id;  /* struct can_frame.can_id verbatim: flags EFF/RTR/ERR included */
+    uint8_t len;      /* 0..8, or 0..64 for a CAN FD frame */
+    bool fd;          /* a CAN FD frame (struct canfd_frame) */
+    uint8_t fd_flags; /* its flags (CANFD_BRS, CANFD_ESI) */
+    uint8_t data[64];
     struct timespec ts; /* kernel receive time (CLOCK_REALTIME), 0 if none */
 };
 
 /**
- * cansock_open() - a CAN_RAW socket bound to @ifname.
+ * cansock_open() - a CAN_RAW socket bound to @ifname, with CAN_RAW_FD_FRAMES on (classic
+ * and CAN FD frames both arrive; on a kernel without CAN FD the option's ENOPROTOOPT is
+ * ignored and only classic frames come).
  * @rcvbuf: receive buffer bytes wanted (0 = the kernel default); SO_RCVBUFFORCE is tried
  * first (needs CAP_NET_ADMIN), then SO_RCVBUF.
  * @timestamps: ask for kernel receive times (SO_TIMESTAMPNS).
@@ -38,12 +42,15 @@ int cansock_open(const char *ifname, int rcvbuf, bool timestamps);
  * cansock_recv_batch() - receive up to @max frames (<= CANSOCK_BATCH) waiting at most
  * @timeout_ms (-1 forever) for the first.
  * Return: frames received (0 on timeout), or -EINTR, -ENETDOWN, -errno. Frames whose
- * size is not a classic frame's are counted in *@odd (may be NULL) and skipped.
+ * size is neither a classic frame's (CAN_MTU) nor a CAN FD frame's (CANFD_MTU) are
+ * counted in *@odd (may be NULL) and skipped.
  */
 int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_ms, unsigned *odd);
 
 /**
- * cansock_send() - send one classic frame; on ENOBUFS or EAGAIN wait for the socket to
+ * cansock_send() - send one frame: classic for @len <= 8, CAN FD with BRS (struct
+ * canfd_frame, CANFD_MTU) for 9..64 bytes (an interface with mtu 16 refuses it: -EINVAL);
+ * on ENOBUFS or EAGAIN wait for the socket to
  * become writable (poll, at most @timeout_ms per wait) and retry, so no frame is lost.
  * @retries: incremented per ENOBUFS/EAGAIN seen (may be NULL).
  * Return: 0, or -ETIMEDOUT, -ENETDOWN, -errno.

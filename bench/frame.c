@@ -15,6 +15,7 @@
 
 #include <errno.h>
 #include <stddef.h>
+#include <string.h>
 
 #define FRAME_GYRO_DATA  0x3FFFu
 #define FRAME_TEMP_DATA  0x0FFFu
@@ -30,16 +31,22 @@ bool frame_id_valid(uint32_t can_id)
                                    : can_id <= FRAME_SFF_MAX;
 }
 
-/* CRC over the id (2 bytes LE, or 4 for a 29-bit id) and payload bytes 0..6. */
-static uint8_t frame_crc(uint32_t can_id, const uint8_t *data)
+/* CRC over the id (2 bytes LE, or 4 for a 29-bit id) and payload bytes 0..n-1. */
+static uint8_t frame_crc_n(uint32_t can_id, const uint8_t *data, unsigned n)
 {
     uint32_t v = can_id & ~FRAME_ID_EXT;
     uint8_t id[4] = {(uint8_t)(v & 0xFFu), (uint8_t)((v >> 8) & 0xFFu),
                      (uint8_t)((v >> 16) & 0xFFu), (uint8_t)(v >> 24)};
     uint8_t reg = crc8_j1850_update(0xFFu, id, (can_id & FRAME_ID_EXT) ? 4 : 2);
 
-    reg = crc8_j1850_update(reg, data, FRAME_DLC - 1);
+    reg = crc8_j1850_update(reg, data, n);
     return (uint8_t)(reg ^ 0xFFu);
+}
+
+/* The classic frames' CRC: bytes 0..6. */
+static uint8_t frame_crc(uint32_t can_id, const uint8_t *data)
+{
+    return frame_crc_n(can_id, data, FRAME_DLC - 1);
 }
 
 static void put_le16(uint8_t *p, uint16_t v)
@@ -176,6 +183,76 @@ int frame_hk_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct f
     h->aux_adc = aux;
     h->angl_out = get_le16(&data[4]);
     h->seq = data[6];
+    return 0;
+}
+
+unsigned frame_batch_len(unsigned count)
+{
+    static const unsigned fd_len[] = {8, 12, 16, 20, 24, 32, 48, 64};
+    unsigned need = 7 + 2 * count + (count + 7) / 8;
+
+    if (count == 0 || count > FRAME_BATCH_MAX)
+        return 0;
+    for (size_t i = 0; i < sizeof fd_len / sizeof fd_len[0]; i++)
+        if (fd_len[i] >= need)
+            return fd_len[i];
+    return 0;
+}
+
+int frame_batch_encode(uint32_t can_id, const struct frame_batch *b, uint8_t *out)
+{
+    unsigned k = b ? b->count : 0, len = frame_batch_len(k), p = 4;
+
+    if (!b || !out || !frame_id_valid(can_id) || len == 0)
+        return -EINVAL;
+    if (!range_code_valid(b->range_code) || b->filter_m > FRAME_M_MASK ||
+        (b->temp_out & FRAME_TEMP_RSVD) || (k < 32 && (b->over_mask >> k)))
+        return -EINVAL;
+    memset(out, 0, len);
+    out[0] = b->seq;
+    out[1] = (uint8_t)k;
+    out[2] = (uint8_t)(b->range_code | (b->filter_m << FRAME_M_SHIFT));
+    out[3] = b->status;
+    for (unsigned j = 0; j < k; j++, p += 2)
+        put_le16(&out[p], b->gyro_out[j]);
+    put_le16(&out[p], b->temp_out);
+    p += 2;
+    for (unsigned j = 0; j < (k + 7) / 8; j++)
+        out[p + j] = (uint8_t)(b->over_mask >> (8 * j));
+    out[len - 1] = frame_crc_n(can_id, out, len - 1);
+    return (int)len;
+}
+
+int frame_batch_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_batch *b)
+{
+    unsigned k, p, mbytes;
+    uint32_t mask = 0;
+
+    if (!data || !b)
+        return -EINVAL;
+    if (len < 2 || (k = data[1]) == 0 || k > FRAME_BATCH_MAX || len != frame_batch_len(k))
+        return -EMSGSIZE;
+    if (!frame_id_valid(can_id) || frame_crc_n(can_id, data, len - 1) != data[len - 1])
+        return -EBADMSG;
+    p = 4 + 2 * k;
+    mbytes = (k + 7) / 8;
+    for (unsigned j = 0; j < mbytes; j++)
+        mask |= (uint32_t)data[p + 2 + j] << (8 * j);
+    for (unsigned j = p + 2 + mbytes; j < len - 1; j++)
+        if (data[j])
+            return -EPROTO;
+    if (!range_code_valid(data[2] & FRAME_RANGE_MASK) || (data[2] & FRAME_B4_RSVD) ||
+        (get_le16(&data[p]) & FRAME_TEMP_RSVD) || (mask >> k))
+        return -EPROTO;
+    b->seq = data[0];
+    b->count = (uint8_t)k;
+    b->range_code = (uint8_t)(data[2] & FRAME_RANGE_MASK);
+    b->filter_m = (uint8_t)((data[2] >> FRAME_M_SHIFT) & FRAME_M_MASK);
+    b->status = data[3];
+    for (unsigned j = 0; j < k; j++)
+        b->gyro_out[j] = get_le16(&data[4 + 2 * j]);
+    b->temp_out = get_le16(&data[p]);
+    b->over_mask = mask;
     return 0;
 }
 

@@ -48,6 +48,26 @@
  * Example: 5.0 V (2730 LSB), AUX 0 V, ANGL_OUT 100 LSB (3.663 deg), SEQ 7, id 0x260:
  *   260#AA8A0080648007FF
  *
+ * CAN FD batch frame (format = fd-batch, batch = N): N consecutive internal samples of
+ * one gyro in one CAN FD frame (sent with BRS), on the gyro's can_id (11- or 29-bit), one
+ * frame per N reads (the last one of a run may carry fewer, k <= N):
+ *
+ *   byte        content
+ *   0           sequence counter of the first sample (+1 per sample after it, mod 256)
+ *   1           k, the samples in this frame (1..N)
+ *   2           bits 0-2 range code, bits 3-5 filter M, bits 6-7 reserved (0)
+ *   3           STATUS bits OR-ed over the k samples (byte 5 of the raw frame)
+ *   4..3+2k     k GYRO_OUT words verbatim, LE, oldest first (ND, EA per sample)
+ *   4+2k..5+2k  TEMP_OUT word of the last sample, LE
+ *   6+2k..      over-range mask, ceil(k/8) bytes: bit j of byte j/8 = sample j over range
+ *   then        zero padding up to the last byte of the frame
+ *   last        CRC-8/SAE-J1850 over the CAN id (2 or 4 bytes LE), then every byte
+ *               before it (padding included)
+ * The frame length is the smallest valid CAN FD length (8, 12, 16, 20, 24, 32, 48, 64)
+ * that holds 7 + 2k + ceil(k/8) bytes: k <= 26 (k = 26: 63 bytes in a 64-byte frame). A
+ * sample's STATUS is the batch's without over-range, plus over-range from the mask.
+ * Example k = 8: 7 + 16 + 1 = 24 bytes exactly (the DBC's GYRO_X_FD8, 0x280).
+ *
  * End-of-run frame, classic CAN, 11-bit id (default 0x24F), DLC 8, sent by gyro-sim
  * after the last sample so that the analyzer stops by itself:
  *
@@ -109,6 +129,21 @@ struct frame_hk {
     uint8_t seq;         /* the internal sample's sequence counter */
 };
 
+#define FRAME_BATCH_MAX 26 /* samples in one CAN FD batch frame */
+#define FRAME_FD_MAX    64 /* CAN FD payload bytes */
+
+/** A CAN FD batch frame's fields. */
+struct frame_batch {
+    uint8_t seq;        /* the first sample's counter */
+    uint8_t count;      /* k, 1..FRAME_BATCH_MAX */
+    uint8_t range_code; /* 1, 2 or 4 */
+    uint8_t filter_m;   /* 0..7 */
+    uint8_t status;     /* STATUS OR-ed over the samples */
+    uint16_t gyro_out[FRAME_BATCH_MAX];
+    uint16_t temp_out;  /* the last sample's */
+    uint32_t over_mask; /* bit j: sample j over range */
+};
+
 /** The end-of-run frame's fields. */
 struct frame_end {
     uint8_t ngyros;
@@ -165,6 +200,28 @@ int frame_hk_encode(uint32_t can_id, const struct frame_hk *h, uint8_t out[FRAME
  * returned.
  */
 int frame_hk_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_hk *h);
+
+/**
+ * frame_batch_len() - the CAN FD length of a batch frame of @count samples (above); 0 for
+ * @count 0 or above FRAME_BATCH_MAX.
+ */
+unsigned frame_batch_len(unsigned count);
+
+/**
+ * frame_batch_encode() - write a batch payload of frame_batch_len(b->count) bytes into
+ * @out (FRAME_FD_MAX long), CRC included. Return: the length, or -EINVAL (id out of range,
+ * count 0 or > FRAME_BATCH_MAX, range code not 1/2/4, filter_m > 7, TEMP_OUT bits 13..12
+ * set, mask bits beyond count, NULL pointer).
+ */
+int frame_batch_encode(uint32_t can_id, const struct frame_batch *b, uint8_t *out);
+
+/**
+ * frame_batch_decode() - parse a batch payload.
+ * Return: 0; -EMSGSIZE (@len is not frame_batch_len() of byte 1, or byte 1 is 0 or above
+ * FRAME_BATCH_MAX); -EBADMSG (CRC, or id out of range); -EPROTO (range code, reserved
+ * bits, TEMP_OUT bits 13..12, mask bits beyond k, padding not zero); -EINVAL (NULL).
+ */
+int frame_batch_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_batch *b);
 
 /** frame_u12_word() - a SUPPLY_OUT or AUX_ADC word from counts (0..4095, clamped) and flags. */
 uint16_t frame_u12_word(int counts, bool nd, bool ea);

@@ -36,35 +36,37 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SCENE_FILE_MAX     (1024L * 1024L) /* scene_load() rejects larger files */
-#define SECTION_TEXT_MAX   49              /* inih keeps at most 49 bytes of a section name */
-#define DEFAULT_SAT_COUNTS 4368
-#define MAX_SAT_COUNTS     8191
-#define DEFAULT_TEMP_C     25.0
-#define DEFAULT_SEED       1u
-#define MAX_CAN_ID         0x7FFu
-#define MAX_RATE_HZ        8192.0
-#define MIN_SAMPLES        16.0
-#define MAX_SAMPLES        1e9
-#define MAX_SMPL_PRD       0xFFu
-#define MAX_FILTER_M       7u
-#define SMPL_PRD_TB_BIT    0x80u
-#define SMPL_PRD_NS_MASK   0x7Fu
-#define TB_FAST_S          1.953e-3 /* SMPL_PRD time base, bit 7 = 0 */
-#define TB_SLOW_S          60.54e-3 /* SMPL_PRD time base, bit 7 = 1 */
-#define DEFAULT_BITRATE    500e3
-#define MIN_BITRATE        10e3
-#define MAX_BITRATE        1e6
-#define GYRO_OFF_MIN       (-2048) /* GYRO_OFF: 12-bit two's complement (sim/adis.h) */
-#define GYRO_OFF_MAX       2047
-#define GYRO_SCALE_DEFAULT 0x0800u /* GYRO_SCALE: x1.0 */
-#define GYRO_SCALE_MAX     0x0FFFu /* 12-bit unsigned */
-#define SCALE_ERROR_MAX    0.5     /* |scale_error| < 50 % */
-#define ASYMMETRY_MAX      0.5     /* |asymmetry| < 50 % */
-#define NONLINEARITY_MAX   0.1     /* 0..10 %FS */
-#define TEMPCO_MAX         1.0     /* |tempco| < 1 deg/s/degC */
-#define J1939_DEFAULT_SA   0x80u
-#define ERR_UNIT_MAX       24 /* longest normalised unit text read by error_units */
+#define SCENE_FILE_MAX          (1024L * 1024L) /* scene_load() rejects larger files */
+#define SECTION_TEXT_MAX        49              /* inih keeps at most 49 bytes of a section name */
+#define DEFAULT_SAT_COUNTS      4368
+#define MAX_SAT_COUNTS          8191
+#define DEFAULT_TEMP_C          25.0
+#define DEFAULT_SEED            1u
+#define MAX_CAN_ID              0x7FFu
+#define DEFAULT_FD_DATA_BITRATE 2e6
+#define MAX_FD_DATA_BITRATE     8e6
+#define MAX_RATE_HZ             8192.0
+#define MIN_SAMPLES             16.0
+#define MAX_SAMPLES             1e9
+#define MAX_SMPL_PRD            0xFFu
+#define MAX_FILTER_M            7u
+#define SMPL_PRD_TB_BIT         0x80u
+#define SMPL_PRD_NS_MASK        0x7Fu
+#define TB_FAST_S               1.953e-3 /* SMPL_PRD time base, bit 7 = 0 */
+#define TB_SLOW_S               60.54e-3 /* SMPL_PRD time base, bit 7 = 1 */
+#define DEFAULT_BITRATE         500e3
+#define MIN_BITRATE             10e3
+#define MAX_BITRATE             1e6
+#define GYRO_OFF_MIN            (-2048) /* GYRO_OFF: 12-bit two's complement (sim/adis.h) */
+#define GYRO_OFF_MAX            2047
+#define GYRO_SCALE_DEFAULT      0x0800u /* GYRO_SCALE: x1.0 */
+#define GYRO_SCALE_MAX          0x0FFFu /* 12-bit unsigned */
+#define SCALE_ERROR_MAX         0.5     /* |scale_error| < 50 % */
+#define ASYMMETRY_MAX           0.5     /* |asymmetry| < 50 % */
+#define NONLINEARITY_MAX        0.1     /* 0..10 %FS */
+#define TEMPCO_MAX              1.0     /* |tempco| < 1 deg/s/degC */
+#define J1939_DEFAULT_SA        0x80u
+#define ERR_UNIT_MAX            24 /* longest normalised unit text read by error_units */
 
 enum section_kind { SECT_NONE, SECT_SCENE, SECT_GYRO };
 
@@ -77,6 +79,7 @@ enum scene_key {
     SK_END_ID,
     SK_BITRATE,
     SK_READ_RATE,
+    SK_FD_DATA_BITRATE,
     SK_COUNT
 };
 
@@ -112,6 +115,7 @@ enum gyro_key {
     GK_HOUSEKEEPING_ID,
     GK_SUPPLY,
     GK_AUX_ADC,
+    GK_BATCH,
     GK_COUNT
 };
 
@@ -709,8 +713,10 @@ static int gk_format(struct parse_state *st, const struct key_def *k, const char
         st->g->format = SCENE_FMT_RAW;
     else if (strcmp(value, "j1939") == 0)
         st->g->format = SCENE_FMT_J1939;
+    else if (strcmp(value, "fd-batch") == 0)
+        st->g->format = SCENE_FMT_FD_BATCH;
     else
-        return fail(st, "%s = '%.40s': want raw or j1939", k->name, value);
+        return fail(st, "%s = '%.40s': want raw, j1939 or fd-batch", k->name, value);
     return 0;
 }
 
@@ -792,6 +798,34 @@ static int gk_voltage(struct parse_state *st, const struct key_def *k, const cha
     return 0;
 }
 
+/* fd_data_bitrate: the CAN FD data-phase bit rate (BRS), for the bus budget. */
+static int sk_fd_data_bitrate(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    double bps;
+
+    if (get_quantity(st, k, value, UNIT_BITRATE, &bps))
+        return -EINVAL;
+    if (!(bps >= MIN_BITRATE && bps <= MAX_FD_DATA_BITRATE))
+        return fail(st, "%s = '%.40s': want 10 kbit/s..%g Mbit/s", k->name, value,
+                    MAX_FD_DATA_BITRATE / 1e6);
+    st->sc->fd_data_bitrate_bps = bps;
+    return 0;
+}
+
+/* batch: samples per CAN FD batch frame (frame.h). */
+static int gk_batch(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    unsigned long long v = 0;
+
+    if (get_uint(st, k, value, FRAME_BATCH_MAX, &v))
+        return -EINVAL;
+    if (v == 0)
+        return fail(st, "%s = '%.40s': want 1..%d samples per frame", k->name, value,
+                    FRAME_BATCH_MAX);
+    st->g->batch = (unsigned)v;
+    return 0;
+}
+
 static const struct key_def scene_keys[SK_COUNT] = {
     [SK_NAME] = {"name", sk_name, 0},
     [SK_RATE] = {"rate", sk_rate, 0},
@@ -801,6 +835,7 @@ static const struct key_def scene_keys[SK_COUNT] = {
     [SK_END_ID] = {"end_id", sk_end_id, 0},
     [SK_BITRATE] = {"bitrate", sk_bitrate, 0},
     [SK_READ_RATE] = {"read_rate", sk_read_rate, 0},
+    [SK_FD_DATA_BITRATE] = {"fd_data_bitrate", sk_fd_data_bitrate, 0},
 };
 
 static const struct key_def gyro_keys[GK_COUNT] = {
@@ -835,15 +870,16 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_HOUSEKEEPING_ID] = {"housekeeping_id", gk_housekeeping_id, 0},
     [GK_SUPPLY] = {"supply", gk_voltage, GK_SUPPLY},
     [GK_AUX_ADC] = {"aux_adc", gk_voltage, GK_AUX_ADC},
+    [GK_BATCH] = {"batch", gk_batch, 0},
 };
 
 static const char scene_key_list[] =
-    "name, rate, smpl_prd, duration, seed, end_id, bitrate, read_rate";
+    "name, rate, smpl_prd, duration, seed, end_id, bitrate, read_rate, fd_data_bitrate";
 static const char gyro_key_list[] =
     "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, G, V, profile, "
     "b_generator, temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, "
     "gyro_off, format, j1939_axis, j1939_sa, j1939_priority, id_format, housekeeping, "
-    "housekeeping_id, supply, aux_adc";
+    "housekeeping_id, supply, aux_adc, batch";
 
 /* ---- sections ---------------------------------------------------------------------- */
 
@@ -870,6 +906,7 @@ static void gyro_defaults(struct scene_gyro *g, size_t index, int line)
     g->j1939_sa = J1939_DEFAULT_SA;
     g->j1939_priority = J1939_ARI_PRIORITY;
     g->supply_v = FRAME_SUPPLY_NOMINAL_V;
+    g->batch = SCENE_DEFAULT_BATCH;
     g->line = line;
 }
 
@@ -1157,7 +1194,7 @@ static int check_ids(struct parse_state *st)
     w[n++] = (struct wire_id){sc->end_id, "end_id", NULL, st->scene_key_line[SK_END_ID]};
     for (size_t i = 0; i < sc->ngyros; i++) {
         const struct scene_gyro *g = &sc->gyro[i];
-        if (g->format == SCENE_FMT_RAW && gyro_wire_ids(st, i, w, &n))
+        if (g->format != SCENE_FMT_J1939 && gyro_wire_ids(st, i, w, &n))
             return -EINVAL;
     }
     for (size_t a = 1; a < n; a++)
@@ -1198,6 +1235,16 @@ static int check_housekeeping(struct parse_state *st, size_t i)
     const struct scene_gyro *g = &st->sc->gyro[i];
     const int *kl = st->gyro_key_line[i];
 
+    if (kl[GK_BATCH] && g->format != SCENE_FMT_FD_BATCH)
+        return fail_at(st, kl[GK_BATCH], "batch: [gyro %s] needs format = fd-batch", g->name);
+    if (g->format == SCENE_FMT_FD_BATCH && kl[GK_HOUSEKEEPING])
+        return fail_at(st, kl[GK_HOUSEKEEPING],
+                       "housekeeping: [gyro %s] has format = fd-batch (raw format only)", g->name);
+    if (g->format == SCENE_FMT_FD_BATCH && st->sc->read_rate_hz != st->sc->rate_hz)
+        return fail_at(st, st->scene_key_line[SK_READ_RATE],
+                       "read_rate: [gyro %s] has format = fd-batch, whose frames carry every "
+                       "internal sample: leave read_rate out",
+                       g->name);
     if (kl[GK_HOUSEKEEPING_ID] && !g->has_housekeeping)
         return fail_at(st, kl[GK_HOUSEKEEPING_ID],
                        "housekeeping_id: [gyro %s] has no housekeeping rate (housekeeping = 1 Hz)",
@@ -1226,8 +1273,8 @@ static int check_formats(struct parse_state *st)
                 return -EINVAL;
             continue;
         }
-        for (int k = GK_ID_FORMAT; k <= GK_HOUSEKEEPING_ID; k++)
-            if (kl[k])
+        for (int k = GK_ID_FORMAT; k <= GK_BATCH; k++)
+            if (kl[k] && k != GK_SUPPLY && k != GK_AUX_ADC) /* those set STATUS: FOM */
                 return fail_at(st, kl[k], "%s: [gyro %s] has format = j1939 (raw format only)",
                                gyro_keys[k].name, g->name);
         if (kl[GK_CAN_ID])
@@ -1310,6 +1357,7 @@ static void state_init(struct parse_state *st, struct scene *sc, const char *tex
     sc->seed = DEFAULT_SEED;
     sc->end_id = FRAME_DEFAULT_END_ID;
     sc->bitrate_bps = DEFAULT_BITRATE;
+    sc->fd_data_bitrate_bps = DEFAULT_FD_DATA_BITRATE;
 }
 
 int scene_parse(const char *text, const char *origin, struct scene *sc, char *err, size_t errsz)
@@ -1471,7 +1519,7 @@ uint32_t scene_gyro_housekeeping_id(const struct scene_gyro *g)
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id)
 {
     for (size_t i = 0; sc && i < sc->ngyros; i++)
-        if (sc->gyro[i].format == SCENE_FMT_RAW && scene_gyro_id(&sc->gyro[i]) == can_id)
+        if (sc->gyro[i].format != SCENE_FMT_J1939 && scene_gyro_id(&sc->gyro[i]) == can_id)
             return &sc->gyro[i];
     return NULL;
 }

@@ -12,6 +12,9 @@
  *   bitrate  = 500 kbit/s           ; CAN bit rate of the bus (default 500 kbit/s),
  *                                   ; 10 kbit/s..1 Mbit/s; gyro-sim checks the
  *                                   ; worst-case bus load against it (busload.h)
+ *   fd_data_bitrate = 2 Mbit/s      ; CAN FD data-phase bit rate (BRS) for the bus
+ *                                   ; budget of fd-batch gyros (default 2 Mbit/s,
+ *                                   ; 10 kbit/s..8 Mbit/s)
  *   read_rate = 50 Hz               ; host read rate (default: rate); rate / read_rate
  *                                   ; at most 128; above rate, reads repeat samples
  *
@@ -42,7 +45,10 @@
  *   nonlinearity = 0.1 %FS          ; largest deviation from the best-fit line, of FS
  *   gyro_scale   = 0x0800           ; GYRO_SCALE register, 0x0800 = x1.0 (default)
  *   gyro_off     = 12 LSB           ; GYRO_OFF register, 0.018315 deg/s per LSB (default 0)
- *   format         = raw            ; raw (the raw-mirror frame, default) or j1939 (ARI)
+ *   format         = raw            ; raw (the raw-mirror frame, default), j1939 (ARI) or
+ *                                   ; fd-batch (CAN FD frames of `batch` samples)
+ *   batch          = 8              ; format = fd-batch: samples per frame, 1..26
+ *                                   ; (default 8; frame.h); no read_rate then
  *   j1939_axis     = yaw            ; format = j1939: pitch, roll or yaw (required)
  *   j1939_sa       = 0x80           ; format = j1939: source address 0..0xFD (default 0x80)
  *   j1939_priority = 3              ; format = j1939: 0..7 (default 3, the ARI default)
@@ -124,6 +130,7 @@
 #define SCENE_ERR_MAX             256
 #define SCENE_PROFILE_MAX         128
 #define SCENE_ORIGIN_MAX          512
+#define SCENE_DEFAULT_BATCH       8u
 #define SCENE_HOUSEKEEPING_OFFSET 0x10u /* default housekeeping_id = can_id + 0x10 */
 
 /** How the bias instability (B) is generated. */
@@ -134,8 +141,9 @@ enum scene_b_generator {
 
 /** What a gyro's samples are sent as. */
 enum scene_format {
-    SCENE_FMT_RAW = 0, /* the raw-register mirror frame, one per gyro (frame.h) */
-    SCENE_FMT_J1939,   /* SAE J1939 ARI, one message per source address (j1939.h) */
+    SCENE_FMT_RAW = 0,  /* the raw-register mirror frame, one per gyro (frame.h) */
+    SCENE_FMT_J1939,    /* SAE J1939 ARI, one message per source address (j1939.h) */
+    SCENE_FMT_FD_BATCH, /* CAN FD batch frames of `batch` samples (frame.h) */
 };
 
 /** One gyro of a scene. */
@@ -175,6 +183,7 @@ struct scene_gyro {
     uint32_t housekeeping_id; /* 0: can_id + SCENE_HOUSEKEEPING_OFFSET */
     double supply_v;          /* SUPPLY_OUT, V (default 5.0) */
     double aux_adc_v;         /* AUX_ADC, V (default 0) */
+    unsigned batch;           /* format = fd-batch: samples per frame, 1..26 (default 8) */
 };
 
 /** A whole scene. */
@@ -187,10 +196,11 @@ struct scene {
     uint64_t samples; /* per gyro: floor(duration_s / tau0_s + 0.5) */
     uint64_t seed;
     uint32_t end_id;
-    double bitrate_bps;  /* CAN bit rate, bit/s (default 500e3) */
-    double read_rate_hz; /* host read rate, Hz (default rate_hz) */
-    double read_tau_s;   /* 1 / read_rate_hz */
-    uint64_t reads;      /* host reads per gyro: frames sent (readout_reads(samples)) */
+    double bitrate_bps;         /* CAN bit rate, bit/s (default 500e3) */
+    double read_rate_hz;        /* host read rate, Hz (default rate_hz) */
+    double read_tau_s;          /* 1 / read_rate_hz */
+    double fd_data_bitrate_bps; /* CAN FD data-phase bit rate (BRS), bit/s (default 2e6) */
+    uint64_t reads;             /* host reads per gyro: frames sent (readout_reads(samples)) */
     size_t ngyros;
     struct scene_gyro gyro[SCENE_MAX_GYROS];
     char origin[SCENE_ORIGIN_MAX];   /* the file (or origin) the scene came from */

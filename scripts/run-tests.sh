@@ -84,6 +84,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script canif ./vcan-setup --auto vcan0 -- tests/integration/test_canif.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
+  echo "== CAN FD batch frames over vcan"
+  run_script fdbatch ./vcan-setup --auto vcan0 -- tests/integration/test_fdbatch.sh
   echo "== the DBC in python3-can and canmatrix over vcan"
   run_script dbc-vcan ./vcan-setup --auto vcan0 -- tests/integration/test_dbc_vcan.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"

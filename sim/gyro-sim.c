@@ -208,8 +208,11 @@ static int parse_args(int argc, char **argv, struct config *cf)
 
 static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    struct canlog_frame f = {
-        .kind = CANLOG_DATA, .can_id = fr->id, .extended = fr->extended, .len = fr->len};
+    struct canlog_frame f = {.kind = fr->fd ? CANLOG_FD : CANLOG_DATA,
+                             .can_id = fr->id,
+                             .extended = fr->extended,
+                             .len = fr->len,
+                             .fd_flags = fr->fd ? 0x01u : 0u}; /* CANFD_BRS */
     char line[CANLOG_LINE_MAX];
     /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
      * must not print as .039999 */

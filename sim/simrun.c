@@ -22,7 +22,8 @@ struct simrun_gyro {
     double *parts[TERM_COUNT]; /* per-term blocks, truth runs only */
     size_t used;               /* samples of block consumed; SIMRUN_BLOCK = empty */
     struct simrun_truth last;
-    struct frame_raw cur; /* the device's output registers after the last internal sample */
+    struct frame_raw cur;     /* the device's output registers after the last internal sample */
+    struct frame_batch batch; /* format = fd-batch: the samples of the frame being filled */
 };
 
 struct simrun {
@@ -262,9 +263,8 @@ static void ari_frame(const struct simrun *r, const struct scene_ari *m,
         if (lat > a.latency_ms)
             a.latency_ms = lat;
     }
-    fr->id = j1939_id(m->priority, J1939_PGN_ARI, m->sa);
-    fr->extended = true;
-    fr->len = J1939_DLC;
+    *fr = (struct simrun_frame){
+        .id = j1939_id(m->priority, J1939_PGN_ARI, m->sa), .extended = true, .len = J1939_DLC};
     (void)j1939_ari_encode(&a, fr->data); /* rates finite, FOMs 0..2: cannot fail */
 }
 
@@ -289,6 +289,35 @@ static void hk_frame(const struct simrun *r, size_t i, struct simrun_frame *fr)
     (void)frame_hk_encode(id, &h, fr->data); /* valid id, 12-bit words: cannot fail */
 }
 
+/* Gyro @i's sample @f into its batch; true when the batch is to be sent now. */
+static bool batch_add(struct simrun *r, size_t i, const struct frame_raw *f)
+{
+    struct frame_batch *b = &r->g[i].batch;
+    uint64_t reads = r->sc->reads ? r->sc->reads : r->sc->samples;
+
+    if (b->count == 0) {
+        *b = (struct frame_batch){
+            .seq = f->seq, .range_code = f->range_code, .filter_m = f->filter_m};
+    }
+    b->status |= f->status;
+    if (f->status & FRAME_ST_OVER_RANGE)
+        b->over_mask |= 1u << b->count;
+    b->gyro_out[b->count++] = f->gyro_out;
+    b->temp_out = f->temp_out;
+    return b->count == r->sc->gyro[i].batch || r->reads == reads;
+}
+
+/* Gyro @i's full (or last) batch as a CAN FD frame; the batch is emptied. */
+static void batch_frame(struct simrun *r, size_t i, struct simrun_frame *fr)
+{
+    const struct scene_gyro *g = &r->sc->gyro[i];
+
+    *fr = (struct simrun_frame){.id = g->can_id, .extended = g->extended, .fd = true};
+    /* a valid id and the device's fields: cannot fail */
+    fr->len = (uint8_t)frame_batch_encode(scene_gyro_id(g), &r->g[i].batch, fr->data);
+    r->g[i].batch.count = 0;
+}
+
 int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
                        struct frame_raw *raw_out)
 {
@@ -309,6 +338,9 @@ int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
         if (hk_due(r, &r->sc->gyro[i]))
             hk_frame(r, i, &fr[(*n)++]);
     }
+    for (size_t i = 0; i < r->sc->ngyros; i++)
+        if (r->sc->gyro[i].format == SCENE_FMT_FD_BATCH && batch_add(r, i, &raw[i]))
+            batch_frame(r, i, &fr[(*n)++]);
     for (size_t k = 0; k < r->nari; k++)
         ari_frame(r, &r->ari[k], raw, &fr[(*n)++]);
     return 0;

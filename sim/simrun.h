@@ -72,6 +72,7 @@ uint64_t simrun_index(const struct simrun *r);
 struct simrun_frame {
     uint32_t id;   /* 11-bit, or 29-bit when extended */
     bool extended; /* 29-bit id (J1939, id_format = extended) */
+    bool fd;       /* a CAN FD frame (format = fd-batch), sent with BRS */
     uint8_t len;   /* payload bytes */
     uint8_t data[SIMRUN_FRAME_MAX];
 };
@@ -81,7 +82,9 @@ struct simrun_frame {
  * device fields), then the read's frames in @fr (SIMRUN_FRAMES_MAX long; *@n of them): one
  * raw-mirror frame per format = raw gyro (gyro order), each followed by its housekeeping frame
  * (frame.h) when the read is one of its housekeeping reads (scene.h: reads 0, P, 2P, ...;
- * ND as the raw frame's), then one J1939 ARI per source address
+ * ND as the raw frame's), then, for each format = fd-batch gyro whose batch is full (batch
+ * reads, or the run's last read), its CAN FD batch frame (frame.h), then one J1939 ARI per
+ * source address
  * (scene_ari_messages() order). ARI content per axis: the rate GYRO_OUT counts x LSB in deg/s,
  * re-quantized by the encoder to 1/128 deg/s; FOM 2 when the sample is over range (STATUS bit 4;
  * the encoder also sends 2 beyond +-250 deg/s), 1 when EA is set for another reason (any other

@@ -23,7 +23,15 @@ import sys
 def listen(iface, out, count):
     import can
 
+    import socket
+
     bus = can.interface.Bus(channel=iface, interface="socketcan", fd=True)
+    # python is slow in the one-CPU sandbox: a large receive buffer (SO_RCVBUFFORCE as
+    # root, else SO_RCVBUF up to rmem_max) keeps the queue from overflowing
+    try:
+        bus.socket.setsockopt(socket.SOL_SOCKET, 33, 8 << 20)  # SO_RCVBUFFORCE
+    except OSError:
+        bus.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 8 << 20)
     open(out + ".ready", "w").close()  # bound: the sender may start
     n = 0
     with open(out, "w") as f:

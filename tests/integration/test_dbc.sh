@@ -2,8 +2,8 @@
 # test_dbc.sh - bench/gyrobench.dbc read by a real decoder: /usr/bin/python3's canmatrix
 # (Debian python3-canmatrix; not a pyenv python3) decodes gyro-sim logs of every format
 # the DBC covers - raw mirror with 11-bit ids (0x250..0x252) and housekeeping (0x260..
-# 0x262), raw mirror with the 29-bit example id 0x1F000250, J1939 ARI (0x0CF02A80), and
-# the end-of-run frame - and every signal is compared with gyro-analyze's own decode
+# 0x262), raw mirror with the 29-bit example id 0x1F000250, J1939 ARI (0x0CF02A80), CAN FD
+# batch frames (batch = 8 on 0x280) and the end-of-run frame - and every signal is compared with gyro-analyze's own decode
 # (--decode-out, analysis/decode.h) by tests/integration/dbc_check.py. Host only (logs).
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -105,7 +105,31 @@ INI
 decode ari
 check "ari: 2000 ARI and the end-of-run frame" grep -q "2001 frames (ari 2000, end 1)" "$T_DIR/ari.chk"
 
-# 4. The check can fail: one payload byte changed in the log (the decode is made from the
+# 4. CAN FD batch frames, batch = 8 on 0x280 (the DBC's GYRO_X_FD8), every range over the
+#    runs (the rate multiplexed on RANGE_CODE), a sine through over range (OVER_MASK) and
+#    a low supply; 10 s at 256 Hz = 320 full batches (the DBC describes batch = 8 only).
+for r in 80 160 320; do
+  cat >"$T_DIR/fd$r.ini" <<INI
+[scene]
+rate     = 256 Hz
+duration = 10 s
+[gyro X]
+format   = fd-batch
+batch    = 8
+can_id   = 0x280
+range    = $r deg/s
+supply   = 4.5 V
+profile  = sine $((r + 40)) deg/s 1 Hz
+N        = 0.5 deg/sqrt(s)
+INI
+  decode "fd$r"
+  check "fd$r: 320 FD batch frames and the end-of-run frame" \
+    grep -q "321 frames (end 1, fd-batch 320)" "$T_DIR/fd$r.chk"
+  check "fd$r: samples over range marked in OVER_MASK" \
+    [ "$(grep -c ' OVER_MASK=[1-9]' "$T_DIR/fd$r.dec")" -gt 0 ]
+done
+
+# 5. The check can fail: one payload byte changed in the log (the decode is made from the
 #    good log) is a mismatch.
 awk 'NR == 100 { sub(/#../, "#00") } { print }' "$T_DIR/raw.log" >"$T_DIR/bad.log"
 check "the log with one byte changed differs" fails cmp -s "$T_DIR/raw.log" "$T_DIR/bad.log"

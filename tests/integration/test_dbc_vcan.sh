@@ -20,8 +20,9 @@ if ! "$PY" -c 'import can, canmatrix' 2>/dev/null; then
   exit 1
 fi
 
-# Raw 11-bit with housekeeping, raw 29-bit, and J1939 ARI in one scene: 3 frames per read
-# (200 reads), 4 housekeeping frames (2 Hz for 2 s), the end-of-run frame: 605 frames.
+# Raw 11-bit with housekeeping, raw 29-bit, J1939 ARI and CAN FD batches of 8 in one
+# scene: 3 classic frames per read (200 reads), 4 housekeeping frames (2 Hz for 2 s), 25
+# CAN FD frames, the end-of-run frame: 630 frames.
 cat >"$T_DIR/s.ini" <<'INI'
 [scene]
 rate     = 100 Hz
@@ -40,12 +41,17 @@ N        = 0.05 deg/sqrt(s)
 format   = j1939
 j1939_axis = pitch
 N        = 0.05 deg/sqrt(s)
+[gyro F]
+format   = fd-batch
+batch    = 8
+can_id   = 0x280
+N        = 0.05 deg/sqrt(s)
 INI
 "$BIN/gyro-sim" "$T_DIR/s.ini" --out "$T_DIR/sim.log" --quiet
 "$BIN/gyro-analyze" --scene "$T_DIR/s.ini" --log "$T_DIR/sim.log" --decode-out "$T_DIR/sim.dec" \
   --quiet >/dev/null
 n=$(wc -l <"$T_DIR/sim.log")
-check "the scene's log: 605 frames (got $n)" [ "$n" -eq 605 ]
+check "the scene's log: 630 frames (got $n)" [ "$n" -eq 630 ]
 
 "$PY" tests/integration/dbc_check.py --listen "$IF" "$T_DIR/live.log" "$n" >"$T_DIR/listen.txt" 2>&1 &
 ls=$!
@@ -54,21 +60,25 @@ for _ in $(seq 600); do # python3 imports can and binds its socket (slow in the 
   sleep 0.1
 done
 check "python3-can bound its socket" [ -e "$T_DIR/live.log.ready" ]
-"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --speed 4 --quiet
+"$BIN/gyro-sim" "$T_DIR/s.ini" --iface "$IF" --quiet # real time: 2 s
 sim_st=$?
 wait "$ls"
 ls_st=$?
 cat "$T_DIR/listen.txt"
 check "gyro-sim on $IF: exit 0 (got $sim_st)" [ "$sim_st" -eq 0 ]
 check "python3-can received all $n frames (exit $ls_st)" [ "$ls_st" -eq 0 ]
-check "the bytes received equal the log's, frame by frame" \
-  cmp -s <(awk '{ print $3 }' "$T_DIR/sim.log") <(awk '{ print $3 }' "$T_DIR/live.log")
+# ids and bytes (an FD line's flags nibble, BRS, as the log's: the kernel's FDF bit is
+# not in python-can's flags)
+awk '{ print $3 }' "$T_DIR/sim.log" >"$T_DIR/sim.frames"
+awk '{ print $3 }' "$T_DIR/live.log" >"$T_DIR/live.frames"
+diff "$T_DIR/sim.frames" "$T_DIR/live.frames" | head -4
+check "the bytes received equal the log's, frame by frame" cmp -s "$T_DIR/sim.frames" "$T_DIR/live.frames"
 "$PY" tests/integration/dbc_check.py bench/gyrobench.dbc "$T_DIR/sim.dec" "$T_DIR/live.log" \
   2>/dev/null >"$T_DIR/chk.txt"
 st=$?
 cat "$T_DIR/chk.txt"
 check "received frames through the DBC = gyro-analyze's decode, every signal" [ "$st" -eq 0 ]
-check "raw, housekeeping, 29-bit raw, ARI and end-of-run all decoded" \
-  grep -q "605 frames (ari 200, end 1, hk 4, raw 400)" "$T_DIR/chk.txt"
+check "raw, housekeeping, 29-bit raw, ARI, CAN FD batch and end-of-run all decoded" \
+  grep -q "630 frames (ari 200, end 1, fd-batch 25, hk 4, raw 400)" "$T_DIR/chk.txt"
 
 summary test_dbc_vcan

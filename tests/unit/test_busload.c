@@ -424,6 +424,32 @@ static void test_busload_extended_and_housekeeping(void **state)
     assert_abs(r.bits_per_s, 256.0 * (160 + 135 + 135) + 160 + 2 * 135, 1e-9);
 }
 
+/*
+ * fd-batch: one CAN FD frame of frame_batch_len(batch) bytes per batch reads, its
+ * duration in nominal bits nominal + data x bitrate / fd_data_bitrate (busload.h).
+ */
+static void test_busload_fd_batch(void **state)
+{
+    struct scene sc;
+    struct busload_result r;
+    unsigned nom = 0, dat = 0;
+    (void)state;
+
+    load_scene("[scene]\nrate = 256 Hz\nduration = 100 s\nfd_data_bitrate = 4 Mbit/s\n"
+               "[gyro X]\nformat = fd-batch\nbatch = 8\n[gyro Y]\n",
+               &sc);
+    assert_int_equal(busload_fd_frame_bits(24, false, true, &nom, &dat), 0);
+    assert_int_equal(busload_scene(&sc, 500e3, &r), 0);
+    assert_int_equal(r.frames_per_period, 1);
+    assert_abs(r.fd_frames_per_period, 1.0 / 8, 0);
+    assert_abs(r.period_bits, 135 + (nom + dat * 500e3 / 4e6) / 8, 1e-9);
+    assert_abs(r.frames_per_s, 256.0 + 32.0, 1e-9);
+    assert_abs(r.bits_per_s / 256.0, r.period_bits, 1e-9);
+    /* the FD frame's time at 500 kbit/s nominal, 4 Mbit/s data */
+    assert_abs((nom + dat * 500e3 / 4e6) / 500e3, busload_fd_frame_s(24, false, true, 500e3, 4e6),
+               1e-15);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -441,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_busload_parse_bitrate),
         cmocka_unit_test(test_busload_j1939_ari),
         cmocka_unit_test(test_busload_extended_and_housekeeping),
+        cmocka_unit_test(test_busload_fd_batch),
     };
     return cmocka_run_group_tests_name("busload", tests, NULL, NULL);
 }

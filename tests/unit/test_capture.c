@@ -322,16 +322,16 @@ static void test_capture_odd_messages_skipped(void **state)
     assert_int_equal(write(p.sv[1], small, sizeof small), (ssize_t)sizeof small);
     memset(&fd, 0, sizeof fd);
     fd.can_id = 0x123;
-    fd.len = 8; /* a CAN FD frame (72 bytes): not a classic frame even with 8 bytes */
+    fd.len = 8; /* a CAN FD frame (72 bytes) on an id of no fd-batch gyro: foreign */
     assert_int_equal(write(p.sv[1], &fd, sizeof fd), (ssize_t)sizeof fd);
     assert_int_equal(write(p.sv[1], &big_len, sizeof big_len), (ssize_t)sizeof big_len);
     send_sample(p.sv[1], GX, 2, 1);
     send_end(p.sv[1], 2);
     assert_int_equal(capture_run(p.sv[0], &p.st, &o, NULL, &cs), 0);
     assert_int_equal(cs.end, CAPTURE_END_FRAME);
-    assert_int_equal(cs.odd, 3);
-    assert_int_equal(cs.frames, 3);
-    assert_int_equal(p.st.foreign, 0);
+    assert_int_equal(cs.odd, 2);
+    assert_int_equal(cs.frames, 4);
+    assert_int_equal(p.st.foreign, 1);
     assert_int_equal(p.st.g[0].frames, 2);
     assert_int_equal(p.st.g[0].lost, 0);
     pair_close(&p);

@@ -67,6 +67,42 @@ static void test_decode_examples(void **state)
                 "ROLL_RATE.phys=261.992188 YAW_RATE.phys=12.5 LATENCY.phys=5");
 }
 
+/* An fd-batch frame: BATCH_* signals per sample, as the DBC's GYRO_X_FD8 names them. */
+static void test_decode_fd_batch(void **state)
+{
+    struct scene sc;
+    struct frame_batch b = {.seq = 9,
+                            .count = 2,
+                            .range_code = FRAME_RANGE_160,
+                            .filter_m = 1,
+                            .status = FRAME_ST_OVER_RANGE,
+                            .over_mask = 2,
+                            .temp_out = frame_temp_word(-10, true, true)};
+    uint8_t d[FRAME_FD_MAX];
+    char buf[DECODE_LINE_MAX];
+    (void)state;
+
+    parse("[scene]\nrate = 100 Hz\nduration = 10 s\n[gyro F]\nformat = fd-batch\n"
+          "can_id = 0x280\nrange = 160 deg/s\n",
+          &sc);
+    b.gyro_out[0] = frame_gyro_word(-100, true, false);
+    b.gyro_out[1] = frame_gyro_word(4368, false, true);
+    int len = frame_batch_encode(0x280, &b, d);
+    assert_int_equal(len, 12);
+    assert_int_equal(decode_frame(&sc, 0x280, d, (unsigned)len, buf, sizeof buf), 1);
+    char want[DECODE_LINE_MAX];
+    snprintf(want, sizeof want,
+             "280 fd-batch BATCH_SEQ=9 BATCH_COUNT=2 RANGE_CODE=2 FILTER_M=1 SUPPLY_LOW=0 "
+             "SUPPLY_HIGH=0 FLASH_FAIL=0 SPI_FAIL=0 OVER_RANGE=1 SELF_TEST_FAIL=0 ALARM1=0 "
+             "ALARM2=0 BATCH_RATE_1_160=-100 BATCH_EA_1=0 BATCH_ND_1=1 BATCH_RATE_2_160=4368 "
+             "BATCH_EA_2=1 BATCH_ND_2=0 TEMP=-10 TEMP_EA=1 TEMP_ND=1 OVER_MASK=2 BATCH_CRC=%u "
+             "BATCH_RATE_1_160.phys=-3.663 BATCH_RATE_2_160.phys=159.99984 TEMP.phys=23.547",
+             d[11]);
+    assert_string_equal(buf, want);
+    assert_int_equal(decode_frame(&sc, 0x280, d, 8, buf, sizeof buf), 1);
+    assert_string_equal(buf, "280 fd-batch invalid");
+}
+
 static void test_decode_end_foreign_invalid(void **state)
 {
     struct scene sc;
@@ -125,6 +161,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_decode_examples),
+        cmocka_unit_test(test_decode_fd_batch),
         cmocka_unit_test(test_decode_end_foreign_invalid),
         cmocka_unit_test(test_decode_log),
     };

@@ -377,6 +377,92 @@ static void test_frame_housekeeping(void **state)
     assert_int_equal(frame_hk_decode(0x260, ex, FRAME_DLC, NULL), -EINVAL);
 }
 
+/* CAN FD batch frames: lengths for every k, the k = 8 layout byte by byte, round trips,
+ * CRC over id and padding, and each check of the decoder. */
+static void test_frame_batch(void **state)
+{
+    static const unsigned want_len[FRAME_BATCH_MAX + 1] = {
+        0,  12, 12, 16, 16, 20, 20, 24, 24, 32, 32, 32, 48, 48, /* 7 + 2k + ceil(k/8) */
+        48, 48, 48, 48, 48, 48, 64, 64, 64, 64, 64, 64, 64};
+    struct frame_batch b = {.seq = 250,
+                            .count = 8,
+                            .range_code = 4,
+                            .filter_m = 2,
+                            .status = FRAME_ST_OVER_RANGE,
+                            .temp_out = 0x8022,
+                            .over_mask = 0x81};
+    struct frame_batch o;
+    uint8_t d[FRAME_FD_MAX], e[FRAME_FD_MAX];
+    (void)state;
+
+    for (unsigned k = 0; k <= FRAME_BATCH_MAX; k++)
+        assert_int_equal(frame_batch_len(k), want_len[k]);
+    assert_int_equal(frame_batch_len(FRAME_BATCH_MAX + 1), 0);
+    for (unsigned j = 0; j < 8; j++)
+        b.gyro_out[j] = frame_gyro_word((int)j * 1000 - 3000, true, j == 0 || j == 7);
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 24);
+    assert_int_equal(d[0], 250);
+    assert_int_equal(d[1], 8);
+    assert_int_equal(d[2], 4 | 2 << 3);
+    assert_int_equal(d[3], FRAME_ST_OVER_RANGE);
+    assert_int_equal(d[4] | d[5] << 8, b.gyro_out[0]);
+    assert_int_equal(d[18] | d[19] << 8, b.gyro_out[7]);
+    assert_int_equal(d[20] | d[21] << 8, 0x8022);
+    assert_int_equal(d[22], 0x81);
+    uint8_t msg[2 + 23] = {0x80, 0x02};
+    memcpy(&msg[2], d, 23);
+    assert_int_equal(d[23], crc8_j1850(msg, sizeof msg));
+    assert_int_equal(frame_batch_decode(0x280, d, 24, &o), 0);
+    assert_int_equal(o.seq, 250);
+    assert_int_equal(o.count, 8);
+    assert_int_equal(o.over_mask, 0x81);
+    assert_memory_equal(o.gyro_out, b.gyro_out, sizeof b.gyro_out[0] * 8);
+    /* every k round-trips, 11- and 29-bit, and a bit flip anywhere is caught */
+    for (unsigned k = 1; k <= FRAME_BATCH_MAX; k++) {
+        b.count = (uint8_t)k;
+        b.over_mask = 1u << (k - 1);
+        uint32_t id = k % 2 ? 0x280 : FRAME_ID_EXT | 0x1F000300u;
+        int len = frame_batch_encode(id, &b, d);
+        assert_int_equal(len, (int)want_len[k]);
+        assert_int_equal(frame_batch_decode(id, d, (unsigned)len, &o), 0);
+        assert_int_equal(o.count, k);
+        assert_int_equal(o.over_mask, b.over_mask);
+        for (int bit = 0; bit < 8 * len; bit++) {
+            memcpy(e, d, (size_t)len);
+            e[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+            int r = frame_batch_decode(id, e, (unsigned)len, &o);
+            assert_true(r == -EBADMSG || r == -EMSGSIZE); /* byte 1 changes the length */
+        }
+        assert_int_equal(frame_batch_decode(id ^ 1, d, (unsigned)len, &o), -EBADMSG);
+    }
+    /* the decoder's checks */
+    b.count = 8;
+    b.over_mask = 0;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 24);
+    assert_int_equal(frame_batch_decode(0x280, d, 32, &o), -EMSGSIZE);
+    memcpy(e, d, 24);
+    e[1] = 0;
+    assert_int_equal(frame_batch_decode(0x280, e, 24, &o), -EMSGSIZE);
+    b.count = 1; /* 12 bytes: 10 used, byte 10 padding */
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 12);
+    d[10] = 1;
+    uint8_t m2[2 + 11] = {0x80, 0x02};
+    memcpy(&m2[2], d, 11);
+    d[11] = crc8_j1850(m2, sizeof m2);
+    assert_int_equal(frame_batch_decode(0x280, d, 12, &o), -EPROTO); /* padding not 0 */
+    b.over_mask = 2;                                                 /* a mask bit beyond k */
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.over_mask = 0;
+    b.count = 0;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.count = FRAME_BATCH_MAX + 1;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.count = 8;
+    b.range_code = 3;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    assert_int_equal(frame_batch_decode(0x280, NULL, 24, &o), -EINVAL);
+}
+
 static void test_frame_encode_rejects_bad_input(void **state)
 {
     struct frame_raw f = example_fields();
@@ -476,6 +562,7 @@ int main(void)
         cmocka_unit_test(test_frame_reserved_bits_are_eproto),
         cmocka_unit_test(test_frame_extended_id),
         cmocka_unit_test(test_frame_housekeeping),
+        cmocka_unit_test(test_frame_batch),
         cmocka_unit_test(test_frame_encode_rejects_bad_input),
         cmocka_unit_test(test_frame_end_round_trip),
         cmocka_unit_test(test_frame_end_type_checked),

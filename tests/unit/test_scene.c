@@ -550,6 +550,14 @@ static const struct bad bad_scenes[] = {
     {HDR GX "supply = 5\n", 6, "supply"}, /* no unit */
     {HDR GX "aux_adc = 2.6 V\n", 6, "aux_adc"},
     {HDR GX "aux_adc = 1 A\n", 6, "aux_adc"},
+    {HDR GX "batch = 8\n", 6, "fd-batch"},                  /* batch of a raw gyro */
+    {HDR GX "format = fd-batch\nbatch = 27\n", 7, "batch"}, /* > 26 samples */
+    {HDR GX "format = fd-batch\nbatch = 0\n", 7, "batch"},
+    {HDR GX "format = fd-batch\nhousekeeping = 1 Hz\n", 7, "housekeeping"},
+    {HDR "read_rate = 64 Hz\n" GX "format = fd-batch\n", 4, "read_rate"},
+    {HDR GX "format = fd-batch\n[gyro Y]\ncan_id = 0x250\n", 8, "can_id"}, /* same id */
+    {HDR "fd_data_bitrate = 9 Mbit/s\n" GX, 4, "fd_data_bitrate"},
+    {HDR "fd_data_bitrate = 2 MHz\n" GX, 4, "fd_data_bitrate"},
 };
 
 static void check_bad(size_t i, const struct bad *b)
@@ -630,6 +638,17 @@ static void test_scene_id_format_and_housekeeping(void **state)
     assert_int_equal(scene_housekeeping_period(&sc, &sc.gyro[2]), 64);
     assert_ptr_equal(scene_find_gyro(&sc, FRAME_ID_EXT | 0x250), &sc.gyro[1]);
     assert_ptr_equal(scene_find_gyro(&sc, 0x250), &sc.gyro[0]);
+    expect_ok(HDR "fd_data_bitrate = 5 Mbit/s\n[gyro X]\nformat = fd-batch\n"
+                  "[gyro Y]\nformat = fd-batch\nbatch = 26\nid_format = extended\n",
+              &sc);
+    assert_abs(sc.fd_data_bitrate_bps, 5e6, 0);
+    assert_int_equal(sc.gyro[0].format, SCENE_FMT_FD_BATCH);
+    assert_int_equal(sc.gyro[0].batch, 8); /* the default */
+    assert_int_equal(sc.gyro[1].batch, 26);
+    assert_int_equal(scene_gyro_id(&sc.gyro[1]), FRAME_ID_EXT | 0x251);
+    assert_ptr_equal(scene_find_gyro(&sc, 0x250), &sc.gyro[0]);
+    expect_ok(HDR GX, &sc);
+    assert_abs(sc.fd_data_bitrate_bps, 2e6, 0);
     expect_ok(HDR "[gyro X]\nid_format = extended\ncan_id = 0x1FFFFFFF\n", &sc);
     assert_int_equal(scene_gyro_id(&sc.gyro[0]), FRAME_ID_EXT | 0x1FFFFFFF);
 }

@@ -441,9 +441,12 @@ static void test_simrun_ari_matches_device(void **state)
     struct simrun *a = create(&sc, 5), *b = create(&sc, 5);
     unsigned clamped = 0;
     for (uint64_t k = 0; k < sc.samples; k++) {
+        memset(fr, 0xFF, sizeof fr); /* every field of a frame is written, none left over */
         assert_int_equal(simrun_step_frames(a, fr, &n, NULL), 0);
         assert_int_equal(simrun_step(b, out, raw), 0);
         assert_int_equal(n, 1);
+        assert_true(fr[0].extended);
+        assert_false(fr[0].fd);
         assert_int_equal(fr[0].id, j1939_id(6, J1939_PGN_ARI, 0x10));
         struct j1939_ari got;
         assert_int_equal(j1939_ari_decode(fr[0].data, fr[0].len, &got), 0);
@@ -521,11 +524,72 @@ static void test_simrun_extended_and_housekeeping(void **state)
     simrun_destroy(r);
 }
 
+/*
+ * fd-batch: gyro B's CAN FD frames carry exactly the samples a raw twin (same seed and
+ * index, so the same noise) sends, batch 5 of them per frame (the last 5000 % 5 = 0; with
+ * batch 7 the last frame holds 5000 % 7 = 2).
+ */
+static void test_simrun_fd_batch(void **state)
+{
+    static const unsigned batch[] = {5, 7};
+    (void)state;
+
+    for (size_t c = 0; c < 2; c++) {
+        struct scene fd, raw;
+        char text[512];
+        struct simrun_frame fr[SIMRUN_FRAMES_MAX], rf[SIMRUN_FRAMES_MAX];
+        struct frame_batch b;
+        size_t n = 0, m = 0;
+        unsigned got = 0, frames = 0;
+        snprintf(text, sizeof text,
+                 HDR "[gyro A]\nN = 0.1 deg/sqrt(s)\n[gyro B]\nformat = fd-batch\nbatch = %u\n"
+                     "can_id = 0x280\nN = 20 deg/sqrt(s)\nprofile = sine 300 deg/s 1 Hz\n",
+                 batch[c]);
+        parse(text, &fd);
+        parse(HDR "[gyro A]\nN = 0.1 deg/sqrt(s)\n[gyro B]\ncan_id = 0x280\n"
+                  "N = 20 deg/sqrt(s)\nprofile = sine 300 deg/s 1 Hz\n",
+              &raw);
+        struct simrun *a = create(&fd, 8), *r = create(&raw, 8);
+        uint16_t words[FRAME_BATCH_MAX];
+        uint32_t over = 0;
+        unsigned have = 0;
+        for (uint64_t k = 0; k < fd.reads; k++) {
+            struct frame_raw f;
+            assert_int_equal(simrun_step_frames(a, fr, &n, NULL), 0);
+            assert_int_equal(simrun_step_frames(r, rf, &m, NULL), 0);
+            assert_int_equal(frame_raw_decode(0x280, rf[1].data, 8, &f), 0);
+            over |= (f.status & FRAME_ST_OVER_RANGE) ? 1u << have : 0u;
+            words[have++] = f.gyro_out;
+            assert_int_equal(fr[0].id, 0x250); /* A's raw frame first */
+            if (n == 1)
+                continue;
+            assert_int_equal(n, 2);
+            assert_true(fr[1].fd);
+            assert_int_equal(fr[1].id, 0x280);
+            assert_int_equal(frame_batch_decode(0x280, fr[1].data, fr[1].len, &b), 0);
+            assert_int_equal(b.count, have);
+            assert_int_equal(b.seq, (uint8_t)(k + 1 - have));
+            assert_memory_equal(b.gyro_out, words, have * sizeof words[0]);
+            assert_int_equal(b.over_mask, over);
+            got += have;
+            frames++;
+            have = 0;
+            over = 0;
+        }
+        assert_int_equal(got, 5000);
+        assert_int_equal(frames, (5000 + batch[c] - 1) / batch[c]);
+        assert_int_equal(b.count, c == 0 ? 5 : 2);
+        simrun_destroy(a);
+        simrun_destroy(r);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_simrun_same_seed_identical),
         cmocka_unit_test(test_simrun_extended_and_housekeeping),
+        cmocka_unit_test(test_simrun_fd_batch),
         cmocka_unit_test(test_simrun_frames_carry_own_id_crc),
         cmocka_unit_test(test_simrun_seq_counts_and_wraps),
         cmocka_unit_test(test_simrun_enodata_after_samples),

@@ -567,6 +567,66 @@ static void test_stream_housekeeping(void **state)
     stream_free(&s);
 }
 
+/* A batch of @k samples of gyro GX from counter @seq: counts seq*10 + j, @over marked. */
+static void feed_batch_frame(struct stream *s, uint8_t seq, unsigned k, uint32_t over)
+{
+    struct frame_batch b = {.seq = seq,
+                            .count = (uint8_t)k,
+                            .range_code = FRAME_RANGE_320,
+                            .filter_m = 2,
+                            .temp_out = frame_temp_word(34, true, false),
+                            .over_mask = over,
+                            .status = over ? FRAME_ST_OVER_RANGE : 0};
+    uint8_t d[FRAME_FD_MAX];
+
+    for (unsigned j = 0; j < k; j++)
+        b.gyro_out[j] = frame_gyro_word(seq * 10 + (int)j, true, (over >> j) & 1u);
+    int len = frame_batch_encode(GX, &b, d);
+    assert_true(len > 8);
+    assert_int_equal(stream_feed_fd(s, GX, d, (uint8_t)len, NULL), 0);
+}
+
+/*
+ * fd-batch: k samples per CAN FD frame on the timeline in order, a lost frame is k lost
+ * samples, the over-range mask marks exactly its samples, a classic frame on the id is a
+ * bad frame, and CAN FD frames of other gyros are foreign.
+ */
+static void test_stream_fd_batch(void **state)
+{
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+    (void)state;
+
+    assert_int_equal(stream_init(&s, ids2, 2, END, 1000), 0);
+    s.seq_starts_at_zero = true;
+    assert_int_equal(stream_set_batch(&s, 0), 0);
+    assert_int_equal(stream_set_batch(&s, 2), -EINVAL);
+    feed_batch_frame(&s, 0, 8, 0);
+    feed_batch_frame(&s, 16, 8, 0x05); /* 8..15 lost */
+    feed_batch_frame(&s, 24, 3, 0);    /* a short last batch */
+    assert_int_equal(s.g[0].batch_frames, 3);
+    assert_int_equal(s.g[0].frames, 19);
+    assert_int_equal(s.g[0].lost, 8);
+    assert_int_equal(s.g[0].saturated, 2);
+    assert_int_equal(s.g[0].n, 27);
+    for (int j = 0; j < 8; j++)
+        assert_int_equal(s.g[0].counts[j], j);
+    for (int j = 8; j < 16; j++)
+        assert_int_equal(s.g[0].counts[j], AVAR_MISSING);
+    assert_int_equal(s.g[0].counts[16], AVAR_MISSING); /* mask bit 0 */
+    assert_int_equal(s.g[0].counts[17], 161);
+    assert_int_equal(s.g[0].counts[18], AVAR_MISSING); /* mask bit 2 */
+    assert_int_equal(s.g[0].counts[26], 242);
+    mk_raw(GX, 1, 27, 0, true, b); /* a classic raw frame on a batch id: bad length */
+    assert_int_equal(stream_feed(&s, GX, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.g[0].bad_frames, 1);
+    mk_raw(GY, 1, 0, 0, true, b); /* a CAN FD frame on a raw gyro: foreign */
+    assert_int_equal(stream_feed_fd(&s, GY, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.foreign, 1);
+    assert_int_equal(s.g[1].frames, 0);
+    stream_free(&s);
+}
+
 static void test_stream_init_rejects(void **state)
 {
     struct stream s;
@@ -1120,6 +1180,7 @@ int main(void)
         cmocka_unit_test(test_stream_init_rejects),
         cmocka_unit_test(test_stream_extended_raw_id),
         cmocka_unit_test(test_stream_housekeeping),
+        cmocka_unit_test(test_stream_fd_batch),
         cmocka_unit_test(test_stream_complete),
         cmocka_unit_test(test_stream_values_exact),
         cmocka_unit_test(test_stream_property_random_drops),
