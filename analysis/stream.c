@@ -68,6 +68,8 @@ static uint64_t decimated_advance(const struct stream *s, const struct stream_gy
 
 #include "j1939.h"
 
+_Static_assert(FRAME_ID_EXT == CAN_EFF_FLAG, "frame.h's 29-bit flag is SocketCAN's");
+
 /* An ARI receive-time gap slot until stream_finish() (no ARI count is this low). */
 #define STREAM_GAP ((int16_t)(INT16_MIN + 1))
 
@@ -91,10 +93,10 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
     for (size_t i = 0; i < nids; i++) {
         bool eff = (ids[i] & CAN_EFF_FLAG) != 0;
         unsigned sa;
-        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0 || !ari_id(ids[i], &sa)
+        if (eff ? (ids[i] & ~(CAN_EFF_FLAG | CAN_EFF_MASK)) != 0
                 : ids[i] > CAN_SFF_MASK || ids[i] == end_id)
             return -EINVAL;
-        for (size_t j = 0; j < i && !eff; j++)
+        for (size_t j = 0; j < i && !ari_id(ids[i], &sa); j++)
             if (ids[j] == ids[i])
                 return -EINVAL;
         s->g[i].can_id = ids[i];
@@ -210,6 +212,7 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     }
     g->last_seq = f->seq;
     g->frames++;
+    g->count_sum += frame_gyro_counts(f->gyro_out);
     g->status_seen |= f->status;
     g->last_temp = frame_temp_counts(f->temp_out);
     if (!nd)
@@ -340,6 +343,120 @@ static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t
     }
 }
 
+int stream_set_batch(struct stream *s, size_t i)
+{
+    if (!s || i >= s->ngyros || s->g[i].ari)
+        return -EINVAL;
+    s->g[i].batch = true;
+    return 0;
+}
+
+/* A CAN FD batch frame of gyro @g: its samples through feed_sample(), oldest first. */
+static int feed_batch(struct stream *s, struct stream_gyro *g, uint32_t id, const uint8_t *data,
+                      uint8_t len)
+{
+    struct frame_batch b;
+    int r = frame_batch_decode(id, data, len, &b);
+
+    if (r == -EBADMSG)
+        g->crc_errors++;
+    else if (r < 0)
+        g->bad_frames++;
+    if (r < 0)
+        return 0;
+    g->batch_frames++;
+    for (unsigned j = 0; j < b.count && !r; j++) {
+        bool over = (b.over_mask >> j) & 1u;
+        struct frame_raw f = {
+            .gyro_out = b.gyro_out[j],
+            .temp_out = b.temp_out,
+            .range_code = b.range_code,
+            .filter_m = b.filter_m,
+            .status =
+                (uint8_t)((b.status & ~FRAME_ST_OVER_RANGE) | (over ? FRAME_ST_OVER_RANGE : 0)),
+            .seq = (uint8_t)(b.seq + j),
+        };
+        r = feed_sample(s, g, &f);
+    }
+    return r;
+}
+
+int stream_set_housekeeping(struct stream *s, size_t i, uint32_t id)
+{
+    bool eff = (id & CAN_EFF_FLAG) != 0;
+
+    if (!s || i >= s->ngyros || s->g[i].ari || (eff && (id & ~(CAN_EFF_FLAG | CAN_EFF_MASK))) ||
+        (!eff && id > CAN_SFF_MASK))
+        return -EINVAL;
+    s->g[i].hk_id = id;
+    s->g[i].has_hk = true;
+    return 0;
+}
+
+/* The gyro whose housekeeping id this is, or NULL. */
+static struct stream_gyro *hk_gyro(struct stream *s, uint32_t id)
+{
+    for (size_t i = 0; i < s->ngyros; i++)
+        if (s->g[i].has_hk && s->g[i].hk_id == id)
+            return &s->g[i];
+    return NULL;
+}
+
+/* ANGL_OUT's step from @from to @to counts, taken in -8192..8191 (it wraps at 2^14). */
+static int64_t angle_step(unsigned from, unsigned to)
+{
+    int64_t d = ((int64_t)to - (int64_t)from) & (FRAME_ANGLE_WRAP - 1);
+
+    return d >= (int64_t)FRAME_ANGLE_WRAP / 2 ? d - FRAME_ANGLE_WRAP : d;
+}
+
+static void feed_hk(const struct stream *s, struct stream_gyro *g, uint32_t id, const uint8_t *data,
+                    uint8_t len)
+{
+    struct frame_hk h;
+    int r = frame_hk_decode(id, data, len, &h);
+    unsigned supply, angl;
+
+    if (r) {
+        g->hk_crc_errors += r == -EBADMSG;
+        g->hk_bad_frames += r != -EBADMSG;
+        return;
+    }
+    supply = h.supply_out & 0x0FFFu;
+    angl = h.angl_out & (FRAME_ANGLE_WRAP - 1);
+    if (g->last_seq < 0 || h.seq != (unsigned)g->last_seq || stream_decimates(s))
+        g->hk_unaligned++;
+    if (g->hk_frames == 0) {
+        g->hk_supply_min = g->hk_supply_max = supply;
+        g->hk_sum_first = g->count_sum;
+        g->hk_lost_first = g->lost;
+    } else {
+        g->hk_angl_advance += angle_step(g->hk_angl_last, angl);
+    }
+    g->hk_supply_min = supply < g->hk_supply_min ? supply : g->hk_supply_min;
+    g->hk_supply_max = supply > g->hk_supply_max ? supply : g->hk_supply_max;
+    g->hk_aux = h.aux_adc & 0x0FFFu;
+    g->hk_angl_last = angl;
+    g->hk_sum_last = g->count_sum;
+    g->hk_lost_last = g->lost;
+    g->hk_frames++;
+}
+
+double stream_hk_angle_check(const struct stream_gyro *g, double lsb_dps, double tau0_s,
+                             double *advance_deg, double *integral_deg)
+{
+    double adv = (double)g->hk_angl_advance * FRAME_ANGLE_LSB_DEG;
+    double integral = (double)(g->hk_sum_last - g->hk_sum_first) * lsb_dps * tau0_s;
+
+    if (advance_deg)
+        *advance_deg = adv;
+    if (integral_deg)
+        *integral_deg = integral;
+    if (g->hk_frames < 2 || g->hk_unaligned || g->hk_lost_last != g->hk_lost_first)
+        return NAN;
+    return adv - integral;
+}
+
 int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
                 const struct timespec *ts)
 {
@@ -355,18 +472,30 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         s->remote_frames++;
         return 0;
     }
-    if (can_id & CAN_EFF_FLAG)
-        return feed_ari(s, can_id, data, len, ts);
     if (can_id == s->end_id) {
         feed_end(s, can_id, data, len);
         return 0;
     }
     i = stream_gyro_index(s, can_id);
+    if (i < 0 && (g = hk_gyro(s, can_id)) != NULL) {
+        feed_hk(s, g, can_id, data, len);
+        return 0;
+    }
+    if (i < 0 && (can_id & CAN_EFF_FLAG))
+        return feed_ari(s, can_id, data, len, ts);
     if (i < 0) {
         s->foreign++;
         return 0;
     }
     g = &s->g[i];
+    if (g->batch) {
+        if (ts) {
+            if (g->frames == 0)
+                g->first_ts = *ts;
+            g->last_ts = *ts;
+        }
+        return feed_batch(s, g, can_id, data, len);
+    }
     r = frame_raw_decode(can_id, data, len, &f);
     if (r == -EBADMSG) {
         g->crc_errors++;
@@ -382,6 +511,18 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         g->last_ts = *ts;
     }
     return feed_sample(s, g, &f);
+}
+
+int stream_feed_fd(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                   const struct timespec *ts)
+{
+    int i = (can_id & (CAN_ERR_FLAG | CAN_RTR_FLAG)) ? -1 : stream_gyro_index(s, can_id);
+
+    if (i < 0 || !s->g[i].batch) {
+        s->foreign++; /* only fd-batch gyros send CAN FD frames */
+        return 0;
+    }
+    return stream_feed(s, can_id, data, len, ts);
 }
 
 /*

@@ -3,7 +3,8 @@
  * estimator reads.
  *
  * Every frame is classified exactly once:
- *   - an id of a scene gyro with a valid raw-mirror payload: a sample. The 8-bit
+ *   - an id of a scene gyro with a valid raw-mirror payload: a sample (11-bit, or 29-bit
+ *     with CAN_EFF_FLAG: a raw gyro's id is looked for before an ARI's). The 8-bit
  *     sequence counter places it on the timeline; a jump of d > 1 records d - 1 lost
  *     samples (stored as AVAR_MISSING, never interpolated); the same counter twice in a
  *     row is a duplicate (dropped, counted). A loss of exactly 256k frames is invisible
@@ -16,6 +17,7 @@
  *   - the same id with a bad CRC: crc_errors; with a wrong length or invalid fields:
  *     bad_frames. Neither reaches the timeline (the sequence position is unknown).
  *   - the end-of-run id with a valid payload: the run's end (samples per gyro).
+ *   - a raw gyro's housekeeping id (stream_set_housekeeping()): its hk_* counters.
  *   - a J1939 ARI (29-bit id, PGN 61482) from the source address of a gyro set with
  *     stream_set_ari(): a sample of that gyro's axis, in counts of 1/128 deg/s
  *     (j1939_rate_counts(): raw - 32000), whatever the priority. ARI has no sequence
@@ -86,6 +88,8 @@ struct stream_gyro {
     unsigned status_seen;          /* OR of all STATUS bytes */
     int16_t last_temp;             /* TEMP_OUT counts of the last frame */
     bool ari;                      /* a J1939 ARI axis (stream_set_ari()) */
+    bool batch;                    /* CAN FD batch frames (stream_set_batch()) */
+    uint64_t batch_frames;         /* batch: valid CAN FD frames (frames counts samples) */
     unsigned ari_axis;             /* J1939_PITCH/ROLL/YAW */
     unsigned fom_seen;             /* ARI: OR of 1 << FOM of the samples */
     uint64_t lost_by_time;         /* ARI: of lost, found by receive-time gaps */
@@ -95,7 +99,24 @@ struct stream_gyro {
     size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
     uint64_t gap_late;             /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
-    int16_t *counts; /* the timeline: GYRO_OUT counts or AVAR_MISSING */
+    int64_t count_sum; /* raw: sum of the GYRO_OUT counts of the samples accepted (clipped
+                          ones included), for the ANGL_OUT check */
+    /* housekeeping frames (stream_set_housekeeping()) */
+    uint32_t hk_id; /* its id (CAN_EFF_FLAG for 29-bit); has_hk says if any */
+    bool has_hk;
+    uint64_t hk_frames;                    /* valid housekeeping frames */
+    uint64_t hk_crc_errors;                /* bad CRC */
+    uint64_t hk_bad_frames;                /* wrong length, reserved bits set */
+    uint64_t hk_unaligned;                 /* frames whose counter is not that of the last raw frame
+                                              (or a decimating host): no angle check across them */
+    unsigned hk_supply_min, hk_supply_max; /* SUPPLY_OUT counts (1.8315 mV) */
+    unsigned hk_aux;                       /* AUX_ADC counts (0.6105 mV) of the last frame */
+    unsigned hk_angl_last;                 /* ANGL_OUT counts (0.03663 deg) of the last frame */
+    int64_t hk_angl_advance; /* ANGL_OUT's advance from the first frame to the last, unwrapped
+                                (each step taken in -8192..8191 counts), counts */
+    int64_t hk_sum_first, hk_sum_last;    /* count_sum at the first and the last frame */
+    uint64_t hk_lost_first, hk_lost_last; /* lost at the first and the last frame */
+    int16_t *counts;                      /* the timeline: GYRO_OUT counts or AVAR_MISSING */
     size_t n, cap;
 };
 
@@ -119,9 +140,10 @@ struct stream {
 };
 
 /**
- * stream_init() - an empty stream for the gyros with these CAN ids: 11-bit ids (raw
- * mirror, distinct, not end_id), or J1939 ARI ids (29-bit, PGN 61482) with CAN_EFF_FLAG
- * set (several gyros share one; stream_set_ari() then names each one's axis).
+ * stream_init() - an empty stream for the gyros with these CAN ids: raw-mirror ids
+ * (11-bit, not end_id, or 29-bit with CAN_EFF_FLAG; distinct), or J1939 ARI ids (29-bit,
+ * PGN 61482) with CAN_EFF_FLAG set (several gyros share one; stream_set_ari() then names
+ * each one's axis).
  * Return: 0, or -EINVAL (too many gyros, bad or duplicated id, max_samples 0).
  */
 int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end_id,
@@ -136,6 +158,37 @@ int stream_init(struct stream *s, const uint32_t *ids, size_t nids, uint32_t end
  */
 int stream_set_ari(struct stream *s, size_t i, unsigned axis);
 
+/**
+ * stream_set_batch() - raw gyro @i sends CAN FD batch frames (format = fd-batch,
+ * frame.h) on its id: each valid frame's k samples go on the timeline as k raw frames
+ * with counters seq, seq + 1, ... (the same gap, duplicate and over-range rules; frames
+ * counts samples, batch_frames the CAN FD frames); a bad CRC is one crc_error, a bad
+ * length or field one bad_frame (k samples' positions unknown until the next frame).
+ * Return: 0, or -EINVAL (@i out of range, an ARI gyro).
+ */
+int stream_set_batch(struct stream *s, size_t i);
+
+/**
+ * stream_set_housekeeping() - raw gyro @i also sends housekeeping frames (frame.h) on
+ * @id (11-bit, or CAN_EFF_FLAG | 29-bit). Each valid one updates the hk_* counters: supply
+ * min/max, AUX_ADC and ANGL_OUT; its counter must equal the gyro's last raw frame's
+ * (gyro-sim sends it right after that frame), else hk_unaligned counts it.
+ * Return: 0, or -EINVAL (@i out of range, an ARI gyro, a bad id).
+ */
+int stream_set_housekeeping(struct stream *s, size_t i, uint32_t id);
+
+/**
+ * stream_hk_angle_check() - ANGL_OUT against the integral of the received GYRO_OUT
+ * counts, between the first and the last housekeeping frame of @g: *@advance_deg =
+ * hk_angl_advance x 0.03663 deg, *@integral_deg = (hk_sum_last - hk_sum_first) x @lsb_dps x
+ * @tau0_s (the device's internal sample period), both may be NULL.
+ * Return: advance - integral in deg; NaN when not available: fewer than 2 housekeeping
+ * frames, a sample lost between them, or an unaligned frame. ANGL_OUT floors, so an
+ * exact device gives |difference| < 0.03663 deg (one ANGL_OUT LSB).
+ */
+double stream_hk_angle_check(const struct stream_gyro *g, double lsb_dps, double tau0_s,
+                             double *advance_deg, double *integral_deg);
+
 /** stream_free() - release the timelines; the counters stay readable. NULL does nothing. */
 void stream_free(struct stream *s);
 
@@ -148,6 +201,14 @@ void stream_free(struct stream *s);
  */
 int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
                 const struct timespec *ts);
+
+/**
+ * stream_feed_fd() - classify one CAN FD frame: on an fd-batch gyro's id (stream_set_batch())
+ * as stream_feed(); any other is foreign (the other formats are classic CAN).
+ * Return: as stream_feed().
+ */
+int stream_feed_fd(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t len,
+                   const struct timespec *ts);
 
 /**
  * stream_finish() - at the end of the stream: settle the ARI gyros' receive-time gaps
@@ -179,7 +240,10 @@ uint64_t stream_expected_len(const struct stream *s, uint64_t reads);
  */
 bool stream_complete(const struct stream *s, uint64_t samples);
 
-/** stream_gyro_index() - the index of the gyro with this 11-bit id, or -1. */
+/**
+ * stream_gyro_index() - the index of the raw gyro with this id (11-bit, or CAN_EFF_FLAG |
+ * 29-bit), or -1.
+ */
 int stream_gyro_index(const struct stream *s, uint32_t id);
 
 #endif

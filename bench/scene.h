@@ -12,6 +12,9 @@
  *   bitrate  = 500 kbit/s           ; CAN bit rate of the bus (default 500 kbit/s),
  *                                   ; 10 kbit/s..1 Mbit/s; gyro-sim checks the
  *                                   ; worst-case bus load against it (busload.h)
+ *   fd_data_bitrate = 2 Mbit/s      ; CAN FD data-phase bit rate (BRS) for the bus
+ *                                   ; budget of fd-batch gyros (default 2 Mbit/s,
+ *                                   ; 10 kbit/s..8 Mbit/s)
  *   read_rate = 50 Hz               ; host read rate (default: rate); rate / read_rate
  *                                   ; at most 128; above rate, reads repeat samples
  *
@@ -42,10 +45,21 @@
  *   nonlinearity = 0.1 %FS          ; largest deviation from the best-fit line, of FS
  *   gyro_scale   = 0x0800           ; GYRO_SCALE register, 0x0800 = x1.0 (default)
  *   gyro_off     = 12 LSB           ; GYRO_OFF register, 0.018315 deg/s per LSB (default 0)
- *   format         = raw            ; raw (the raw-mirror frame, default) or j1939 (ARI)
+ *   format         = raw            ; raw (the raw-mirror frame, default), j1939 (ARI) or
+ *                                   ; fd-batch (CAN FD frames of `batch` samples)
+ *   batch          = 8              ; format = fd-batch: samples per frame, 1..26
+ *                                   ; (default 8; frame.h); no read_rate then
  *   j1939_axis     = yaw            ; format = j1939: pitch, roll or yaw (required)
  *   j1939_sa       = 0x80           ; format = j1939: source address 0..0xFD (default 0x80)
  *   j1939_priority = 3              ; format = j1939: 0..7 (default 3, the ARI default)
+ *   id_format      = standard       ; raw format: standard (11-bit can_id, default) or
+ *                                   ; extended (29-bit, can_id up to 0x1FFFFFFF)
+ *   housekeeping   = 1 Hz           ; raw format: a housekeeping frame (frame.h) at this
+ *                                   ; rate (absent: none); at most read_rate
+ *   housekeeping_id = 0x260         ; its id (default can_id + 0x10), same id_format
+ *   supply         = 5.0 V          ; SUPPLY_OUT (default 5.0 V, 0..7.4999 V); below
+ *                                   ; 4.75 V / above 5.25 V sets STATUS bit 0 / 1 (EA)
+ *   aux_adc        = 0 V            ; AUX_ADC (default 0 V, 0..2.4999 V)
  *
  * J1939 ARI (format = j1939, j1939.h): the gyros with the same j1939_sa share one ARI
  * message (29-bit id j1939_priority << 26 | 61482 << 8 | j1939_sa), one axis each (the
@@ -53,6 +67,11 @@
  * is the ARI rate (the PGN's nominal period is 10 ms = 100 Hz; other rates are sent as
  * asked). Checks: the j1939_* keys only with format = j1939; j1939_axis required there;
  * no can_id there (the id is the J1939 one); one gyro per SA and axis; one priority per SA.
+ *
+ * Ids: every id the scene sends is distinct: raw (can_id), housekeeping, end_id and ARI
+ * ids (an 11-bit and a 29-bit id of the same number are different ids). The housekeeping
+ * frame goes out with the read j = 0, P, 2P, ... (P = round(read_rate / housekeeping)),
+ * after that read's raw frame: its rate is read_rate / P.
  *
  * The device error keys are optional and neutral when absent (sim/adis.h has the model
  * and its order: errors on the physical rate, tempco, SENS_AVG, GYRO_SCALE, GYRO_OFF,
@@ -106,11 +125,13 @@
 
 #include "terms.h"
 
-#define SCENE_MAX_GYROS   16
-#define SCENE_NAME_MAX    64
-#define SCENE_ERR_MAX     256
-#define SCENE_PROFILE_MAX 128
-#define SCENE_ORIGIN_MAX  512
+#define SCENE_MAX_GYROS           16
+#define SCENE_NAME_MAX            64
+#define SCENE_ERR_MAX             256
+#define SCENE_PROFILE_MAX         128
+#define SCENE_ORIGIN_MAX          512
+#define SCENE_DEFAULT_BATCH       8u
+#define SCENE_HOUSEKEEPING_OFFSET 0x10u /* default housekeeping_id = can_id + 0x10 */
 
 /** How the bias instability (B) is generated. */
 enum scene_b_generator {
@@ -120,8 +141,9 @@ enum scene_b_generator {
 
 /** What a gyro's samples are sent as. */
 enum scene_format {
-    SCENE_FMT_RAW = 0, /* the raw-register mirror frame, one per gyro (frame.h) */
-    SCENE_FMT_J1939,   /* SAE J1939 ARI, one message per source address (j1939.h) */
+    SCENE_FMT_RAW = 0,  /* the raw-register mirror frame, one per gyro (frame.h) */
+    SCENE_FMT_J1939,    /* SAE J1939 ARI, one message per source address (j1939.h) */
+    SCENE_FMT_FD_BATCH, /* CAN FD batch frames of `batch` samples (frame.h) */
 };
 
 /** One gyro of a scene. */
@@ -155,6 +177,13 @@ struct scene_gyro {
     unsigned j1939_axis;      /* J1939_PITCH/ROLL/YAW (format = j1939) */
     unsigned j1939_sa;        /* source address, default 0x80 */
     unsigned j1939_priority;  /* 0..7, default 3 */
+    bool extended;            /* id_format = extended: can_id and housekeeping_id 29-bit */
+    bool has_housekeeping;    /* housekeeping given */
+    double housekeeping_hz;   /* housekeeping frame rate, Hz */
+    uint32_t housekeeping_id; /* 0: can_id + SCENE_HOUSEKEEPING_OFFSET */
+    double supply_v;          /* SUPPLY_OUT, V (default 5.0) */
+    double aux_adc_v;         /* AUX_ADC, V (default 0) */
+    unsigned batch;           /* format = fd-batch: samples per frame, 1..26 (default 8) */
 };
 
 /** A whole scene. */
@@ -167,10 +196,11 @@ struct scene {
     uint64_t samples; /* per gyro: floor(duration_s / tau0_s + 0.5) */
     uint64_t seed;
     uint32_t end_id;
-    double bitrate_bps;  /* CAN bit rate, bit/s (default 500e3) */
-    double read_rate_hz; /* host read rate, Hz (default rate_hz) */
-    double read_tau_s;   /* 1 / read_rate_hz */
-    uint64_t reads;      /* host reads per gyro: frames sent (readout_reads(samples)) */
+    double bitrate_bps;         /* CAN bit rate, bit/s (default 500e3) */
+    double read_rate_hz;        /* host read rate, Hz (default rate_hz) */
+    double read_tau_s;          /* 1 / read_rate_hz */
+    double fd_data_bitrate_bps; /* CAN FD data-phase bit rate (BRS), bit/s (default 2e6) */
+    uint64_t reads;             /* host reads per gyro: frames sent (readout_reads(samples)) */
     size_t ngyros;
     struct scene_gyro gyro[SCENE_MAX_GYROS];
     char origin[SCENE_ORIGIN_MAX];   /* the file (or origin) the scene came from */
@@ -186,7 +216,7 @@ struct scene {
  * (or "PATH: what is wrong" when no line applies); on success it holds "". On error the
  * content of @sc is unspecified (nothing is allocated, nothing leaks).
  * Checks: known sections and keys only; every quantity with a unit of the right kind;
- * finite, positive coefficients at most a sane bound (N, K 10; B, G, V 320 deg/s; R 100
+ * finite, positive coefficients at most a sane bound (N, K 100; B, G, V 320 deg/s; R 100
  * deg/s^2; Q 100 deg; G's Tc and V's frequency 1e9; bias: any finite value); messages
  * write bytes outside printable ASCII as \xNN; rate > 0 and <= 8192 Hz; one
  * of rate and smpl_prd (0..0xFF), not both; duration required, 16..1e9 samples; range
@@ -235,7 +265,22 @@ struct scene_ari {
  */
 size_t scene_ari_messages(const struct scene *sc, struct scene_ari *msg);
 
-/** scene_find_gyro() - the raw-format gyro with this CAN id, or NULL. */
+/**
+ * scene_gyro_id() - the id gyro @g's samples are sent on, as frame.h takes it: can_id
+ * (FRAME_ID_EXT set with id_format = extended), or FRAME_ID_EXT | its J1939 ARI id.
+ */
+uint32_t scene_gyro_id(const struct scene_gyro *g);
+
+/**
+ * scene_housekeeping_period() - P: gyro @g sends its housekeeping frame with the reads
+ * 0, P, 2P, ...: round(read_rate / housekeeping), at least 1; 0 without housekeeping.
+ */
+uint64_t scene_housekeeping_period(const struct scene *sc, const struct scene_gyro *g);
+
+/** scene_gyro_housekeeping_id() - the housekeeping frame's id (FRAME_ID_EXT as above). */
+uint32_t scene_gyro_housekeeping_id(const struct scene_gyro *g);
+
+/** scene_find_gyro() - the raw-format gyro with this id (scene_gyro_id()), or NULL. */
 const struct scene_gyro *scene_find_gyro(const struct scene *sc, uint32_t can_id);
 
 #endif

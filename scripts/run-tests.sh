@@ -75,6 +75,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script hostile tests/integration/test_hostile.sh
   run_script hardening tests/integration/test_hardening.sh
   run_script stats tests/integration/test_stats.sh
+  run_script dbc tests/integration/test_dbc.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
   echo "== vcan-setup"
@@ -95,6 +96,10 @@ if [ "$unit_only" -eq 0 ]; then
   run_script soak env GB_SOAK_S=60 ./vcan-setup --auto vcan0 -- tests/integration/test_soak.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
+  echo "== CAN FD batch frames over vcan"
+  run_script fdbatch ./vcan-setup --auto vcan0 -- tests/integration/test_fdbatch.sh
+  echo "== the DBC in python3-can and canmatrix over vcan"
+  run_script dbc-vcan ./vcan-setup --auto vcan0 -- tests/integration/test_dbc_vcan.sh
   echo "== a rate-limited bus (tbf at 250 kbit/s): ENOBUFS waited out, nothing lost"
   run_script busrate ./vcan-setup --auto --bitrate 250k vcan0 -- tests/integration/test_busrate.sh
 fi

@@ -229,10 +229,13 @@ static int parse_args(int argc, char **argv, struct config *cf)
 static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
     bool error = (fr->id & CAN_ERR_FLAG) != 0; /* an injected error frame (fault.h) */
-    struct canlog_frame f = {.kind = error ? CANLOG_ERROR : CANLOG_DATA,
+    struct canlog_frame f = {.kind = error    ? CANLOG_ERROR
+                                     : fr->fd ? CANLOG_FD
+                                              : CANLOG_DATA,
                              .can_id = error ? fr->id & CAN_ERR_MASK : fr->id,
                              .extended = fr->extended,
-                             .len = fr->len};
+                             .len = fr->len,
+                             .fd_flags = fr->fd ? 0x01u : 0u}; /* CANFD_BRS */
     char line[CANLOG_LINE_MAX];
     /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
      * must not print as .039999 */
@@ -315,7 +318,7 @@ static int send_read(struct sink *s, struct fault *fi, uint64_t k, const struct 
 static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
                struct pacing *pc, FILE *truth, struct fault *fi)
 {
-    struct simrun_frame fr[SCENE_MAX_GYROS];
+    struct simrun_frame fr[SIMRUN_FRAMES_MAX];
     struct frame_raw raw[SCENE_MAX_GYROS];
     size_t nfr = 0;
     int err = 0;

@@ -22,13 +22,15 @@ struct simrun_gyro {
     double *parts[TERM_COUNT]; /* per-term blocks, truth runs only */
     size_t used;               /* samples of block consumed; SIMRUN_BLOCK = empty */
     struct simrun_truth last;
-    struct frame_raw cur; /* the device's output registers after the last internal sample */
+    struct frame_raw cur;     /* the device's output registers after the last internal sample */
+    struct frame_batch batch; /* format = fd-batch: the samples of the frame being filled */
 };
 
 struct simrun {
     const struct scene *sc;
     uint64_t index; /* internal samples stepped */
     uint64_t reads; /* host reads made (frames per gyro) */
+    bool fresh;     /* the last read returned a new internal sample */
     bool truth;
     struct simrun_gyro g[SCENE_MAX_GYROS];
     size_t nari; /* J1939 ARI messages (scene_ari_messages()) */
@@ -84,6 +86,9 @@ static int gyro_init(struct simrun_gyro *g, const struct scene *sc, unsigned i, 
         .has_gyro_scale = true,
         .gyro_scale = sg->gyro_scale,
         .gyro_off = sg->gyro_off,
+        .has_supply = true,
+        .supply_v = sg->supply_v,
+        .aux_adc_v = sg->aux_adc_v,
     };
 
     memcpy(np.coef, sg->coef, sizeof np.coef);
@@ -189,6 +194,7 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
         return -ENODATA;
     uint64_t k = readout_sample(sc->rate_hz, read_hz, r->reads);
     bool fresh = r->index <= k;
+    r->fresh = fresh;
     while (r->index <= k)
         sample_step(r);
     for (size_t i = 0; i < sc->ngyros; i++) {
@@ -198,7 +204,7 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
             f.temp_out &= (uint16_t)~FRAME_WORD_ND;
         }
         /* The scene validated every id and field, so encoding cannot fail. */
-        (void)frame_raw_encode(sc->gyro[i].can_id, &f, out[i]);
+        (void)frame_raw_encode(scene_gyro_id(&sc->gyro[i]), &f, out[i]);
         if (raw)
             raw[i] = f;
     }
@@ -257,10 +263,59 @@ static void ari_frame(const struct simrun *r, const struct scene_ari *m,
         if (lat > a.latency_ms)
             a.latency_ms = lat;
     }
-    fr->id = j1939_id(m->priority, J1939_PGN_ARI, m->sa);
-    fr->extended = true;
-    fr->len = J1939_DLC;
+    *fr = (struct simrun_frame){
+        .id = j1939_id(m->priority, J1939_PGN_ARI, m->sa), .extended = true, .len = J1939_DLC};
     (void)j1939_ari_encode(&a, fr->data); /* rates finite, FOMs 0..2: cannot fail */
+}
+
+/* The read just made is one of gyro @g's housekeeping reads 0, P, 2P, ... (scene.h). */
+static bool hk_due(const struct simrun *r, const struct scene_gyro *g)
+{
+    uint64_t p = scene_housekeeping_period(r->sc, g);
+
+    return p && (r->reads - 1) % p == 0;
+}
+
+/* Gyro @i's housekeeping frame after the read just made. */
+static void hk_frame(const struct simrun *r, size_t i, struct simrun_frame *fr)
+{
+    const struct scene_gyro *g = &r->sc->gyro[i];
+    uint32_t id = scene_gyro_housekeeping_id(g);
+    struct frame_hk h;
+
+    (void)adis_housekeeping(r->g[i].dev, r->fresh, &h);
+    *fr =
+        (struct simrun_frame){.id = id & ~FRAME_ID_EXT, .extended = g->extended, .len = FRAME_DLC};
+    (void)frame_hk_encode(id, &h, fr->data); /* valid id, 12-bit words: cannot fail */
+}
+
+/* Gyro @i's sample @f into its batch; true when the batch is to be sent now. */
+static bool batch_add(struct simrun *r, size_t i, const struct frame_raw *f)
+{
+    struct frame_batch *b = &r->g[i].batch;
+    uint64_t reads = r->sc->reads ? r->sc->reads : r->sc->samples;
+
+    if (b->count == 0) {
+        *b = (struct frame_batch){
+            .seq = f->seq, .range_code = f->range_code, .filter_m = f->filter_m};
+    }
+    b->status |= f->status;
+    if (f->status & FRAME_ST_OVER_RANGE)
+        b->over_mask |= 1u << b->count;
+    b->gyro_out[b->count++] = f->gyro_out;
+    b->temp_out = f->temp_out;
+    return b->count == r->sc->gyro[i].batch || r->reads == reads;
+}
+
+/* Gyro @i's full (or last) batch as a CAN FD frame; the batch is emptied. */
+static void batch_frame(struct simrun *r, size_t i, struct simrun_frame *fr)
+{
+    const struct scene_gyro *g = &r->sc->gyro[i];
+
+    *fr = (struct simrun_frame){.id = g->can_id, .extended = g->extended, .fd = true};
+    /* a valid id and the device's fields: cannot fail */
+    fr->len = (uint8_t)frame_batch_encode(scene_gyro_id(g), &r->g[i].batch, fr->data);
+    r->g[i].batch.count = 0;
 }
 
 int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
@@ -276,10 +331,16 @@ int simrun_step_frames(struct simrun *r, struct simrun_frame *fr, size_t *n,
     for (size_t i = 0; i < r->sc->ngyros; i++) {
         if (r->sc->gyro[i].format != SCENE_FMT_RAW)
             continue;
-        fr[*n] = (struct simrun_frame){.id = r->sc->gyro[i].can_id, .len = FRAME_DLC};
+        fr[*n] = (struct simrun_frame){
+            .id = r->sc->gyro[i].can_id, .extended = r->sc->gyro[i].extended, .len = FRAME_DLC};
         memcpy(fr[*n].data, out[i], FRAME_DLC);
         (*n)++;
+        if (hk_due(r, &r->sc->gyro[i]))
+            hk_frame(r, i, &fr[(*n)++]);
     }
+    for (size_t i = 0; i < r->sc->ngyros; i++)
+        if (r->sc->gyro[i].format == SCENE_FMT_FD_BATCH && batch_add(r, i, &raw[i]))
+            batch_frame(r, i, &fr[(*n)++]);
     for (size_t k = 0; k < r->nari; k++)
         ari_frame(r, &r->ari[k], raw, &fr[(*n)++]);
     return 0;

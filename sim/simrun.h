@@ -50,7 +50,7 @@ void simrun_destroy(struct simrun *r);
 
 /**
  * simrun_step() - the next host read of every gyro: @out[i] gets gyro i's 8 payload bytes
- * (its CAN id is sc->gyro[i].can_id). @raw (may be NULL) gets the decoded fields.
+ * (its CAN id is scene_gyro_id(&sc->gyro[i])). @raw (may be NULL) gets the decoded fields.
  * Return: 0, or -ENODATA once sc->reads reads have been made (the internal samples after
  * the last read, if any, are not simulated).
  */
@@ -65,20 +65,26 @@ int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 /** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 
-#define SIMRUN_FRAME_MAX 64 /* payload bytes of the longest frame a run sends */
+#define SIMRUN_FRAME_MAX  64                    /* payload bytes of the longest frame a run sends */
+#define SIMRUN_FRAMES_MAX (2 * SCENE_MAX_GYROS) /* frames of one read, at most */
 
 /** One frame to send. */
 struct simrun_frame {
     uint32_t id;   /* 11-bit, or 29-bit when extended */
-    bool extended; /* 29-bit id (J1939) */
+    bool extended; /* 29-bit id (J1939, id_format = extended) */
+    bool fd;       /* a CAN FD frame (format = fd-batch), sent with BRS */
     uint8_t len;   /* payload bytes */
     uint8_t data[SIMRUN_FRAME_MAX];
 };
 
 /**
  * simrun_step_frames() - simrun_step() (@raw, SCENE_MAX_GYROS long or NULL, gets the
- * device fields), then the read's frames in @fr (SCENE_MAX_GYROS long; *@n of them): one raw-mirror
- * frame per format = raw gyro (gyro order), then one J1939 ARI per source address
+ * device fields), then the read's frames in @fr (SIMRUN_FRAMES_MAX long; *@n of them): one
+ * raw-mirror frame per format = raw gyro (gyro order), each followed by its housekeeping frame
+ * (frame.h) when the read is one of its housekeeping reads (scene.h: reads 0, P, 2P, ...;
+ * ND as the raw frame's), then, for each format = fd-batch gyro whose batch is full (batch
+ * reads, or the run's last read), its CAN FD batch frame (frame.h), then one J1939 ARI per
+ * source address
  * (scene_ari_messages() order). ARI content per axis: the rate GYRO_OUT counts x LSB in deg/s,
  * re-quantized by the encoder to 1/128 deg/s; FOM 2 when the sample is over range (STATUS bit 4;
  * the encoder also sends 2 beyond +-250 deg/s), 1 when EA is set for another reason (any other

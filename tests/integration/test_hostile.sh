@@ -2,7 +2,9 @@
 # test_hostile.sh - the hostile inputs catalogue (tests/hostile/, issue 6.5), on the host:
 # logs, scenes and CSV records that are truncated, malformed, absurd, binary or huge.
 # Each runs under a timeout and must: exit with the expected status (2 for a bad file;
-# 3 where the file is well-formed but holds no usable data: an empty log, two samples),
+# 3 where the file is well-formed but holds no usable data: an empty log, two samples, a
+# log whose only cut line is its last one without '\n' - a write cut short, left out with a
+# warning naming FILE:LINE so that a killed capture stays readable (logread.h)),
 # print a message naming the file (and FILE:LINE: where there is a line), never crash
 # (status >= 128, a sanitizer report) nor hang (timeout), never echo raw non-printable
 # bytes. Large inputs (10 MB lines) are generated here, not committed.
@@ -54,8 +56,9 @@ while read -r kind f want line; do
   f=${f/#@/$T_DIR}
   run "$kind" "$f" "$want" "$line"
 done <<EOF2
-log   $H/logs/truncated.log             2 2
-log   $H/logs/truncated_time.log        2 2
+log   $H/logs/truncated.log             3 2
+log   $H/logs/truncated_time.log        3 2
+log   $H/logs/truncated_mid.log         2 2
 log   $H/logs/invalid_hex.log           2 1
 log   $H/logs/id_sff_range.log          2 1
 log   $H/logs/id_eff_range.log          2 1

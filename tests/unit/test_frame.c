@@ -298,6 +298,171 @@ static void test_frame_reserved_bits_are_eproto(void **state)
     assert_memory_equal(b, example, FRAME_DLC);
 }
 
+/* 29-bit ids: the frame.h example, the id's 4 bytes in the CRC, no confusion of formats. */
+static void test_frame_extended_id(void **state)
+{
+    static const uint8_t ext[FRAME_DLC] = {0x55, 0xBF, 0x22, 0x80, 0x14, 0x00, 0x07, 0x93};
+    const uint32_t xid = FRAME_ID_EXT | 0x1F000250u;
+    struct frame_raw f = example_fields();
+    struct frame_end e = {.ngyros = 2, .samples = 70000}, e2;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(frame_raw_encode(xid, &f, b), 0);
+    assert_memory_equal(b, ext, FRAME_DLC);
+    round_trip(xid, &f);
+    round_trip(FRAME_ID_EXT | FRAME_EFF_MAX, &f);
+    round_trip(FRAME_ID_EXT, &f);
+    for (unsigned bit = 0; bit < 29; bit++)
+        assert_int_equal(frame_raw_decode(xid ^ (1u << bit), ext, FRAME_DLC, &f), -EBADMSG);
+    /* 0x250 as a 29-bit id is another frame than 0x250 as an 11-bit id */
+    assert_int_equal(frame_raw_encode(FRAME_ID_EXT | ID, &f, b), 0);
+    assert_int_equal(frame_raw_decode(ID, b, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_raw_decode(FRAME_ID_EXT | ID, example, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_raw_encode(FRAME_ID_EXT | (FRAME_EFF_MAX + 1), &f, b), -EINVAL);
+    assert_int_equal(frame_raw_decode(FRAME_ID_EXT | 0x20000000u, ext, FRAME_DLC, &f), -EBADMSG);
+    assert_int_equal(frame_end_encode(xid, &e, b), 0);
+    assert_int_equal(frame_end_decode(xid, b, FRAME_DLC, &e2), 0);
+    assert_int_equal(e2.samples, 70000);
+    assert_int_equal(frame_end_decode(xid & ~FRAME_ID_EXT, b, FRAME_DLC, &e2), -EBADMSG);
+    assert_true(frame_id_valid(0x7FF));
+    assert_false(frame_id_valid(0x800));
+    assert_true(frame_id_valid(FRAME_ID_EXT | 0x800));
+    assert_false(frame_id_valid(0x40000000u));
+}
+
+/* The housekeeping frame: frame.h's example, round trip, CRC over the id, checks. */
+static void test_frame_housekeeping(void **state)
+{
+    static const uint8_t ex[FRAME_DLC] = {0xAA, 0x8A, 0x00, 0x80, 0x64, 0x80, 0x07, 0xFF};
+    struct frame_hk h = {
+        .supply_out = frame_u12_word(2730, true, false),
+        .aux_adc = frame_u12_word(0, true, false),
+        .angl_out = frame_angle_word(100, true, false),
+        .seq = 7,
+    };
+    struct frame_hk o;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(frame_hk_encode(0x260, &h, b), 0);
+    assert_memory_equal(b, ex, FRAME_DLC);
+    assert_int_equal(frame_hk_decode(0x260, ex, FRAME_DLC, &o), 0);
+    assert_int_equal(o.supply_out, 0x8AAA);
+    assert_int_equal(o.aux_adc, 0x8000);
+    assert_int_equal(o.angl_out, 0x8064);
+    assert_int_equal(o.seq, 7);
+    assert_int_equal(frame_hk_decode(0x261, ex, FRAME_DLC, &o), -EBADMSG);
+    assert_int_equal(frame_hk_decode(FRAME_ID_EXT | 0x260, ex, FRAME_DLC, &o), -EBADMSG);
+    assert_int_equal(frame_hk_decode(0x260, ex, 7, &o), -EMSGSIZE);
+    for (unsigned i = 0; i < 8 * FRAME_DLC; i++) {
+        memcpy(b, ex, FRAME_DLC);
+        b[i / 8] ^= (uint8_t)(1u << (i % 8));
+        assert_int_equal(frame_hk_decode(0x260, b, FRAME_DLC, &o), -EBADMSG);
+    }
+    /* wrapping and clamping */
+    assert_int_equal(frame_angle_word(16384, false, false), 0);
+    assert_int_equal(frame_angle_word(-1, false, false), 16383);
+    assert_int_equal(frame_angle_word(-16385, false, true), FRAME_WORD_EA | 16383);
+    assert_int_equal(frame_u12_word(5000, false, false), 4095);
+    assert_int_equal(frame_u12_word(-3, false, false), 0);
+    /* reserved bits 13..12 of the 12-bit words */
+    h.aux_adc |= 0x1000;
+    assert_int_equal(frame_hk_encode(0x260, &h, b), -EINVAL);
+    memcpy(b, ex, FRAME_DLC);
+    b[1] |= 0x20;
+    recrc(0x260, b);
+    assert_int_equal(frame_hk_decode(0x260, b, FRAME_DLC, &o), -EPROTO);
+    assert_int_equal(frame_hk_encode(0x800, &h, b), -EINVAL);
+    assert_int_equal(frame_hk_decode(0x260, ex, FRAME_DLC, NULL), -EINVAL);
+}
+
+/* CAN FD batch frames: lengths for every k, the k = 8 layout byte by byte, round trips,
+ * CRC over id and padding, and each check of the decoder. */
+static void test_frame_batch(void **state)
+{
+    static const unsigned want_len[FRAME_BATCH_MAX + 1] = {
+        0,  12, 12, 16, 16, 20, 20, 24, 24, 32, 32, 32, 48, 48, /* 7 + 2k + ceil(k/8) */
+        48, 48, 48, 48, 48, 48, 64, 64, 64, 64, 64, 64, 64};
+    struct frame_batch b = {.seq = 250,
+                            .count = 8,
+                            .range_code = 4,
+                            .filter_m = 2,
+                            .status = FRAME_ST_OVER_RANGE,
+                            .temp_out = 0x8022,
+                            .over_mask = 0x81};
+    struct frame_batch o;
+    uint8_t d[FRAME_FD_MAX], e[FRAME_FD_MAX];
+    (void)state;
+
+    for (unsigned k = 0; k <= FRAME_BATCH_MAX; k++)
+        assert_int_equal(frame_batch_len(k), want_len[k]);
+    assert_int_equal(frame_batch_len(FRAME_BATCH_MAX + 1), 0);
+    for (unsigned j = 0; j < 8; j++)
+        b.gyro_out[j] = frame_gyro_word((int)j * 1000 - 3000, true, j == 0 || j == 7);
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 24);
+    assert_int_equal(d[0], 250);
+    assert_int_equal(d[1], 8);
+    assert_int_equal(d[2], 4 | 2 << 3);
+    assert_int_equal(d[3], FRAME_ST_OVER_RANGE);
+    assert_int_equal(d[4] | d[5] << 8, b.gyro_out[0]);
+    assert_int_equal(d[18] | d[19] << 8, b.gyro_out[7]);
+    assert_int_equal(d[20] | d[21] << 8, 0x8022);
+    assert_int_equal(d[22], 0x81);
+    uint8_t msg[2 + 23] = {0x80, 0x02};
+    memcpy(&msg[2], d, 23);
+    assert_int_equal(d[23], crc8_j1850(msg, sizeof msg));
+    assert_int_equal(frame_batch_decode(0x280, d, 24, &o), 0);
+    assert_int_equal(o.seq, 250);
+    assert_int_equal(o.count, 8);
+    assert_int_equal(o.over_mask, 0x81);
+    assert_memory_equal(o.gyro_out, b.gyro_out, sizeof b.gyro_out[0] * 8);
+    /* every k round-trips, 11- and 29-bit, and a bit flip anywhere is caught */
+    for (unsigned k = 1; k <= FRAME_BATCH_MAX; k++) {
+        b.count = (uint8_t)k;
+        b.over_mask = 1u << (k - 1);
+        uint32_t id = k % 2 ? 0x280 : FRAME_ID_EXT | 0x1F000300u;
+        int len = frame_batch_encode(id, &b, d);
+        assert_int_equal(len, (int)want_len[k]);
+        assert_int_equal(frame_batch_decode(id, d, (unsigned)len, &o), 0);
+        assert_int_equal(o.count, k);
+        assert_int_equal(o.over_mask, b.over_mask);
+        for (int bit = 0; bit < 8 * len; bit++) {
+            memcpy(e, d, (size_t)len);
+            e[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+            int r = frame_batch_decode(id, e, (unsigned)len, &o);
+            assert_true(r == -EBADMSG || r == -EMSGSIZE); /* byte 1 changes the length */
+        }
+        assert_int_equal(frame_batch_decode(id ^ 1, d, (unsigned)len, &o), -EBADMSG);
+    }
+    /* the decoder's checks */
+    b.count = 8;
+    b.over_mask = 0;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 24);
+    assert_int_equal(frame_batch_decode(0x280, d, 32, &o), -EMSGSIZE);
+    memcpy(e, d, 24);
+    e[1] = 0;
+    assert_int_equal(frame_batch_decode(0x280, e, 24, &o), -EMSGSIZE);
+    b.count = 1; /* 12 bytes: 10 used, byte 10 padding */
+    assert_int_equal(frame_batch_encode(0x280, &b, d), 12);
+    d[10] = 1;
+    uint8_t m2[2 + 11] = {0x80, 0x02};
+    memcpy(&m2[2], d, 11);
+    d[11] = crc8_j1850(m2, sizeof m2);
+    assert_int_equal(frame_batch_decode(0x280, d, 12, &o), -EPROTO); /* padding not 0 */
+    b.over_mask = 2;                                                 /* a mask bit beyond k */
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.over_mask = 0;
+    b.count = 0;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.count = FRAME_BATCH_MAX + 1;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    b.count = 8;
+    b.range_code = 3;
+    assert_int_equal(frame_batch_encode(0x280, &b, d), -EINVAL);
+    assert_int_equal(frame_batch_decode(0x280, NULL, 24, &o), -EINVAL);
+}
+
 static void test_frame_encode_rejects_bad_input(void **state)
 {
     struct frame_raw f = example_fields();
@@ -395,6 +560,9 @@ int main(void)
         cmocka_unit_test(test_frame_wrong_len),
         cmocka_unit_test(test_frame_bad_range_code_is_eproto),
         cmocka_unit_test(test_frame_reserved_bits_are_eproto),
+        cmocka_unit_test(test_frame_extended_id),
+        cmocka_unit_test(test_frame_housekeeping),
+        cmocka_unit_test(test_frame_batch),
         cmocka_unit_test(test_frame_encode_rejects_bad_input),
         cmocka_unit_test(test_frame_end_round_trip),
         cmocka_unit_test(test_frame_end_type_checked),

@@ -499,6 +499,169 @@ static void test_stream_max_samples_bounds_timeline(void **state)
     stream_free(&s);
 }
 
+/*
+ * A 29-bit raw gyro beside an 11-bit one of the same number: each frame goes to its own
+ * gyro, and a payload whose CRC was made for the other id format is a CRC error.
+ */
+static void test_stream_extended_raw_id(void **state)
+{
+    const uint32_t xid = CAN_EFF_FLAG | GX;
+    const uint32_t ids[] = {GX, xid};
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(stream_init(&s, ids, 2, END, 100), 0);
+    assert_int_equal(stream_gyro_index(&s, xid), 1);
+    assert_int_equal(stream_gyro_index(&s, GX), 0);
+    feed_sample(&s, xid, 100, 0);
+    feed_sample(&s, xid, 101, 1);
+    feed_sample(&s, GX, -5, 0);
+    mk_raw(GX, 7, 2, 0, true, b); /* the 11-bit CRC on the 29-bit id */
+    assert_int_equal(stream_feed(&s, xid, b, FRAME_DLC, NULL), 0);
+    mk_raw(xid, 7, 1, 0, true, b); /* and the other way round */
+    assert_int_equal(stream_feed(&s, GX, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.g[1].frames, 2);
+    assert_int_equal(s.g[1].counts[1], 101);
+    assert_int_equal(s.g[1].crc_errors, 1);
+    assert_int_equal(s.g[0].frames, 1);
+    assert_int_equal(s.g[0].counts[0], -5);
+    assert_int_equal(s.g[0].crc_errors, 1);
+    mk_raw(CAN_EFF_FLAG | 0x1FFFFFFFu, 7, 1, 0, true, b); /* another 29-bit id: foreign */
+    assert_int_equal(stream_feed(&s, CAN_EFF_FLAG | 0x1FFFFFFFu, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.foreign, 1);
+    stream_free(&s);
+}
+
+/* A housekeeping frame for gyro GX's sample @seq with ANGL_OUT @angl and SUPPLY_OUT @supply. */
+static void feed_hk(struct stream *s, unsigned angl, unsigned supply, uint8_t seq)
+{
+    struct frame_hk h = {.supply_out = frame_u12_word((int)supply, true, false),
+                         .aux_adc = frame_u12_word(100, true, false),
+                         .angl_out = frame_angle_word(angl, true, false),
+                         .seq = seq};
+    uint8_t b[FRAME_DLC];
+
+    assert_int_equal(frame_hk_encode(0x260, &h, b), 0);
+    assert_int_equal(stream_feed(s, 0x260, b, FRAME_DLC, NULL), 0);
+}
+
+/*
+ * Housekeeping: supply min/max, the wrapped ANGL_OUT advance against the sum of the counts
+ * received between the first and the last frame; n/a after a loss or a misaligned frame.
+ */
+static void test_stream_housekeeping(void **state)
+{
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+    double adv, integ;
+
+    (void)state;
+    assert_int_equal(stream_init(&s, ids2, 2, END, 100), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 0, 0x260), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 2, 0x261), -EINVAL);
+    assert_int_equal(stream_set_housekeeping(&s, 1, 0x800), -EINVAL);
+    feed_sample(&s, GX, 1000, 0);
+    feed_hk(&s, 16000, 2730, 0);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 1.0, 1.0, NULL, NULL))); /* 1 frame */
+    feed_sample(&s, GX, 300, 1);
+    feed_sample(&s, GX, 200, 2);
+    feed_hk(&s, 116, 2600, 2); /* 16000 + 500 wraps to 116 */
+    assert_int_equal(s.g[0].hk_frames, 2);
+    assert_int_equal(s.g[0].hk_angl_advance, 500);
+    assert_int_equal(s.g[0].hk_supply_min, 2600);
+    assert_int_equal(s.g[0].hk_supply_max, 2730);
+    assert_int_equal(s.g[0].hk_aux, 100);
+    assert_int_equal(s.g[0].hk_angl_last, 116);
+    /* counts after the first frame: 500; at lsb x tau0 = 0.03663 deg the same angle */
+    double d = stream_hk_angle_check(&s.g[0], 0.07326, 0.5, &adv, &integ);
+    assert_abs(adv, 500 * 0.03663, 1e-9);
+    assert_abs(integ, 500 * 0.03663, 1e-9);
+    assert_abs(d, 0.0, 1e-9);
+    /* a CRC error and a bad length are counted, not used */
+    memset(b, 0, sizeof b);
+    assert_int_equal(stream_feed(&s, 0x260, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(stream_feed(&s, 0x260, b, 5, NULL), 0);
+    assert_int_equal(s.g[0].hk_crc_errors, 1);
+    assert_int_equal(s.g[0].hk_bad_frames, 1);
+    assert_int_equal(s.foreign, 0);
+    /* a lost sample between the frames: n/a */
+    feed_sample(&s, GX, 10, 4);
+    feed_hk(&s, 126, 2730, 4);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 0.07326, 0.5, NULL, NULL)));
+    stream_free(&s);
+    /* a frame whose counter is not the last sample's: unaligned, n/a */
+    assert_int_equal(stream_init(&s, ids2, 2, END, 100), 0);
+    assert_int_equal(stream_set_housekeeping(&s, 0, 0x260), 0);
+    feed_sample(&s, GX, 1, 0);
+    feed_hk(&s, 0, 2730, 0);
+    feed_sample(&s, GX, 1, 1);
+    feed_hk(&s, 0, 2730, 0);
+    assert_int_equal(s.g[0].hk_unaligned, 1);
+    assert_true(isnan(stream_hk_angle_check(&s.g[0], 0.07326, 0.5, NULL, NULL)));
+    stream_free(&s);
+}
+
+/* A batch of @k samples of gyro GX from counter @seq: counts seq*10 + j, @over marked. */
+static void feed_batch_frame(struct stream *s, uint8_t seq, unsigned k, uint32_t over)
+{
+    struct frame_batch b = {.seq = seq,
+                            .count = (uint8_t)k,
+                            .range_code = FRAME_RANGE_320,
+                            .filter_m = 2,
+                            .temp_out = frame_temp_word(34, true, false),
+                            .over_mask = over,
+                            .status = over ? FRAME_ST_OVER_RANGE : 0};
+    uint8_t d[FRAME_FD_MAX];
+
+    for (unsigned j = 0; j < k; j++)
+        b.gyro_out[j] = frame_gyro_word(seq * 10 + (int)j, true, (over >> j) & 1u);
+    int len = frame_batch_encode(GX, &b, d);
+    assert_true(len > 8);
+    assert_int_equal(stream_feed_fd(s, GX, d, (uint8_t)len, NULL), 0);
+}
+
+/*
+ * fd-batch: k samples per CAN FD frame on the timeline in order, a lost frame is k lost
+ * samples, the over-range mask marks exactly its samples, a classic frame on the id is a
+ * bad frame, and CAN FD frames of other gyros are foreign.
+ */
+static void test_stream_fd_batch(void **state)
+{
+    struct stream s;
+    uint8_t b[FRAME_DLC];
+    (void)state;
+
+    assert_int_equal(stream_init(&s, ids2, 2, END, 1000), 0);
+    s.seq_starts_at_zero = true;
+    assert_int_equal(stream_set_batch(&s, 0), 0);
+    assert_int_equal(stream_set_batch(&s, 2), -EINVAL);
+    feed_batch_frame(&s, 0, 8, 0);
+    feed_batch_frame(&s, 16, 8, 0x05); /* 8..15 lost */
+    feed_batch_frame(&s, 24, 3, 0);    /* a short last batch */
+    assert_int_equal(s.g[0].batch_frames, 3);
+    assert_int_equal(s.g[0].frames, 19);
+    assert_int_equal(s.g[0].lost, 8);
+    assert_int_equal(s.g[0].saturated, 2);
+    assert_int_equal(s.g[0].n, 27);
+    for (int j = 0; j < 8; j++)
+        assert_int_equal(s.g[0].counts[j], j);
+    for (int j = 8; j < 16; j++)
+        assert_int_equal(s.g[0].counts[j], AVAR_MISSING);
+    assert_int_equal(s.g[0].counts[16], AVAR_MISSING); /* mask bit 0 */
+    assert_int_equal(s.g[0].counts[17], 161);
+    assert_int_equal(s.g[0].counts[18], AVAR_MISSING); /* mask bit 2 */
+    assert_int_equal(s.g[0].counts[26], 242);
+    mk_raw(GX, 1, 27, 0, true, b); /* a classic raw frame on a batch id: bad length */
+    assert_int_equal(stream_feed(&s, GX, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.g[0].bad_frames, 1);
+    mk_raw(GY, 1, 0, 0, true, b); /* a CAN FD frame on a raw gyro: foreign */
+    assert_int_equal(stream_feed_fd(&s, GY, b, FRAME_DLC, NULL), 0);
+    assert_int_equal(s.foreign, 1);
+    assert_int_equal(s.g[1].frames, 0);
+    stream_free(&s);
+}
+
 static void test_stream_init_rejects(void **state)
 {
     struct stream s;
@@ -520,8 +683,10 @@ static void test_stream_init_rejects(void **state)
 
     const uint32_t too_big[] = {0x250, 0x800};
     assert_int_equal(stream_init(&s, too_big, 2, END, 10), -EINVAL);
-    const uint32_t eff[] = {0x250 | CAN_EFF_FLAG};
-    assert_int_equal(stream_init(&s, eff, 1, END, 10), -EINVAL);
+    const uint32_t eff_bad[] = {0x250 | CAN_EFF_FLAG | CAN_RTR_FLAG};
+    assert_int_equal(stream_init(&s, eff_bad, 1, END, 10), -EINVAL);
+    const uint32_t eff_dup[] = {0x250 | CAN_EFF_FLAG, 0x250 | CAN_EFF_FLAG};
+    assert_int_equal(stream_init(&s, eff_dup, 2, END, 10), -EINVAL);
     const uint32_t dup[] = {0x250, 0x251, 0x250};
     assert_int_equal(stream_init(&s, dup, 3, END, 10), -EINVAL);
     const uint32_t is_end[] = {0x250, END};
@@ -1015,7 +1180,8 @@ static void test_stream_ari_init_rejects(void **state)
     const uint32_t not_ari[] = {CAN_EFF_FLAG | 0x0CF02B80u};
     (void)state;
 
-    assert_int_equal(stream_init(&s, not_ari, 1, END, 10), -EINVAL);
+    assert_int_equal(stream_init(&s, not_ari, 1, END, 10), 0);    /* a 29-bit raw id */
+    assert_int_equal(stream_set_ari(&s, 0, J1939_ROLL), -EINVAL); /* but not an ARI */
     assert_int_equal(stream_init(&s, ids, 3, END, 10), 0);
     assert_int_equal(stream_set_ari(&s, 0, J1939_ROLL), 0);
     assert_int_equal(stream_set_ari(&s, 1, J1939_ROLL), -EINVAL); /* same SA and axis */
@@ -1048,6 +1214,9 @@ int main(void)
         cmocka_unit_test(test_stream_finish_appends_shortfall),
         cmocka_unit_test(test_stream_max_samples_bounds_timeline),
         cmocka_unit_test(test_stream_init_rejects),
+        cmocka_unit_test(test_stream_extended_raw_id),
+        cmocka_unit_test(test_stream_housekeeping),
+        cmocka_unit_test(test_stream_fd_batch),
         cmocka_unit_test(test_stream_complete),
         cmocka_unit_test(test_stream_values_exact),
         cmocka_unit_test(test_stream_property_random_drops),
