@@ -116,6 +116,8 @@ enum gyro_key {
     GK_SUPPLY,
     GK_AUX_ADC,
     GK_BATCH,
+    GK_ALARM1,
+    GK_ALARM2,
     GK_COUNT
 };
 
@@ -545,6 +547,22 @@ static int gk_temperature(struct parse_state *st, const struct key_def *k, const
     return 0;
 }
 
+/* alarm1/alarm2: a rate magnitude (ALM_MAG1/2 on the rate output), > 0. */
+static int gk_alarm(struct parse_state *st, const struct key_def *k, const char *value)
+{
+    double dps;
+
+    if (get_quantity(st, k, value, UNIT_RATE, &dps))
+        return -EINVAL;
+    if (!(dps > 0.0))
+        return fail(st,
+                    "%s = '%.40s': the alarm magnitude must be > 0 deg/s (leave it out for "
+                    "no alarm)",
+                    k->name, value);
+    st->g->alarm_dps[k->arg] = dps;
+    return 0;
+}
+
 static int gk_bias(struct parse_state *st, const struct key_def *k, const char *value)
 {
     double dps;
@@ -912,6 +930,8 @@ static const struct key_def gyro_keys[GK_COUNT] = {
     [GK_HOUSEKEEPING_ID] = {"housekeeping_id", gk_housekeeping_id, 0},
     [GK_SUPPLY] = {"supply", gk_voltage, GK_SUPPLY},
     [GK_AUX_ADC] = {"aux_adc", gk_voltage, GK_AUX_ADC},
+    [GK_ALARM1] = {"alarm1", gk_alarm, 0},
+    [GK_ALARM2] = {"alarm2", gk_alarm, 1},
     [GK_BATCH] = {"batch", gk_batch, 0},
 };
 
@@ -921,7 +941,7 @@ static const char gyro_key_list[] =
     "can_id, range, saturation, filter, temperature, bias, N, K, B, R, Q, G, V, profile, "
     "b_generator, temperature_slope, tempco, scale_error, asymmetry, nonlinearity, gyro_scale, "
     "gyro_off, format, j1939_axis, j1939_sa, j1939_priority, id_format, housekeeping, "
-    "housekeeping_id, supply, aux_adc, batch";
+    "housekeeping_id, supply, aux_adc, batch, alarm1, alarm2";
 
 /* ---- sections ---------------------------------------------------------------------- */
 

@@ -57,6 +57,9 @@
  *   housekeeping   = 1 Hz           ; raw format: a housekeeping frame (frame.h) at this
  *                                   ; rate (absent: none); at most read_rate
  *   housekeeping_id = 0x260         ; its id (default can_id + 0x10), same id_format
+ *   alarm1         = 100 deg/s      ; ALM_MAG1 on the rate output: STATUS alarm 1 (frame
+ *                                   ; byte 5 bit 6) and EA while |GYRO_OUT| x LSB > 100
+ *                                   ; deg/s; alarm2 likewise (bit 7); default: off
  *   supply         = 5.0 V          ; SUPPLY_OUT (default 5.0 V, 0..7.4999 V); below
  *                                   ; 4.75 V / above 5.25 V sets STATUS bit 0 / 1 (EA)
  *   aux_adc        = 0 V            ; AUX_ADC (default 0 V, 0..2.4999 V)
@@ -182,6 +185,7 @@ struct scene_gyro {
     double housekeeping_hz;   /* housekeeping frame rate, Hz */
     uint32_t housekeeping_id; /* 0: can_id + SCENE_HOUSEKEEPING_OFFSET */
     double supply_v;          /* SUPPLY_OUT, V (default 5.0) */
+    double alarm_dps[2];      /* alarm1/alarm2: magnitude alarms on the rate, deg/s; 0 = off */
     double aux_adc_v;         /* AUX_ADC, V (default 0) */
     unsigned batch;           /* format = fd-batch: samples per frame, 1..26 (default 8) */
 };

@@ -273,6 +273,13 @@ double adis_filter_rate(struct adis *d, double rate_dps)
     return d ? filter_push(d, sensor_rate(d, rate_dps)) : NAN;
 }
 
+/* STATUS alarm bits of an output rate magnitude (ALM_MAG1/2 on the rate, "greater than"). */
+static unsigned alarms(const struct adis_config *c, double mag_dps)
+{
+    return (c->alarm_dps[0] > 0.0 && mag_dps > c->alarm_dps[0] ? FRAME_ST_ALARM1 : 0u) |
+           (c->alarm_dps[1] > 0.0 && mag_dps > c->alarm_dps[1] ? FRAME_ST_ALARM2 : 0u);
+}
+
 void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
 {
     double w, y;
@@ -284,7 +291,8 @@ void adis_step(struct adis *d, double rate_dps, struct frame_raw *out)
     w = sensor_rate(d, rate_dps);
     y = registers(d, filter_push(d, w));
     counts = adis_quantize(y, d->lsb, d->cfg.sat_counts, &over);
-    out->status = (uint8_t)((over ? FRAME_ST_OVER_RANGE : 0u) | d->supply_status);
+    out->status = (uint8_t)((over ? FRAME_ST_OVER_RANGE : 0u) | d->supply_status |
+                            alarms(&d->cfg, fabs((double)counts * d->lsb)));
     ea = out->status != 0;
     d->count_sum += counts;
     d->last_seq = d->seq;

@@ -104,6 +104,8 @@ struct adis_config {
     bool has_supply;           /* false: the nominal 5.0 V (no supply STATUS bit) */
     double supply_v;           /* supply voltage, 0..ADIS_SUPPLY_MAX_V (when has_supply) */
     double aux_adc_v;          /* AUX_ADC input, 0..ADIS_AUX_MAX_V */
+    double alarm_dps[2];       /* magnitude alarms 1 and 2 (ALM_MAG1/2, source the rate):
+                                  STATUS alarm bit and EA while |counts x LSB| > it; 0 = off */
 };
 
 struct adis;

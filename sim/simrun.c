@@ -89,6 +89,7 @@ static int gyro_init(struct simrun_gyro *g, const struct scene *sc, unsigned i, 
         .has_supply = true,
         .supply_v = sg->supply_v,
         .aux_adc_v = sg->aux_adc_v,
+        .alarm_dps = {sg->alarm_dps[0], sg->alarm_dps[1]},
     };
 
     memcpy(np.coef, sg->coef, sizeof np.coef);

@@ -868,10 +868,49 @@ static void test_housekeeping_supply(void **state)
     assert_int_equal(adis_housekeeping(NULL, true, &h), -EINVAL);
 }
 
+/* ALM_MAG1/2 on the rate: alarm 1 (STATUS bit 6 here) and EA exactly while |counts x LSB|
+ * exceeds its magnitude, alarm 2 likewise; off (0) by default; independent of the
+ * over-range bit. +-320 range: 100 deg/s = 1365.0 LSB, 200 deg/s = 2730.0 LSB. */
+static void test_adis_magnitude_alarms(void **state)
+{
+    struct adis_config c = {.range_code = FRAME_RANGE_320, .sat_counts = 4368, .temp_c = 25.0};
+    struct frame_raw f;
+    static const struct {
+        double rate;
+        unsigned status;
+    } cases[] = {
+        {0.0, 0},
+        {99.9, 0},
+        {-100.5, FRAME_ST_ALARM1},
+        {150.0, FRAME_ST_ALARM1},
+        {-250.0, FRAME_ST_ALARM1 | FRAME_ST_ALARM2},
+        {400.0, FRAME_ST_ALARM1 | FRAME_ST_ALARM2 | FRAME_ST_OVER_RANGE},
+        {10.0, 0},
+    };
+    (void)state;
+    c.alarm_dps[0] = 100.0;
+    c.alarm_dps[1] = 200.0;
+    struct adis *d = adis_create(&c);
+    assert_non_null(d);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        adis_step(d, cases[i].rate, &f);
+        assert_int_equal(f.status, cases[i].status);
+        assert_int_equal((f.gyro_out & FRAME_WORD_EA) != 0, cases[i].status != 0);
+    }
+    adis_destroy(d);
+    c.alarm_dps[0] = c.alarm_dps[1] = 0.0; /* off */
+    d = adis_create(&c);
+    assert_non_null(d);
+    adis_step(d, 300.0, &f);
+    assert_int_equal(f.status, 0);
+    adis_destroy(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_adis_filter_rate),
+        cmocka_unit_test(test_adis_magnitude_alarms),
         cmocka_unit_test(test_quantize_ties_to_even),
         cmocka_unit_test(test_quantize_saturation),
         cmocka_unit_test(test_every_range),

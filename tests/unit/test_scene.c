@@ -398,7 +398,7 @@ static const struct bad bad_scenes[] = {
     {HDR GX "Q = 0.006\n", 6, "Q"},                      /* unit missing */
     {HDR GX "R = -1e-4 deg/s^2\n", 6, "R"},              /* negative R */
     {HDR "[gyro X]\nN = 1e300 deg/sqrt(s)\n", 5, "sane limit 100 deg/sqrt(s)"}, /* absurd N */
-    {HDR GX "K = 101 deg/s/sqrt(s)\n", 6, "sane limit 100"}, /* K above 100 */
+    {HDR GX "K = 101 deg/s/sqrt(s)\n", 6, "sane limit 100"},                    /* K above 100 */
     {HDR GX "B = 321 deg/s\n", 6, "sane limit 320"}, /* B above the range */
     {HDR GX "R = 101 deg/s^2\n", 6, "sane limit 100"},
     {HDR GX "Q = 101 deg\n", 6, "sane limit 100"},
@@ -558,8 +558,13 @@ static const struct bad bad_scenes[] = {
     {HDR GX "supply = 5\n", 6, "supply"}, /* no unit */
     {HDR GX "aux_adc = 2.6 V\n", 6, "aux_adc"},
     {HDR GX "aux_adc = 1 A\n", 6, "aux_adc"},
-    {HDR GX "batch = 8\n", 6, "fd-batch"},                  /* batch of a raw gyro */
-    {HDR GX "format = fd-batch\nbatch = 27\n", 7, "batch"}, /* > 26 samples */
+    {HDR GX "alarm1 = 0 deg/s\n", 6, "alarm1"},                   /* 0: leave it out */
+    {HDR GX "alarm2 = -5 deg/s\n", 6, "alarm2"},                  /* negative */
+    {HDR GX "alarm1 = 100\n", 6, "alarm1"},                       /* no unit */
+    {HDR GX "alarm1 = 100 degC\n", 6, "alarm1"},                  /* not a rate */
+    {HDR GX "alarm1 = 1 deg/s\nalarm1 = 2 deg/s\n", 7, "alarm1"}, /* duplicated */
+    {HDR GX "batch = 8\n", 6, "fd-batch"},                        /* batch of a raw gyro */
+    {HDR GX "format = fd-batch\nbatch = 27\n", 7, "batch"},       /* > 26 samples */
     {HDR GX "format = fd-batch\nbatch = 0\n", 7, "batch"},
     {HDR GX "format = fd-batch\nhousekeeping = 1 Hz\n", 7, "housekeeping"},
     {HDR "read_rate = 64 Hz\n" GX "format = fd-batch\n", 4, "read_rate"},
@@ -842,9 +847,21 @@ static void test_scene_find_gyro_by_can_id(void **state)
     assert_null(scene_find_gyro(&sc, FRAME_DEFAULT_END_ID));
 }
 
+/* alarm1/alarm2: rate magnitudes in any rate unit, off by default. */
+static void test_scene_alarms(void **state)
+{
+    struct scene sc;
+    (void)state;
+    expect_ok(HDR GX "alarm1 = 100 deg/s\nalarm2 = 1 rad/s\n[gyro Y]\n", &sc);
+    assert_rel(sc.gyro[0].alarm_dps[0], 100.0, 1e-15);
+    assert_rel(sc.gyro[0].alarm_dps[1], 180.0 / M_PI, 1e-15);
+    assert_true(sc.gyro[1].alarm_dps[0] == 0.0 && sc.gyro[1].alarm_dps[1] == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_scene_alarms),
         cmocka_unit_test(test_scene_quick_ini_fields),
         cmocka_unit_test(test_scene_seed_imu_ini_fields),
         cmocka_unit_test(test_scene_defaults),

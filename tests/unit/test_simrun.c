@@ -584,9 +584,37 @@ static void test_simrun_fd_batch(void **state)
     }
 }
 
+/* An alarm is EA for a reason other than over-range: the ARI FOM says degraded (1) while
+ * the turntable's 5 deg/s exceeds alarm1 = 2 deg/s, ok (0) without the alarm. */
+static void test_simrun_alarm_fom(void **state)
+{
+    (void)state;
+    for (int with = 0; with < 2; with++) {
+        struct scene sc;
+        char text[512];
+        struct simrun_frame fr[SIMRUN_FRAMES_MAX];
+        size_t n = 0;
+        snprintf(text, sizeof text,
+                 "[scene]\nrate = 100 Hz\nduration = 1 s\n[gyro Y]\nformat = j1939\n"
+                 "j1939_axis = yaw\nprofile = constant 5 deg/s\n%s",
+                 with ? "alarm1 = 2 deg/s\n" : "");
+        parse(text, &sc);
+        struct simrun *r = create(&sc, 1);
+        for (int k = 0; k < 100; k++) {
+            struct j1939_ari a;
+            assert_int_equal(simrun_step_frames(r, fr, &n, NULL), 0);
+            assert_int_equal(n, 1);
+            assert_int_equal(j1939_ari_decode(fr[0].data, fr[0].len, &a), 0);
+            assert_int_equal(a.fom[J1939_YAW], with ? J1939_FOM_DEGRADED : J1939_FOM_OK);
+        }
+        simrun_destroy(r);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_simrun_alarm_fom),
         cmocka_unit_test(test_simrun_same_seed_identical),
         cmocka_unit_test(test_simrun_extended_and_housekeeping),
         cmocka_unit_test(test_simrun_fd_batch),
