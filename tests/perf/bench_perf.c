@@ -467,7 +467,8 @@ static int sim_sums(const struct config *cf, const double part[TERM_COUNT])
                                   "N+K+B(gm,k=7)",       "N+K+B+R", "N+K+B+R+Q"};
     printf("\n   sums of terms (B gm for a 1e6-sample record, k = 7) against the sum of the\n"
            "   parts measured above, both in units of the bound: an absent term costs nothing\n\n");
-    for (int i = 0; i <= TERM_COUNT; i++) {
+    /* the five IEEE terms in terms.h order (G and V need a shape; they are not summed here) */
+    for (int i = 0; i < (int)(sizeof names / sizeof names[0]); i++) {
         struct sim_case sc = {names[i], (1u << i) - 1u, 1000000, NOISE_B_GM};
         struct paired p = sim_paired(&sc, cf->sim_samples, cf->runs);
         double sum = 0.0;
