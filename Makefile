@@ -25,18 +25,30 @@ WARN     += -Werror
 endif
 HARDEN   := -D_FORTIFY_SOURCE=2 -fstack-protector-strong -fPIE
 HARDEN_LD := -pie -Wl,-z,relro,-z,now
-INCLUDES := -Ibench -Isim -Ianalysis
 VERSION  := 0.1.0
 DEFS     := -D_GNU_SOURCE -DGB_VERSION='"$(VERSION)"'
 
-CFLAGS_REL  := -O2 -g $(WARN) $(HARDEN) $(DEFS) $(INCLUDES) $(PKG_CFLAGS) -MMD -MP
+# Layers, bottom to top; each one is a folder and an archive, and may include only its own
+# headers and those of the layers below it. Every include names its folder
+# ("core/frame.h"); a source in layer L is compiled against build/inc/L, a view that holds
+# only the folders L may see, so a wrong-way include fails to compile. Tests, fuzz targets
+# and benchmarks see every layer (build/inc/tests).
+LAYERS        := core sim analysis bench
+VIEW_core     := core
+VIEW_sim      := core sim
+VIEW_analysis := core sim analysis
+VIEW_bench    := core sim analysis bench
+VIEW_tests    := $(VIEW_bench)
+VIEWS         := build/inc/.views
+layer_inc      = -Ibuild/inc/$(if $(filter $(LAYERS),$(firstword $(subst /, ,$(1)))),$(firstword $(subst /, ,$(1))),tests)
+
+CFLAGS_REL  := -O2 -g $(WARN) $(HARDEN) $(DEFS) $(PKG_CFLAGS) -MMD -MP
 CFLAGS_SAN  := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
-               -fno-sanitize-recover=undefined $(WARN) $(DEFS) $(INCLUDES) $(PKG_CFLAGS) -MMD -MP
+               -fno-sanitize-recover=undefined $(WARN) $(DEFS) $(PKG_CFLAGS) -MMD -MP
 LDLIBS_ALL  := $(PKG_LIBS) -lm
 
-SRC_DIRS := bench sim analysis
-MAIN_SRC := $(wildcard $(addsuffix /gyro-*.c,$(SRC_DIRS)))
-LIB_SRC  := $(filter-out $(MAIN_SRC),$(wildcard $(addsuffix /*.c,$(SRC_DIRS))))
+MAIN_SRC := $(wildcard $(addsuffix /gyro-*.c,$(LAYERS)))
+LIB_SRC  := $(filter-out $(MAIN_SRC),$(wildcard $(addsuffix /*.c,$(LAYERS))))
 TEST_SRC := $(wildcard tests/unit/test_*.c)
 TEST_HELP := tests/unit/testutil.c
 
@@ -45,41 +57,55 @@ SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
 BINS     := $(patsubst %.c,bin/%,$(notdir $(MAIN_SRC)))
 TESTS    := $(patsubst tests/unit/%.c,build/san/tests/%,$(TEST_SRC))
 
+# The archives a program of layer L links, top-down: L's own, then each layer below it.
+below_core     := core
+below_sim      := sim core
+below_analysis := analysis sim core
+below_bench    := bench analysis sim core
+REL_LIBS  = $(patsubst %,build/rel/lib%.a,$(below_$(1)))
+SAN_LIBS  := $(patsubst %,build/san/lib%.a,$(below_bench))
+REL_ALL   := $(call REL_LIBS,bench)
+
 .PHONY: all demo test unit deps format clean check-extremes check-stats fuzz man install \
         uninstall bench bench-large soak
 .DEFAULT_GOAL := all
 
 all: $(BINS)
 
-build/rel/%.o: %.c
+$(VIEWS): Makefile
+	@rm -rf build/inc
+	@for v in $(LAYERS) tests; do \
+	  case $$v in core) see="$(VIEW_core)";; sim) see="$(VIEW_sim)";; \
+	    analysis) see="$(VIEW_analysis)";; *) see="$(VIEW_bench)";; esac; \
+	  mkdir -p build/inc/$$v; \
+	  for d in $$see; do ln -s ../../../$$d build/inc/$$v/$$d; done; \
+	done
+	@touch $@
+
+build/rel/%.o: %.c | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_REL) -c $< -o $@
+	$(CC) $(CFLAGS_REL) $(call layer_inc,$*) -c $< -o $@
 
-build/san/%.o: %.c
+build/san/%.o: %.c | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -c $< -o $@
+	$(CC) $(CFLAGS_SAN) $(call layer_inc,$*) -c $< -o $@
 
-build/rel/libgyrobench.a: $(REL_OBJ)
-	@rm -f $@
-	ar rcs $@ $^
-
-build/san/libgyrobench.a: $(SAN_OBJ)
-	@rm -f $@
-	ar rcs $@ $^
-
-bin/%: build/rel/bench/%.o build/rel/libgyrobench.a
+define layer_archive
+build/rel/lib$(1).a: $$(filter build/rel/$(1)/%,$$(REL_OBJ))
+	@rm -f $$@
+	ar rcs $$@ $$^
+build/san/lib$(1).a: $$(filter build/san/$(1)/%,$$(SAN_OBJ))
+	@rm -f $$@
+	ar rcs $$@ $$^
+bin/%: build/rel/$(1)/%.o $$(call REL_LIBS,$(1))
 	@mkdir -p bin
-	$(CC) $(HARDEN_LD) -o $@ $< build/rel/libgyrobench.a $(LDLIBS_ALL)
-bin/%: build/rel/sim/%.o build/rel/libgyrobench.a
-	@mkdir -p bin
-	$(CC) $(HARDEN_LD) -o $@ $< build/rel/libgyrobench.a $(LDLIBS_ALL)
-bin/%: build/rel/analysis/%.o build/rel/libgyrobench.a
-	@mkdir -p bin
-	$(CC) $(HARDEN_LD) -o $@ $< build/rel/libgyrobench.a $(LDLIBS_ALL)
+	$$(CC) $$(HARDEN_LD) -o $$@ $$< $$(call REL_LIBS,$(1)) $$(LDLIBS_ALL)
+endef
+$(foreach l,$(LAYERS),$(eval $(call layer_archive,$(l))))
 
-build/san/tests/%: tests/unit/%.c $(TEST_HELP) build/san/libgyrobench.a
+build/san/tests/%: tests/unit/%.c $(TEST_HELP) $(SAN_LIBS) | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -Itests/unit -o $@ $< $(TEST_HELP) build/san/libgyrobench.a \
+	$(CC) $(CFLAGS_SAN) -Ibuild/inc/tests -Itests/unit -o $@ $< $(TEST_HELP) $(SAN_LIBS) \
 		$(LDLIBS_ALL) $(CMOCKA_LIBS)
 
 deps:
@@ -111,10 +137,10 @@ soak: deps
 		tests/integration/test_soak.sh
 
 # The exact estimator at n = 2^31 counts (4 GiB): release flags, no sanitizers, ~1 min.
-build/rel/check_extremes: tests/extremes/check_extremes.c tests/perf/measure.c build/rel/libgyrobench.a
+build/rel/check_extremes: tests/extremes/check_extremes.c tests/perf/measure.c $(REL_ALL) | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_REL) -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
-		build/rel/libgyrobench.a $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_REL) -Ibuild/inc/tests -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
+		$(REL_ALL) $(LDLIBS_ALL)
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
@@ -147,14 +173,14 @@ install: $(BINS)
 	install -m 0755 $(BINS) vcan-setup $(DESTDIR)$(PREFIX)/bin/
 	install -m 0644 $(MAN_PAGES) $(SHARE)/man/man1/
 	install -m 0644 config/*.ini $(wildcard config/*.csv) $(SHARE)/gyrobench/config/
-	install -m 0644 bench/gyrobench.dbc $(SHARE)/gyrobench/
+	install -m 0644 core/gyrobench.dbc $(SHARE)/gyrobench/
 	install -m 0644 README.md $(SHARE)/doc/gyrobench/
 
 uninstall:
 	rm -f $(patsubst bin/%,$(DESTDIR)$(PREFIX)/bin/%,$(BINS)) $(DESTDIR)$(PREFIX)/bin/vcan-setup
 	rm -f $(patsubst man/%,$(SHARE)/man/man1/%,$(MAN_PAGES))
 	rm -rf $(SHARE)/gyrobench $(SHARE)/doc/gyrobench
-# The calibration of the 95 % intervals (analysis/calib.h): 200 seeded runs of each scene,
+# The calibration of the 95 % intervals (bench/calib.h): 200 seeded runs of each scene,
 # 200 bootstrap replicas, on all cores; exit 1 when a term fails the binomial or bias check.
 # About 5 min of CPU; the tables land in build/check-stats/*.txt too.
 CHECK_STATS_RUNS ?= 200
@@ -176,24 +202,24 @@ FUZZ_CC   ?= clang
 FUZZ_TARGETS := frame logread scene csv
 FUZZ_FLAGS := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
               -fno-sanitize-recover=undefined -std=c11 -D_GNU_SOURCE -DGB_VERSION='"$(VERSION)"' \
-              $(INCLUDES) $(PKG_CFLAGS)
+              $(PKG_CFLAGS)
 FUZZ_OBJ := $(patsubst %.c,build/fuzz/obj/%.o,$(LIB_SRC))
 .SECONDARY: $(FUZZ_OBJ)
 
-build/fuzz/obj/%.o: %.c
+build/fuzz/obj/%.o: %.c | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(call layer_inc,$*) -fsanitize=fuzzer-no-link -c $< -o $@
 
-build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) $(LDLIBS_ALL)
+build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ) | $(VIEWS)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ibuild/inc/tests -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) $(LDLIBS_ALL)
 
 fuzz: $(patsubst %,build/fuzz/fuzz_%,$(FUZZ_TARGETS))
 	@scripts/fuzz.sh $(FUZZ_TIME) $(FUZZ_TARGETS)
 # Benchmarks (BENCHMARKS.md): release flags, no sanitizers; the vcan part runs in vcan-setup.
-build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c build/rel/libgyrobench.a
+build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c $(REL_ALL) | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_REL) -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
-		build/rel/libgyrobench.a $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_REL) -Ibuild/inc/tests -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \
+		$(REL_ALL) $(LDLIBS_ALL)
 
 bench: build/rel/bench_perf
 	@scripts/deps.sh test
@@ -210,4 +236,5 @@ format:
 clean:
 	rm -rf build bin
 
--include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) build/rel/check_extremes.d build/rel/bench_perf.d
+-include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) $(patsubst %.c,build/rel/%.d,$(MAIN_SRC)) \
+  $(TESTS:=.d) build/rel/check_extremes.d build/rel/bench_perf.d

@@ -1,18 +1,18 @@
 /*
  * analyze.c - one gyro: AVAR, fit, bootstrap intervals, verdicts (analyze.h).
  */
-#include "analyze.h"
+#include "analysis/analyze.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "bootstrap.h"
-#include "edf.h"
-#include "model.h"
-#include "select.h"
-#include "slope.h"
+#include "analysis/bootstrap.h"
+#include "analysis/edf.h"
+#include "analysis/model.h"
+#include "analysis/select.h"
+#include "analysis/slope.h"
 
 const char *verdict_name(enum verdict v)
 {

@@ -41,10 +41,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "avar.h"
-#include "fit.h"
-#include "stationarity.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/fit.h"
+#include "analysis/stationarity.h"
+#include "core/terms.h"
 
 #define ANALYZE_MAX_POINTS           128
 #define ANALYZE_UNIDENTIFIABLE_RATIO 10.0

@@ -1,7 +1,7 @@
 /*
  * analyzer.c - a scene's gyros from stream to report (analyzer.h).
  */
-#include "analyzer.h"
+#include "analysis/analyzer.h"
 
 #include <errno.h>
 #include <linux/can.h>
@@ -9,10 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "j1939.h"
-#include "noise.h"
-#include "profile.h"
-#include "readout.h"
+#include "core/j1939.h"
+#include "sim/noise.h"
+#include "sim/profile.h"
+#include "core/readout.h"
 
 static const char *analyze_error(int err)
 {

@@ -5,10 +5,10 @@
 #ifndef GB_ANALYZER_H
 #define GB_ANALYZER_H
 
-#include "analyze.h"
-#include "report.h"
-#include "scene.h"
-#include "stream.h"
+#include "analysis/analyze.h"
+#include "analysis/report.h"
+#include "core/scene.h"
+#include "analysis/stream.h"
 
 /** Analyzer settings shared by all gyros. */
 struct analyzer_options {

@@ -27,7 +27,7 @@
  * IEEE Std 952-1997 annex C (gyro Allan variance); A. Neumaier, ZAMM 54 (1974) 39-51;
  * D. E. Knuth, TAOCP vol. 2, 4.2.2 (TwoSum).
  */
-#include "avar.h"
+#include "analysis/avar.h"
 
 #include <errno.h>
 #include <math.h>

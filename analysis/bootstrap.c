@@ -1,7 +1,7 @@
 /*
  * bootstrap.c - parametric-bootstrap intervals of the fitted coefficients (bootstrap.h).
  */
-#include "bootstrap.h"
+#include "analysis/bootstrap.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,11 +10,11 @@
 
 #include <gsl/gsl_sort.h>
 
-#include "adis.h"
-#include "j1939.h"
-#include "noise.h"
-#include "readout.h"
-#include "slope.h"
+#include "sim/adis.h"
+#include "core/j1939.h"
+#include "sim/noise.h"
+#include "core/readout.h"
+#include "analysis/slope.h"
 
 #define BOOT_BLOCK 65536 /* samples generated at a time for a counts replica */
 

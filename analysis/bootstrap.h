@@ -34,9 +34,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "avar.h"
-#include "fit.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/fit.h"
+#include "core/terms.h"
 
 /** How each replica is estimated (the same way as the original record). */
 enum bootstrap_method {

@@ -1,12 +1,12 @@
 /*
  * capture.c - the receive loop (capture.h).
  */
-#include "capture.h"
+#include "analysis/capture.h"
 
 #include <errno.h>
 #include <time.h>
 
-#include "cansock.h"
+#include "core/cansock.h"
 
 #define CAPTURE_POLL_MS  100  /* how often the stop flag is looked at */
 #define CAPTURE_GRACE_MS 1000 /* after the last sample, how long the end-of-run frame may take */

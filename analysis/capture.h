@@ -17,8 +17,8 @@
 #include <signal.h>
 #include <stdint.h>
 
-#include "cansock.h"
-#include "stream.h"
+#include "core/cansock.h"
+#include "analysis/stream.h"
 
 /** Why a capture ended. */
 enum capture_end {

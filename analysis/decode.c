@@ -1,7 +1,7 @@
 /*
  * decode.c - one frame of a scene as DBC-named signals (decode.h).
  */
-#include "decode.h"
+#include "analysis/decode.h"
 
 #include <errno.h>
 #include <math.h>
@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <sys/types.h>
 
-#include "canlog.h"
-#include "frame.h"
-#include "j1939.h"
+#include "core/canlog.h"
+#include "core/frame.h"
+#include "core/j1939.h"
 
 /* A line being written: overflow is remembered, not a crash. */
 struct out {

@@ -1,6 +1,6 @@
 /*
  * decode.h - the analyzer's own decode of one frame of a scene, as named signals: the
- * names and raw values of bench/gyrobench.dbc, so that a DBC decoder's output can be
+ * names and raw values of core/gyrobench.dbc, so that a DBC decoder's output can be
  * compared with it signal by signal (tests/integration/test_dbc.sh). Written by
  * gyro-analyze --decode-out FILE for a --log.
  *
@@ -35,7 +35,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "scene.h"
+#include "core/scene.h"
 
 #define DECODE_LINE_MAX 1024 /* a comfortable size for decode_frame()'s @buf */
 

@@ -35,7 +35,7 @@
  * GSL functions are called with valid arguments only; programs switch GSL's abort-on-error
  * handler off (gsl_set_error_handler_off) in any case.
  */
-#include "edf.h"
+#include "analysis/edf.h"
 
 #include <errno.h>
 #include <math.h>

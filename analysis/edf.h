@@ -17,7 +17,7 @@
 
 #include <stdint.h>
 
-#include "avar.h"
+#include "analysis/avar.h"
 
 /**
  * edf_avar() - EDF of an Allan variance at cluster size @m from @n_phase phase points

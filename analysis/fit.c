@@ -14,7 +14,7 @@
  *
  * Two allocations per call (rows and one block of doubles); no GSL allocation.
  */
-#include "fit.h"
+#include "analysis/fit.h"
 
 #include <errno.h>
 #include <math.h>
@@ -26,8 +26,8 @@
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_vector.h>
 
-#include "edf.h"
-#include "model.h"
+#include "analysis/edf.h"
+#include "analysis/model.h"
 
 #define FIT_DEFAULT_ITERATIONS 4u
 #define FIT_RANK_TOL           1e-11 /* smallest |R_kk| of the unit-norm passive columns */

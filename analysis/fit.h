@@ -27,9 +27,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "avar.h"
-#include "model.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/model.h"
+#include "core/terms.h"
 
 /** Fit options. */
 struct fit_options {

@@ -21,21 +21,21 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "analyzer.h"
-#include "cansock.h"
-#include "canif.h"
-#include "capture.h"
-#include "decode.h"
-#include "input.h"
-#include "junit.h"
-#include "plot.h"
-#include "progress.h"
-#include "savelog.h"
-#include "j1939.h"
-#include "logread.h"
-#include "scene.h"
-#include "stream.h"
-#include "terms.h"
+#include "analysis/analyzer.h"
+#include "core/cansock.h"
+#include "core/canif.h"
+#include "analysis/capture.h"
+#include "analysis/decode.h"
+#include "analysis/input.h"
+#include "analysis/junit.h"
+#include "analysis/plot.h"
+#include "analysis/progress.h"
+#include "analysis/savelog.h"
+#include "core/j1939.h"
+#include "analysis/logread.h"
+#include "core/scene.h"
+#include "analysis/stream.h"
+#include "core/terms.h"
 
 /* A source (socket, log) that could not be opened: exit 3, and no analysis of nothing. */
 #define SOURCE_UNREADABLE 5

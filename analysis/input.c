@@ -7,7 +7,7 @@
  * CSV lines are read byte by byte into one fixed buffer of INPUT_LINE_MAX bytes, so a
  * hostile line costs no memory; raw samples are decoded from bytes, never by casting.
  */
-#include "input.h"
+#include "analysis/input.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /*
  * junit.c - the report as JUnit XML through libxml2's text writer (junit.h).
  */
-#include "junit.h"
+#include "analysis/junit.h"
 
 #include <errno.h>
 #include <stdio.h>

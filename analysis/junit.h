@@ -26,7 +26,7 @@
 #ifndef GB_JUNIT_H
 #define GB_JUNIT_H
 
-#include "report.h"
+#include "analysis/report.h"
 
 /**
  * junit_write() - the report @r as JUnit XML to @path ("-" = stdout).

@@ -1,7 +1,7 @@
 /*
  * logread.c - candump -L logs into a stream (logread.h).
  */
-#include "logread.h"
+#include "analysis/logread.h"
 
 #include <errno.h>
 #include <linux/can.h>
@@ -9,7 +9,7 @@
 #include <string.h>
 #include <sys/types.h>
 
-#include "canlog.h"
+#include "core/canlog.h"
 
 static uint32_t socket_id(const struct canlog_frame *f)
 {

@@ -17,7 +17,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "stream.h"
+#include "analysis/stream.h"
 
 #define LOGREAD_LINE_MAX 4096 /* longer lines are malformed */
 

@@ -5,14 +5,14 @@
  * generator's small-m excess, see model.h); the sums and the dominant-term lookup used
  * by the fit (fit.c) for its EDF weights.
  */
-#include "model.h"
+#include "analysis/model.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "readout.h"
+#include "core/readout.h"
 
 /* B: e(m), the exact AVAR excess of the sim/noise.c generator over 2 ln2/pi at m = 1..4
  * (J -> infinity; model.h), computed in long double as

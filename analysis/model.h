@@ -74,7 +74,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "terms.h"
+#include "core/terms.h"
 
 #define MODEL_FILTER_TAPS      255u /* the SENS_AVG cascade at M = 7: 2 * 128 - 1 taps */
 #define MODEL_DECIM_LAGS       (MODEL_FILTER_TAPS + 2u)
@@ -154,7 +154,7 @@ double model_basis_filtered(enum term t, uint64_t m, double tau0, unsigned filte
 double model_basis_filtered_sh(enum term t, uint64_t m, double tau0, unsigned filter_m,
                                const struct term_shape *sh);
 /*
- * Host reads (bench/readout.h): a record of reads at f_read of a device sampling at f_int,
+ * Host reads (core/readout.h): a record of reads at f_read of a device sampling at f_int,
  * r = f_int / f_read >= 1; read j returns internal sample K(j) = floor(j r) of the
  * SENS_AVG-filtered output (kernel h, autocorrelation a(l) = sum_i h_i h_{i+l}, sum 1).
  *

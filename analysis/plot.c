@@ -1,7 +1,7 @@
 /*
  * plot.c - data files and gnuplot scripts of the report's figures (plot.h).
  */
-#include "plot.h"
+#include "analysis/plot.h"
 
 #include <errno.h>
 #include <math.h>
@@ -11,8 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "model.h"
-#include "terms.h"
+#include "analysis/model.h"
+#include "core/terms.h"
 
 #define PLOT_MODEL_POINTS 200 /* model curve points across the estimated tau range */
 

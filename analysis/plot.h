@@ -18,7 +18,7 @@
 #ifndef GB_PLOT_H
 #define GB_PLOT_H
 
-#include "report.h"
+#include "analysis/report.h"
 
 /**
  * plot_write() - the figures of every analyzed gyro of @r into @dir (created if

@@ -1,7 +1,7 @@
 /*
  * progress.c - the live capture's progress line (progress.h).
  */
-#include "progress.h"
+#include "analysis/progress.h"
 
 #include <errno.h>
 #include <math.h>

@@ -19,8 +19,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "capture.h"
-#include "stream.h"
+#include "analysis/capture.h"
+#include "analysis/stream.h"
 
 #define PROGRESS_PERIOD_MS 500 /* 2 lines per second at most */
 

@@ -2,7 +2,7 @@
  * report.c - the text table and the JSON report (report.h). JSON through jansson, so
  * escaping and number formatting are a well-kept library's job.
  */
-#include "report.h"
+#include "analysis/report.h"
 
 #include <errno.h>
 #include <jansson.h>

@@ -50,10 +50,10 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "analyze.h"
-#include "canif.h"
-#include "stream.h"
-#include "typical.h"
+#include "analysis/analyze.h"
+#include "core/canif.h"
+#include "analysis/stream.h"
+#include "analysis/typical.h"
 
 #define REPORT_SCHEMA_VERSION 1
 

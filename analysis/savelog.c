@@ -1,7 +1,7 @@
 /*
  * savelog.c - the raw capture as a candump -L log (savelog.h).
  */
-#include "savelog.h"
+#include "analysis/savelog.h"
 
 #include <errno.h>
 #include <fcntl.h>

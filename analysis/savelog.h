@@ -24,8 +24,8 @@
 #include <sys/types.h>
 #include <time.h>
 
-#include "canlog.h"
-#include "cansock.h"
+#include "core/canlog.h"
+#include "core/cansock.h"
 
 #define SAVELOG_BUF (CANSOCK_BATCH * CANLOG_LINE_MAX) /* one batch's lines, at most */
 

@@ -7,7 +7,7 @@
  * are 2^TERM_COUNT = 128 of them). Every step refits from scratch; nothing is allocated
  * here beyond what fit_nnls() allocates per call.
  */
-#include "select.h"
+#include "analysis/select.h"
 
 #include <errno.h>
 #include <math.h>
@@ -17,7 +17,7 @@
 
 #include <gsl/gsl_cdf.h>
 
-#include "model.h"
+#include "analysis/model.h"
 
 struct select_ctx {
     const struct avar_point *pts;

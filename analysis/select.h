@@ -48,9 +48,9 @@
 
 #include <stddef.h>
 
-#include "avar.h"
-#include "fit.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/fit.h"
+#include "core/terms.h"
 
 /** A kept term must carry at least this fraction of the measured AVAR at some tau. */
 #define SELECT_MIN_SHARE 0.01

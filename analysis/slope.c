@@ -6,7 +6,7 @@
  * the local slope of each is a central difference (one-sided at the ends); per term the
  * point with the slope closest to the target carries the line. One allocation per call.
  */
-#include "slope.h"
+#include "analysis/slope.h"
 
 #include <errno.h>
 #include <math.h>

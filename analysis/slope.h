@@ -37,8 +37,8 @@
 
 #include <stddef.h>
 
-#include "avar.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "core/terms.h"
 
 /** Half-width of the slope window: a term is found when some local slope is within it. */
 #define SLOPE_WINDOW 0.25

@@ -2,7 +2,7 @@
  * stationarity.c - zero offset, trend, moving average and segment KS tests of one record
  * (stationarity.h has the methods and their reasons).
  */
-#include "stationarity.h"
+#include "analysis/stationarity.h"
 
 #include <errno.h>
 #include <math.h>
@@ -12,8 +12,8 @@
 
 #include <gsl/gsl_cdf.h>
 
-#include "fit.h"
-#include "terms.h"
+#include "analysis/fit.h"
+#include "core/terms.h"
 
 #define HIST_BINS    65536
 #define HIST_OFFSET  32768

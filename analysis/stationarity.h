@@ -85,7 +85,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "avar.h"
+#include "analysis/avar.h"
 
 #define STATIONARITY_MAX_SEGMENTS 64   /* segments per record, 2 .. 64 */
 #define STATIONARITY_CURVE_MAX    1000 /* moving-average points */

@@ -1,7 +1,7 @@
 /*
  * stream.c - frame classification, loss accounting and the sample timeline (stream.h).
  */
-#include "stream.h"
+#include "analysis/stream.h"
 
 #include <errno.h>
 #include <linux/can.h>
@@ -9,8 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "avar.h"
-#include "readout.h"
+#include "analysis/avar.h"
+#include "core/readout.h"
 
 int stream_set_readout(struct stream *s, double int_hz, double read_hz)
 {
@@ -66,7 +66,7 @@ static uint64_t decimated_advance(const struct stream *s, const struct stream_gy
     return n;
 }
 
-#include "j1939.h"
+#include "core/j1939.h"
 
 _Static_assert(FRAME_ID_EXT == CAN_EFF_FLAG, "frame.h's 29-bit flag is SocketCAN's");
 

@@ -26,7 +26,7 @@
  *     not available (FOM 3): bad_frames, stored as missing (the position is known);
  *     FOM 1: kept (fom_seen says so); a length other than 8: bad_frames, no position.
  *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored.
- * Host reads (bench/readout.h; stream_set_readout()): a host that reads the device at
+ * Host reads (core/readout.h; stream_set_readout()): a host that reads the device at
  * f_read != f_int. Decimated (f_read < f_int): one timeline position per read, at
  * tau0 = 1 / f_read; read j is expected to carry internal sample K(j) = floor(j r), so a
  * counter advance beyond that of the next read means lost reads: the first n with
@@ -67,7 +67,7 @@
 #include <stdint.h>
 #include <time.h>
 
-#include "frame.h"
+#include "core/frame.h"
 
 #define STREAM_MAX_GYROS   16
 #define STREAM_LATE_WINDOW 16 /* counter steps back of a late (reordered) frame */

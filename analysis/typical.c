@@ -1,14 +1,14 @@
 /*
  * typical.c - typical coefficients beside a characterization (typical.h).
  */
-#include "typical.h"
+#include "analysis/typical.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "scene.h"
+#include "core/scene.h"
 
 void typical_adis16250(struct typical *t)
 {

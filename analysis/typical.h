@@ -16,7 +16,7 @@
 
 #include <stddef.h>
 
-#include "terms.h"
+#include "core/terms.h"
 
 /** Typical coefficients and where they come from. */
 struct typical {

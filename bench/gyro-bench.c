@@ -34,12 +34,12 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "busload.h"
-#include "calib.h"
-#include "canif.h"
-#include "plan.h"
-#include "scene.h"
-#include "tradeoff.h"
+#include "core/busload.h"
+#include "bench/calib.h"
+#include "core/canif.h"
+#include "bench/plan.h"
+#include "core/scene.h"
+#include "bench/tradeoff.h"
 
 #define MAX_ARGS 32
 

@@ -23,7 +23,7 @@
  * Reference: Analog Devices ADIS16250 data sheet (GYRO_OUT, TEMP_OUT, SENS_AVG, STATUS,
  * GYRO_SCALE, GYRO_OFF; nonlinearity specified against the best-fit straight line).
  */
-#include "adis.h"
+#include "sim/adis.h"
 
 #include <errno.h>
 #include <math.h>

@@ -66,7 +66,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "frame.h"
+#include "core/frame.h"
 
 /* GYRO_OFF and GYRO_SCALE registers. */
 #define ADIS_GYRO_OFF_LSB_DPS 0.018315 /* deg/s per GYRO_OFF LSB [I] (ADIS16260 driver) */

@@ -1,7 +1,7 @@
 /*
  * fault.c - fault injection on a run's frames (fault.h).
  */
-#include "fault.h"
+#include "sim/fault.h"
 
 #include <errno.h>
 #include <linux/can.h>
@@ -13,7 +13,7 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "frame.h"
+#include "core/frame.h"
 
 struct held {
     uint32_t id;

@@ -32,7 +32,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "simrun.h"
+#include "sim/simrun.h"
 
 #define FAULT_NAME_MAX  64
 #define FAULT_MAX_IDS   16              /* gyro ids with a held (reordered) frame */

@@ -25,7 +25,7 @@
  * Reference: N. J. Kasdin, "Discrete simulation of colored noise and stochastic processes
  * and 1/f^alpha power law noise generation", Proc. IEEE 83(5), 802-827, 1995.
  */
-#include "flicker.h"
+#include "sim/flicker.h"
 
 #include <errno.h>
 #include <math.h>

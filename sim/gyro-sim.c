@@ -30,16 +30,16 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "busload.h"
-#include "canif.h"
-#include "canlog.h"
-#include "cansock.h"
-#include "fault.h"
-#include "j1939.h"
-#include "scene.h"
-#include "pacing.h"
-#include "simrun.h"
-#include "units.h"
+#include "core/busload.h"
+#include "core/canif.h"
+#include "core/canlog.h"
+#include "core/cansock.h"
+#include "sim/fault.h"
+#include "core/j1939.h"
+#include "core/scene.h"
+#include "sim/pacing.h"
+#include "sim/simrun.h"
+#include "core/units.h"
 
 #define SEND_TIMEOUT_MS 2000
 

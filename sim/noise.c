@@ -13,9 +13,9 @@
  * References: IEEE Std 952-1997 Annex C (noise terms); Zhang, "Allan variance of
  * Gauss-Markov processes" (2008) for the AR(1) Allan variance; Vigna, splitmix64.
  */
-#include "noise.h"
+#include "sim/noise.h"
 
-#include "flicker.h"
+#include "sim/flicker.h"
 
 #include <errno.h>
 #include <math.h>

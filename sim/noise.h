@@ -75,7 +75,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "terms.h"
+#include "core/terms.h"
 
 /** The generator of the B term (bias instability). */
 enum noise_b_generator {

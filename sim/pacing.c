@@ -1,7 +1,7 @@
 /*
  * pacing.c - absolute-deadline pacing and its lateness histogram (pacing.h).
  */
-#include "pacing.h"
+#include "sim/pacing.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /*
  * profile.c - true-rate profiles: parser and generator (see profile.h).
  */
-#include "profile.h"
+#include "sim/profile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "units.h"
+#include "core/units.h"
 
 #define QTY_MAX   96 /* longest "NUMBER UNIT" quoted and handed to unit_parse */
 #define QUOTE_MAX 40 /* bytes of offending text quoted in a message */

@@ -1,18 +1,18 @@
 /*
  * simrun.c - a scene's gyros stepped into frames (simrun.h).
  */
-#include "simrun.h"
+#include "sim/simrun.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "adis.h"
-#include "j1939.h"
-#include "noise.h"
-#include "profile.h"
-#include "readout.h"
+#include "sim/adis.h"
+#include "core/j1939.h"
+#include "sim/noise.h"
+#include "sim/profile.h"
+#include "core/readout.h"
 
 struct simrun_gyro {
     struct noise *noise;

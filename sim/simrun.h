@@ -3,7 +3,7 @@
  * device (adis.h), stepped sample by sample into encoded raw-mirror frames (or, for
  * format = j1939 gyros, J1939 ARI messages: simrun_step_frames()).
  *
- * Host reads (bench/readout.h): simrun_step() is one read at the scene's read_rate. It
+ * Host reads (core/readout.h): simrun_step() is one read at the scene's read_rate. It
  * steps the internal samples up to K(j) = floor(j rate / read_rate) and returns the
  * newest: ND set iff that sample is new since the previous read, seq = the internal
  * sample's counter. With read_rate = rate (the default) a read is a sample, as before.
@@ -18,8 +18,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "frame.h"
-#include "scene.h"
+#include "core/frame.h"
+#include "core/scene.h"
 
 #define SIMRUN_BLOCK 1024 /* noise samples generated per gyro per refill */
 

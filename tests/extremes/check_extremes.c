@@ -42,7 +42,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
-#include "avar.h"
+#include "analysis/avar.h"
 #include "measure.h"
 
 __extension__ typedef unsigned __int128 u128;

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "input.h"
+#include "analysis/input.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "frame.h"
-#include "j1939.h"
-#include "stream.h"
+#include "core/frame.h"
+#include "core/j1939.h"
+#include "analysis/stream.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "frame.h"
-#include "logread.h"
-#include "stream.h"
+#include "core/frame.h"
+#include "analysis/logread.h"
+#include "analysis/stream.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-# dbc_check.py - decode frames through bench/gyrobench.dbc with canmatrix (Debian
+# dbc_check.py - decode frames through core/gyrobench.dbc with canmatrix (Debian
 # python3-canmatrix) and compare every signal with gyro-analyze's own decode
 # (--decode-out, analysis/decode.h).
 #

@@ -2,7 +2,7 @@
 # test_canif.sh - a real CAN controller driver: the kernel's slcan (serial-line CAN)
 # driver on a pseudo-terminal, whose far end (slcan_pty.py) records what the driver
 # transmits. Unlike vcan it has bit timing and a controller state, read through
-# libsocketcan (bench/canif.c):
+# libsocketcan (core/canif.c):
 #   - gyro-bench --bitrate/--restart-ms configures the controller (as root; unprivileged
 #     it says CAP_NET_ADMIN and exits 3), gyro-sim takes the bus bit rate from it and
 #     refuses a scene that does not fit at 20 kbit/s;

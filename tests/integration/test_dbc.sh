@@ -1,5 +1,5 @@
 #!/bin/bash
-# test_dbc.sh - bench/gyrobench.dbc read by a real decoder: /usr/bin/python3's canmatrix
+# test_dbc.sh - core/gyrobench.dbc read by a real decoder: /usr/bin/python3's canmatrix
 # (Debian python3-canmatrix; not a pyenv python3) decodes gyro-sim logs of every format
 # the DBC covers - raw mirror with 11-bit ids (0x250..0x252) and housekeeping (0x260..
 # 0x262), raw mirror with the 29-bit example id 0x1F000250, J1939 ARI (0x0CF02A80), CAN FD
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/../.." || exit 2
 scratch
 BIN=${GB_BIN:-bin}
 PY=/usr/bin/python3
-DBC=bench/gyrobench.dbc
+DBC=core/gyrobench.dbc
 
 if ! "$PY" -c 'import canmatrix' 2>/dev/null; then
   not_ok "$PY has no canmatrix (apt-get install python3-canmatrix)"

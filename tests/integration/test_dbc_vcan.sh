@@ -1,7 +1,7 @@
 #!/bin/bash
 # test_dbc_vcan.sh - a third-party receiver on real SocketCAN: /usr/bin/python3's `can`
 # module (Debian python3-can, interface socketcan) receives gyro-sim's frames on vcan0
-# and decodes them through bench/gyrobench.dbc with canmatrix (dbc_check.py); every
+# and decodes them through core/gyrobench.dbc with canmatrix (dbc_check.py); every
 # signal equals gyro-analyze's decode of the log of the same scene and seed, and the
 # received bytes equal the log's. Run inside vcan-setup:
 #   ./vcan-setup --auto vcan0 -- tests/integration/test_dbc_vcan.sh
@@ -73,7 +73,7 @@ awk '{ print $3 }' "$T_DIR/sim.log" >"$T_DIR/sim.frames"
 awk '{ print $3 }' "$T_DIR/live.log" >"$T_DIR/live.frames"
 diff "$T_DIR/sim.frames" "$T_DIR/live.frames" | head -4
 check "the bytes received equal the log's, frame by frame" cmp -s "$T_DIR/sim.frames" "$T_DIR/live.frames"
-"$PY" tests/integration/dbc_check.py bench/gyrobench.dbc "$T_DIR/sim.dec" "$T_DIR/live.log" \
+"$PY" tests/integration/dbc_check.py core/gyrobench.dbc "$T_DIR/sim.dec" "$T_DIR/live.log" \
   2>/dev/null >"$T_DIR/chk.txt"
 st=$?
 cat "$T_DIR/chk.txt"

@@ -34,7 +34,7 @@ make --no-print-directory install DESTDIR="$T_DIR/root" PREFIX=/usr >"$T_DIR/ins
 check "make install DESTDIR PREFIX=/usr: exit 0" [ $? -eq 0 ]
 R=$T_DIR/root/usr
 for f in bin/gyro-sim bin/gyro-analyze bin/gyro-bench bin/vcan-setup share/man/man1/gyro-sim.1 \
-  share/man/man1/vcan-setup.1 share/gyrobench/config/quick.ini share/gyrobench/gyrobench.dbc \
+  share/man/man1/vcan-setup.1 share/gyrobench/config/quick.ini share/gyrocore/gyrobench.dbc \
   share/doc/gyrobench/README.md; do
   check "installed $f" [ -s "$R/$f" ]
 done

@@ -4,7 +4,7 @@
 # the sweep as a job list (--jobs, each job run on its own, merge) against the local run,
 # and the planner's output.
 #
-# Calibration tolerance (analysis/calib.h): X, the runs of 50 whose 95 % interval holds
+# Calibration tolerance (bench/calib.h): X, the runs of 50 whose 95 % interval holds
 # the effective truth, is Bin(50, 0.95) for honest intervals; --check fails a term when
 # X < 42 (P(X < 42) = 0.00076 < 0.001), or when |bias| > 3.29 SE (two-sided 0.1 %). No
 # upper limit exists at 50 runs (P(X = 50) = 0.077): over-wide intervals are not caught

@@ -41,11 +41,11 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "avar.h"
+#include "analysis/avar.h"
 #include "measure.h"
-#include "noise.h"
-#include "scene.h"
-#include "simrun.h"
+#include "sim/noise.h"
+#include "core/scene.h"
+#include "sim/simrun.h"
 
 #define MAX_SIZES 8
 #define MAX_RUNS  15

@@ -8,7 +8,7 @@
  */
 #include "testutil.h"
 
-#include "adis.h"
+#include "sim/adis.h"
 
 #include <errno.h>
 #include <float.h>

@@ -17,12 +17,12 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "adis.h"
-#include "analyze.h"
-#include "avar.h"
-#include "j1939.h"
-#include "noise.h"
-#include "terms.h"
+#include "sim/adis.h"
+#include "analysis/analyze.h"
+#include "analysis/avar.h"
+#include "core/j1939.h"
+#include "sim/noise.h"
+#include "core/terms.h"
 
 #define BIT(t)   TERM_BIT(TERM_##t)
 #define TAU0     (1.0 / 256.0)

@@ -12,7 +12,7 @@
  */
 #include "testutil.h"
 
-#include "avar.h"
+#include "analysis/avar.h"
 
 #include <errno.h>
 #include <float.h>

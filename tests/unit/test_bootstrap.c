@@ -13,10 +13,10 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "avar.h"
-#include "bootstrap.h"
-#include "fit.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/bootstrap.h"
+#include "analysis/fit.h"
+#include "core/terms.h"
 
 #define BIT(t)  TERM_BIT(TERM_##t)
 #define TAU0    (1.0 / 256.0)

@@ -1,5 +1,5 @@
 /*
- * test_busload.c - the CAN bus budget (bench/busload.c): classical frame lengths against
+ * test_busload.c - the CAN bus budget (core/busload.c): classical frame lengths against
  * ISO 11898-1 / the kernel's can_frame_bits() check values, frame rates at the standard
  * bit rates, CAN FD frame times against published worst-case rates, the scene budget
  * (quick scene, a refused 3-gyro 1 kHz scene with its suggestions), the limit's
@@ -7,8 +7,8 @@
  */
 #include "testutil.h"
 
-#include "busload.h"
-#include "scene.h"
+#include "core/busload.h"
+#include "core/scene.h"
 
 #include <errno.h>
 #include <math.h>

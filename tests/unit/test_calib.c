@@ -1,12 +1,12 @@
 /*
- * test_calib.c - the binomial acceptance of interval coverage (analysis/calib.c): k_min
+ * test_calib.c - the binomial acceptance of interval coverage (bench/calib.c): k_min
  * and k_max against a binomial sum computed here from lgamma (the oracle), the values
  * calib.h states (n = 50: k_min 42, k_max 50 = none), Clopper-Pearson bounds in closed form at
  * x = 0 and x = n, and calib_check() on stats just inside and just outside each limit.
  */
 #include "testutil.h"
 
-#include "calib.h"
+#include "bench/calib.h"
 
 #include <gsl/gsl_errno.h>
 #include <math.h>

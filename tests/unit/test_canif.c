@@ -6,7 +6,7 @@
  */
 #include "testutil.h"
 
-#include "canif.h"
+#include "core/canif.h"
 
 #include <errno.h>
 #include <string.h>

@@ -1,12 +1,12 @@
 /*
- * test_canlog.c - candump -L log lines (bench/canlog.c): the canlog.h example line,
+ * test_canlog.c - candump -L log lines (core/canlog.c): the canlog.h example line,
  * format -> parse round trips of every frame kind, the variants real logs contain
  * (9-digit timestamps, " T"/" R", lower-case hex, '.', "_9".."_F", CRLF), skipped lines,
  * and a catalogue of malformed lines that must be refused with a reason.
  */
 #include "testutil.h"
 
-#include "canlog.h"
+#include "core/canlog.h"
 
 #include <errno.h>
 #include <stdio.h>

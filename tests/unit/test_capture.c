@@ -9,9 +9,9 @@
  */
 #include "testutil.h"
 
-#include "capture.h"
-#include "frame.h"
-#include "stream.h"
+#include "analysis/capture.h"
+#include "core/frame.h"
+#include "analysis/stream.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -1,11 +1,11 @@
 /*
- * test_crc8.c - CRC-8/SAE-J1850 (bench/crc8.c): catalogue check value, empty input,
+ * test_crc8.c - CRC-8/SAE-J1850 (core/crc8.c): catalogue check value, empty input,
  * running vs one-shot agreement, and the table against a bit-by-bit reference.
  * Reference: CRC RevEng catalogue, "CRC-8/SAE-J1850" (check 0x4B).
  */
 #include "testutil.h"
 
-#include "crc8.h"
+#include "core/crc8.h"
 
 #include <string.h>
 

@@ -5,9 +5,9 @@
  */
 #include "testutil.h"
 
-#include "decode.h"
-#include "frame.h"
-#include "scene.h"
+#include "analysis/decode.h"
+#include "core/frame.h"
+#include "core/scene.h"
 
 #include <errno.h>
 #include <stdio.h>

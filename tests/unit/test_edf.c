@@ -10,8 +10,8 @@
  */
 #include "testutil.h"
 
-#include "avar.h"
-#include "edf.h"
+#include "analysis/avar.h"
+#include "analysis/edf.h"
 
 #include <errno.h>
 #include <math.h>

@@ -20,13 +20,13 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
 
-#include "adis.h"
-#include "analyze.h"
-#include "avar.h"
-#include "fit.h"
-#include "model.h"
-#include "noise.h"
-#include "terms.h"
+#include "sim/adis.h"
+#include "analysis/analyze.h"
+#include "analysis/avar.h"
+#include "analysis/fit.h"
+#include "analysis/model.h"
+#include "sim/noise.h"
+#include "core/terms.h"
 
 __extension__ typedef unsigned __int128 u128;
 

@@ -8,8 +8,8 @@
 #include <linux/can.h>
 #include <string.h>
 
-#include "fault.h"
-#include "frame.h"
+#include "sim/fault.h"
+#include "core/frame.h"
 
 #define GX    0x250u
 #define READS 2000u

@@ -15,11 +15,11 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "avar.h"
-#include "fit.h"
-#include "model.h"
-#include "noise.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/fit.h"
+#include "analysis/model.h"
+#include "sim/noise.h"
+#include "core/terms.h"
 
 #define MAXPTS 64
 #define BIT(t) TERM_BIT(TERM_##t)

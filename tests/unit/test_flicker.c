@@ -17,7 +17,7 @@
  */
 #include "testutil.h"
 
-#include "flicker.h"
+#include "sim/flicker.h"
 
 #include <errno.h>
 #include <math.h>

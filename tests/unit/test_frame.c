@@ -1,12 +1,12 @@
 /*
- * test_frame.c - the CAN wire format (bench/frame.c): the frame.h example byte for byte,
+ * test_frame.c - the CAN wire format (core/frame.c): the frame.h example byte for byte,
  * round trips at every field boundary, ND/EA independence, CRC coverage (every single
  * bit flip, the CAN id), length/protocol/argument errors, and the end-of-run frame.
  */
 #include "testutil.h"
 
-#include "crc8.h"
-#include "frame.h"
+#include "core/crc8.h"
+#include "core/frame.h"
 
 #include <errno.h>
 #include <string.h>

@@ -8,7 +8,7 @@
  */
 #include "testutil.h"
 
-#include "input.h"
+#include "analysis/input.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /*
- * test_j1939.c - SAE J1939 identifiers and the ARI message (bench/j1939.c): the
+ * test_j1939.c - SAE J1939 identifiers and the ARI message (core/j1939.c): the
  * identifier of PGN 61482 and its parse back (PDU1 and PDU2), the rate scaling at
  * 0 / -250 / top of range, clamping with FOM 2, the yaw-only frame byte for byte, the
  * latency encodings, every valid raw value round trip, the J1939-71 indicator ranges,
@@ -7,7 +7,7 @@
  */
 #include "testutil.h"
 
-#include "j1939.h"
+#include "core/j1939.h"
 
 #include <errno.h>
 #include <math.h>

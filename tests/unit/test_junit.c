@@ -14,7 +14,7 @@
 
 #include <libxml/parser.h>
 
-#include "junit.h"
+#include "analysis/junit.h"
 
 static struct analyze_result ar;
 static struct report rep;

@@ -7,14 +7,14 @@
  */
 #include "testutil.h"
 
-#include "avar.h"
-#include "canlog.h"
-#include "frame.h"
-#include "j1939.h"
-#include "logread.h"
-#include "scene.h"
-#include "simrun.h"
-#include "stream.h"
+#include "analysis/avar.h"
+#include "core/canlog.h"
+#include "core/frame.h"
+#include "core/j1939.h"
+#include "analysis/logread.h"
+#include "core/scene.h"
+#include "sim/simrun.h"
+#include "analysis/stream.h"
 
 #include <errno.h>
 #include <linux/can.h>

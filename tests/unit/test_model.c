@@ -12,11 +12,11 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "edf.h"
-#include "model.h"
-#include "scene.h"
-#include "simrun.h"
-#include "terms.h"
+#include "analysis/edf.h"
+#include "analysis/model.h"
+#include "core/scene.h"
+#include "sim/simrun.h"
+#include "core/terms.h"
 
 /* One CSV process mapped onto a term: coefficient^2 as a function of tau0. */
 struct csv_map {

@@ -28,7 +28,7 @@
  */
 #include "testutil.h"
 
-#include "noise.h"
+#include "sim/noise.h"
 
 #include <errno.h>
 #include <math.h>

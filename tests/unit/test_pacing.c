@@ -6,7 +6,7 @@
 
 #include <math.h>
 
-#include "pacing.h"
+#include "sim/pacing.h"
 
 static void test_pacing_empty_is_nan(void **state)
 {

@@ -1,5 +1,5 @@
 /*
- * test_plan.c - the record-length planner (analysis/plan.c), checked against tradeoff runs:
+ * test_plan.c - the record-length planner (bench/plan.c), checked against tradeoff runs:
  * the predicted relative 95 % half-width against the median (hi - lo) / 2 / effective of
  * the bootstrap intervals of 20 seeded runs (tradeoff_job(), base setting, 50 replicas),
  * for N and K of quick.ini's gyro X and for N and B of config/calib-b.ini.
@@ -15,9 +15,9 @@
  */
 #include "testutil.h"
 
-#include "plan.h"
-#include "scene.h"
-#include "tradeoff.h"
+#include "bench/plan.h"
+#include "core/scene.h"
+#include "bench/tradeoff.h"
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>

@@ -6,7 +6,7 @@
  */
 #include "testutil.h"
 
-#include "profile.h"
+#include "sim/profile.h"
 
 #include <errno.h>
 #include <math.h>

@@ -8,7 +8,7 @@
  */
 #include "testutil.h"
 
-#include "progress.h"
+#include "analysis/progress.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -6,7 +6,7 @@
  */
 #include "testutil.h"
 
-#include "readout.h"
+#include "core/readout.h"
 
 static void test_readout_paper_ratio_exact(void **state)
 {

@@ -18,11 +18,11 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "analyze.h"
-#include "analyzer.h"
-#include "report.h"
-#include "stream.h"
-#include "terms.h"
+#include "analysis/analyze.h"
+#include "analysis/analyzer.h"
+#include "analysis/report.h"
+#include "analysis/stream.h"
+#include "core/terms.h"
 
 #define TAU0 (1.0 / 256.0)
 #define LSB  0.07326

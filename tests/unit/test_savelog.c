@@ -8,8 +8,8 @@
  */
 #include "testutil.h"
 
-#include "canlog.h"
-#include "savelog.h"
+#include "core/canlog.h"
+#include "analysis/savelog.h"
 
 #include <errno.h>
 #include <linux/can.h>

@@ -7,9 +7,9 @@
  */
 #include "testutil.h"
 
-#include "j1939.h"
-#include "scene.h"
-#include "frame.h"
+#include "core/j1939.h"
+#include "core/scene.h"
+#include "core/frame.h"
 
 #include <errno.h>
 #include <math.h>

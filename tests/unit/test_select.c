@@ -15,12 +15,12 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "avar.h"
-#include "edf.h"
-#include "fit.h"
-#include "model.h"
-#include "select.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/edf.h"
+#include "analysis/fit.h"
+#include "analysis/model.h"
+#include "analysis/select.h"
+#include "core/terms.h"
 
 #define MAXPTS 64
 #define BIT(t) TERM_BIT(TERM_##t)

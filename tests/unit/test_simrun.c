@@ -8,10 +8,10 @@
  */
 #include "testutil.h"
 
-#include "frame.h"
-#include "j1939.h"
-#include "scene.h"
-#include "simrun.h"
+#include "core/frame.h"
+#include "core/j1939.h"
+#include "core/scene.h"
+#include "sim/simrun.h"
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>

@@ -11,10 +11,10 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "avar.h"
-#include "model.h"
-#include "slope.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "analysis/model.h"
+#include "analysis/slope.h"
+#include "core/terms.h"
 
 #define MAXPTS 64
 #define BIT(t) TERM_BIT(TERM_##t)

@@ -20,8 +20,8 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "avar.h"
-#include "stationarity.h"
+#include "analysis/avar.h"
+#include "analysis/stationarity.h"
 
 #define TAU0  (1.0 / 256.0)
 #define LSB   0.07326

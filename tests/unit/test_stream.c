@@ -8,11 +8,11 @@
  */
 #include "testutil.h"
 
-#include "avar.h"
-#include "crc8.h"
-#include "frame.h"
-#include "j1939.h"
-#include "stream.h"
+#include "analysis/avar.h"
+#include "core/crc8.h"
+#include "core/frame.h"
+#include "core/j1939.h"
+#include "analysis/stream.h"
 
 #include <errno.h>
 #include <linux/can.h>

@@ -1,5 +1,5 @@
 /*
- * test_tradeoff.c - the speed-accuracy sweep (analysis/tradeoff.c): per-job seeds are
+ * test_tradeoff.c - the speed-accuracy sweep (bench/tradeoff.c): per-job seeds are
  * deterministic and distinct; the settings of a scene without and with B, the caps;
  * scaled scenes; a job gives the same rows every time and other numbers for another run;
  * its rows against a direct analysis (effective N, interval); job files round-trip; the
@@ -8,9 +8,9 @@
  */
 #include "testutil.h"
 
-#include "analyze.h"
-#include "scene.h"
-#include "tradeoff.h"
+#include "analysis/analyze.h"
+#include "core/scene.h"
+#include "bench/tradeoff.h"
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>

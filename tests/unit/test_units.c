@@ -5,7 +5,7 @@
  */
 #include "testutil.h"
 
-#include "units.h"
+#include "core/units.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,14 +1,14 @@
 /*
  * plan.c - record length from the EDF model (plan.h).
  */
-#include "plan.h"
+#include "bench/plan.h"
 
 #include <errno.h>
 #include <math.h>
 
-#include "analyze.h"
-#include "edf.h"
-#include "model.h"
+#include "analysis/analyze.h"
+#include "analysis/edf.h"
+#include "analysis/model.h"
 
 /* The gyro's coefficients as the record shows them (N effective). */
 static void effective_coef(const struct scene_gyro *g, double tau0, double c[TERM_COUNT])

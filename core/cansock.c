@@ -9,7 +9,7 @@
  * dropped. Drops: SO_MEMINFO's SK_MEMINFO_DROPS reads the kernel's per-socket drop counter at any
  * time (SO_RXQ_OVFL only reports through the next queued frame).
  */
-#include "cansock.h"
+#include "core/cansock.h"
 
 #include <errno.h>
 #include <linux/can.h>

@@ -1,7 +1,7 @@
 /*
  * readout.c - the internal sample a host read returns (readout.h).
  */
-#include "readout.h"
+#include "core/readout.h"
 
 #include <float.h>
 #include <math.h>

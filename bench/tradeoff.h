@@ -41,8 +41,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "analyze.h"
-#include "scene.h"
+#include "analysis/analyze.h"
+#include "core/scene.h"
 
 #define TRADEOFF_MAX_SETTINGS 10
 #define TRADEOFF_NAME_MAX     32

@@ -26,9 +26,9 @@
 
 #include <stdint.h>
 
-#include "avar.h"
-#include "scene.h"
-#include "terms.h"
+#include "analysis/avar.h"
+#include "core/scene.h"
+#include "core/terms.h"
 
 #define PLAN_MAX_SAMPLES 1000000000ull /* longest record searched (scene.c's limit) */
 

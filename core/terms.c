@@ -1,7 +1,7 @@
 /*
  * terms.c - names and units of the noise-model terms (see terms.h).
  */
-#include "terms.h"
+#include "core/terms.h"
 
 #include <string.h>
 

@@ -7,7 +7,7 @@
  * The table is crc_table[i] = i shifted left through 8 rounds of the 0x1D polynomial;
  * tests/unit/test_crc8.c recomputes it bit by bit.
  */
-#include "crc8.h"
+#include "core/crc8.h"
 
 static const uint8_t crc8_table[256] = {
     0x00, 0x1D, 0x3A, 0x27, 0x74, 0x69, 0x4E, 0x53, 0xE8, 0xF5, 0xD2, 0xCF, 0x9C, 0x81, 0xA6, 0xBB,

@@ -1,11 +1,11 @@
 /*
  * busload.c - CAN frame lengths and the worst-case bus budget of a scene (see busload.h).
  */
-#include "busload.h"
+#include "core/busload.h"
 
-#include "frame.h"
-#include "scene.h"
-#include "units.h"
+#include "core/frame.h"
+#include "core/scene.h"
+#include "core/units.h"
 
 #include <errno.h>
 #include <math.h>

@@ -9,7 +9,7 @@
  * forward scan over the NUL-terminated line: it never looks past the NUL (every
  * look-ahead first checks the previous character) and never allocates.
  */
-#include "canlog.h"
+#include "core/canlog.h"
 
 #include <errno.h>
 #include <stdio.h>

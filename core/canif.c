@@ -5,7 +5,7 @@
  * "RTNETLINK answers: ..."): each call runs between quiet_begin() and quiet_end(), with
  * file descriptor 2 on /dev/null, and the callers print one message of their own.
  */
-#include "canif.h"
+#include "core/canif.h"
 
 #include <errno.h>
 #include <fcntl.h>

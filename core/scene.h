@@ -91,7 +91,7 @@
  * followed by a digit, '.', '+' or '-'), both > 0. V's frequency must be below the
  * Nyquist frequency rate/2 (a sampled sinusoid above it is its alias): checked after the
  * last line, the error names the V line.
- * read_rate (bench/readout.h has the rule): read j at j / read_rate returns the newest
+ * read_rate (core/readout.h has the rule): read j at j / read_rate returns the newest
  * internal sample K(j) = floor(j rate / read_rate), ND = 1 iff it is new since the previous
  * read, the sequence counter stays the internal sample's. Frames go out at read_rate (one
  * per read and gyro: the bus load and the pacing follow it). The analyzer's record is the
@@ -126,7 +126,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "terms.h"
+#include "core/terms.h"
 
 #define SCENE_MAX_GYROS           16
 #define SCENE_NAME_MAX            64
@@ -175,7 +175,7 @@ struct scene_gyro {
     double nonlinearity;       /* fraction of full scale */
     unsigned gyro_scale;       /* GYRO_SCALE register, default 0x0800 (x1.0) */
     int gyro_off;              /* GYRO_OFF register, LSB, default 0 */
-    /* output format (bench/frame.h, bench/j1939.h) */
+    /* output format (core/frame.h, core/j1939.h) */
     enum scene_format format; /* SCENE_FMT_RAW (default) or SCENE_FMT_J1939 */
     unsigned j1939_axis;      /* J1939_PITCH/ROLL/YAW (format = j1939) */
     unsigned j1939_sa;        /* source address, default 0x80 */

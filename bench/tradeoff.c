@@ -1,7 +1,7 @@
 /*
  * tradeoff.c - seeded realizations under each analysis setting, summarized (tradeoff.h).
  */
-#include "tradeoff.h"
+#include "bench/tradeoff.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -14,12 +14,12 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "analyzer.h"
-#include "noise.h"
-#include "plot.h"
-#include "readout.h"
-#include "simrun.h"
-#include "stream.h"
+#include "analysis/analyzer.h"
+#include "sim/noise.h"
+#include "analysis/plot.h"
+#include "core/readout.h"
+#include "sim/simrun.h"
+#include "analysis/stream.h"
 
 #define MIN_RECORD 16 /* samples or reads, as scene.c asks */
 

@@ -24,7 +24,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "tradeoff.h"
+#include "bench/tradeoff.h"
 
 #define CALIB_P     0.95  /* the nominal coverage */
 #define CALIB_ALPHA 0.001 /* false-alarm level of the checks */

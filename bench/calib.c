@@ -1,7 +1,7 @@
 /*
  * calib.c - binomial acceptance of interval coverage, bias against its SE (calib.h).
  */
-#include "calib.h"
+#include "bench/calib.h"
 
 #include <math.h>
 

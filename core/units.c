@@ -6,7 +6,7 @@
  * is normalised before the look-up: blanks are dropped, UTF-8 "°" becomes "deg", "²"
  * becomes "^2", "√x" becomes "sqrt(x)" and "hz" becomes "Hz".
  */
-#include "units.h"
+#include "core/units.h"
 
 #include <errno.h>
 #include <math.h>

@@ -19,12 +19,12 @@
  * them, with units.c's number rules (strtod, finite) and its normalisation of blanks and
  * "°". Their limits repeat sim/adis.h's (the scene layer does not include the simulator).
  */
-#include "scene.h"
+#include "core/scene.h"
 
-#include "frame.h"
-#include "readout.h"
-#include "j1939.h"
-#include "units.h"
+#include "core/frame.h"
+#include "core/readout.h"
+#include "core/j1939.h"
+#include "core/units.h"
 
 #include <ini.h>
 

@@ -7,7 +7,7 @@
  * References: SAE J1939-21 (identifier, PDU1/PDU2, PGN), SAE J1939-71 (parameter ranges:
  * valid, indicator, error, not available), SAE J1939DA (PGN 61482 ARI).
  */
-#include "j1939.h"
+#include "core/j1939.h"
 
 #include <errno.h>
 #include <math.h>
