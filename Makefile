@@ -51,6 +51,7 @@ MAIN_SRC := $(wildcard $(addsuffix /gyro-*.c,$(LAYERS)))
 LIB_SRC  := $(filter-out $(MAIN_SRC),$(wildcard $(addsuffix /*.c,$(LAYERS))))
 TEST_SRC := $(wildcard tests/unit/test_*.c)
 TEST_HELP := tests/unit/testutil.c
+TEST_HELP_OBJ := build/san/tests/testutil.o
 
 REL_OBJ  := $(patsubst %.c,build/rel/%.o,$(LIB_SRC))
 SAN_OBJ  := $(patsubst %.c,build/san/%.o,$(LIB_SRC))
@@ -103,10 +104,13 @@ bin/%: build/rel/$(1)/%.o $$(call REL_LIBS,$(1))
 endef
 $(foreach l,$(LAYERS),$(eval $(call layer_archive,$(l))))
 
-build/san/tests/%: tests/unit/%.c $(TEST_HELP) $(SAN_LIBS) | $(VIEWS)
+# A unit test: its object (one dependency file per source), the helpers, every archive.
+build/san/tests/%.o: tests/unit/%.c | $(VIEWS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -Ibuild/inc/tests -Itests/unit -o $@ $< $(TEST_HELP) $(SAN_LIBS) \
-		$(LDLIBS_ALL) $(CMOCKA_LIBS)
+	$(CC) $(CFLAGS_SAN) -Ibuild/inc/tests -Itests/unit -c $< -o $@
+
+build/san/tests/%: build/san/tests/%.o $(TEST_HELP_OBJ) $(SAN_LIBS)
+	$(CC) $(CFLAGS_SAN) -o $@ $< $(TEST_HELP_OBJ) $(SAN_LIBS) $(LDLIBS_ALL) $(CMOCKA_LIBS)
 
 deps:
 	@scripts/deps.sh test
@@ -204,7 +208,7 @@ FUZZ_FLAGS := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
               -fno-sanitize-recover=undefined -std=c11 -D_GNU_SOURCE -DGB_VERSION='"$(VERSION)"' \
               $(PKG_CFLAGS)
 FUZZ_OBJ := $(patsubst %.c,build/fuzz/obj/%.o,$(LIB_SRC))
-.SECONDARY: $(FUZZ_OBJ)
+.SECONDARY: $(FUZZ_OBJ) $(TESTS:=.o) $(TEST_HELP_OBJ)
 
 build/fuzz/obj/%.o: %.c | $(VIEWS)
 	@mkdir -p $(dir $@)
@@ -237,4 +241,4 @@ clean:
 	rm -rf build bin
 
 -include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) $(patsubst %.c,build/rel/%.d,$(MAIN_SRC)) \
-  $(TESTS:=.d) build/rel/check_extremes.d build/rel/bench_perf.d
+  $(TESTS:=.d) $(TEST_HELP_OBJ:.o=.d) build/rel/check_extremes.d build/rel/bench_perf.d
