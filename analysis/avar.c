@@ -8,11 +8,12 @@
  * When |D| <= 2 max|c| m < 2^32 the squares are 64-bit and go into a 128-bit block sum (one
  * multiply, add and add-with-carry per cluster); larger m use 128-bit squares in blocks of
  * 2^16 (< 2^128); each block then goes into the 192-bit sum. When every |c| <= 8191 (the
- * ADIS16250's 14-bit words) an SSE2 kernel takes 256 clusters at a time, exactly (see
- * sse_block); on a CPU with AVX2 (checked at run time) two such blocks go at once, one per
- * 128-bit half (avx2_pair: the same integers, about 1.6x faster). The result is the exact rational
- * lsb^2 sum D^2 / (2 m^2 C) (lsb^2 the exact square of the double lsb) rounded once to the nearest
- * double: an integer division to 56 bits plus a sticky bit, once per tau (avar_counts_value).
+ * ADIS16250's 14-bit words) an SSE2 kernel takes 256 clusters at a time, exactly; on a CPU
+ * with AVX2 (checked at run time) two such blocks go at once, one per 128-bit half (the same
+ * integers, about 1.6x faster): avar_simd.c, which also holds the SSE2 scans. The result
+ * is the exact rational lsb^2 sum D^2 / (2 m^2 C) (lsb^2 the exact square of the double lsb)
+ * rounded once to the nearest double: an integer division to 56 bits plus a sticky bit, once per
+ * tau (avar_counts_value).
  *
  * Lost samples (AVAR_MISSING, or a non-finite rate/phase) count as 0 in the running sums,
  * and the clusters whose span holds one are skipped: the number of lost samples inside the
@@ -28,19 +29,13 @@
  * D. E. Knuth, TAOCP vol. 2, 4.2.2 (TwoSum).
  */
 #include "analysis/avar.h"
+#include "analysis/avar_simd.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
 
-__extension__ typedef unsigned __int128 u128;
-__extension__ typedef __int128 i128;
-
-/* 192-bit unsigned accumulator: lo + 2^128 hi. */
-struct sum192 {
-    u128 lo;
-    uint64_t hi;
-};
+typedef avar_u128 u128;
 
 /* Compensated long-double sum: the value is s + c. */
 struct ksum {
@@ -49,12 +44,6 @@ struct ksum {
 };
 
 #define U128_BLOCK ((size_t)1 << 16) /* 2^16 squares < 2^112 each stay below 2^128 */
-
-static inline void sum192_add(struct sum192 *acc, u128 v)
-{
-    acc->lo += v;
-    acc->hi += (uint64_t)(acc->lo < v);
-}
 
 static inline void ksum_add(struct ksum *k, long double x)
 {
@@ -329,36 +318,12 @@ static inline size_t cmiss(int16_t v)
     return v == AVAR_MISSING;
 }
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-
-/* Running minimum and maximum of c[*i..n) by 8 at a time (SSE2 pminsw/pmaxsw). */
-static void minmax_sse2(const int16_t *c, size_t n, size_t *i, int32_t *lo, int32_t *hi)
-{
-    __m128i vlo = _mm_setzero_si128(), vhi = vlo;
-    for (; n - *i >= 8; *i += 8) {
-        __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(c + *i));
-        vlo = _mm_min_epi16(vlo, x);
-        vhi = _mm_max_epi16(vhi, x);
-    }
-    int16_t l8[8], h8[8];
-    _mm_storeu_si128((__m128i *)(void *)l8, vlo);
-    _mm_storeu_si128((__m128i *)(void *)h8, vhi);
-    for (int j = 0; j < 8; j++) {
-        *lo = l8[j] < *lo ? l8[j] : *lo;
-        *hi = h8[j] > *hi ? h8[j] : *hi;
-    }
-}
-#endif
-
 /* Largest |c| of the samples; *missing tells whether any sample is lost (the minimum). */
 static int64_t counts_scan(const int16_t *c, size_t n, bool *missing)
 {
     int32_t lo = 0, hi = 0;
     size_t i = 0;
-#if defined(__SSE2__)
-    minmax_sse2(c, n, &i, &lo, &hi);
-#endif
+    avar_simd_minmax(c, n, &i, &lo, &hi);
     for (; i < n; i++) {
         lo = c[i] < lo ? c[i] : lo;
         hi = c[i] > hi ? c[i] : hi;
@@ -376,34 +341,10 @@ static int64_t counts_sum(const int16_t *c, size_t a, size_t b)
     return s;
 }
 
-#if defined(__SSE2__)
-/* c[a..b) by 8 at a time: pairwise int32 sums (madd with 1), flushed before they can wrap. */
-static int64_t sum_sse2(const int16_t *c, size_t *a, size_t b)
-{
-    const __m128i ones = _mm_set1_epi16(1);
-    int64_t s = 0;
-    while (b - *a >= 8) {
-        size_t chunk = (b - *a) / 8 > 16384 ? 16384 : (b - *a) / 8; /* 2^15 * 32767 < 2^31 */
-        __m128i acc = _mm_setzero_si128();
-        for (size_t j = 0; j < chunk; j++, *a += 8) {
-            __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(c + *a));
-            acc = _mm_add_epi32(acc, _mm_madd_epi16(x, ones));
-        }
-        int32_t s4[4];
-        _mm_storeu_si128((__m128i *)(void *)s4, acc);
-        s += (int64_t)s4[0] + s4[1] + s4[2] + s4[3];
-    }
-    return s;
-}
-#endif
-
 /* Sum of c[a..b), no lost sample in it. */
 static int64_t counts_sum_clean(const int16_t *c, size_t a, size_t b)
 {
-    int64_t s = 0;
-#if defined(__SSE2__)
-    s = sum_sse2(c, &a, b);
-#endif
+    int64_t s = avar_simd_sum(c, &a, b);
     for (size_t i = a; i < b; i++)
         s += c[i];
     return s;
@@ -427,7 +368,7 @@ static inline u128 square128(int64_t d)
  * 2^16 (each < 2^112, so a block stays below 2^128).
  */
 static void ovl_scalar(const int16_t *c, size_t m, size_t k0, size_t nc, uint64_t bound, int64_t *d,
-                       struct sum192 *acc)
+                       struct avar_sum192 *acc)
 {
     int64_t v = *d;
     size_t k = k0;
@@ -445,190 +386,22 @@ static void ovl_scalar(const int16_t *c, size_t m, size_t k0, size_t nc, uint64_
                 a += square128(v);
             }
         }
-        sum192_add(acc, a);
+        avar_sum192_add(acc, a);
     }
     *d = v;
 }
 
-#if defined(__SSE2__)
-/*
- * SSE2 kernel for counts with |c| <= 8191 (14-bit words): the step
- * delta_k = c[k+2m] - 2 c[k+m] + c[k] then fits int16 (|delta| <= 32764), and over a block
- * of SSE_BLOCK steps its running sums I_j = delta_0 + .. + delta_j satisfy
- * |I_j| <= 32764 * 256 < 2^23. The block adds
- *   sum_j (D + I_j)^2 = B D^2 + 2 D sum I_j + sum I_j^2
- * exactly (128-bit, in the caller). The lanes hold v_j = I_j + 2^23 >= 0 (the offset rides
- * in the carry), squared by the unsigned 32x32->64 multiply; then
- *   sum I^2 = sum v^2 - 2^24 sum v + B 2^46, sum I = sum v - B 2^23,
- * exact modulo 2^64 and the true value is below 2^54.
- */
-#define SSE_BLOCK 256
-#define SSE_OFF   (1 << 23)
-#define SSE_AMAX  8191
-
-struct sse_sums {
-    uint64_t sq;  /* sum of I_j^2 */
-    int64_t sum;  /* sum of I_j */
-    int64_t last; /* I_{B-1} */
-};
-
-static inline __m128i sse_scan4(__m128i x)
-{
-    x = _mm_add_epi32(x, _mm_slli_si128(x, 4));
-    return _mm_add_epi32(x, _mm_slli_si128(x, 8));
-}
-
-/* Squares of the four non-negative int32 lanes, summed pairwise into two uint64 lanes. */
-static inline __m128i sse_sq(__m128i v)
-{
-    __m128i odd = _mm_srli_epi64(v, 32);
-    return _mm_add_epi64(_mm_mul_epu32(v, v), _mm_mul_epu32(odd, odd));
-}
-
-/* The block's sums from the lanes' totals: sum v^2, sum v (> 0) and the last v. */
-static inline struct sse_sums sse_sums_of(uint64_t sq, int64_t sv, int32_t last_v)
-{
-    uint64_t off = SSE_OFF, blk = SSE_BLOCK;
-    struct sse_sums r = {sq - 2 * off * (uint64_t)sv + blk * off * off, sv - (int64_t)(blk * off),
-                         (int64_t)last_v - SSE_OFF};
-    return r;
-}
-
-static struct sse_sums sse_block(const int16_t *p0, const int16_t *p1, const int16_t *p2)
-{
-    __m128i carry = _mm_set1_epi32(SSE_OFF), vs = _mm_setzero_si128(), vq = vs;
-    for (int j = 0; j < SSE_BLOCK; j += 8) {
-        __m128i a = _mm_loadu_si128((const __m128i *)(const void *)(p0 + j));
-        __m128i b = _mm_loadu_si128((const __m128i *)(const void *)(p1 + j));
-        __m128i e = _mm_loadu_si128((const __m128i *)(const void *)(p2 + j));
-        __m128i dl = _mm_add_epi16(_mm_sub_epi16(_mm_sub_epi16(e, b), b), a);
-        __m128i lo = _mm_srai_epi32(_mm_unpacklo_epi16(dl, dl), 16);
-        __m128i hi = _mm_srai_epi32(_mm_unpackhi_epi16(dl, dl), 16);
-        lo = _mm_add_epi32(sse_scan4(lo), carry);
-        carry = _mm_shuffle_epi32(lo, 0xFF);
-        hi = _mm_add_epi32(sse_scan4(hi), carry);
-        carry = _mm_shuffle_epi32(hi, 0xFF);
-        vs = _mm_add_epi32(vs, _mm_add_epi32(lo, hi));
-        vq = _mm_add_epi64(vq, _mm_add_epi64(sse_sq(lo), sse_sq(hi)));
-    }
-    int32_t s4[4];
-    uint64_t q2[2];
-    _mm_storeu_si128((__m128i *)(void *)s4, vs);
-    _mm_storeu_si128((__m128i *)(void *)q2, vq);
-    int64_t sv = (int64_t)s4[0] + s4[1] + s4[2] + s4[3]; /* > 0: every v_j >= 0 */
-    return sse_sums_of(q2[0] + q2[1], sv, _mm_cvtsi128_si32(carry));
-}
-
-/* Adds one block's sum_j (D + I_j)^2 = B D^2 + 2 D sum I + sum I^2 exactly; D moves on. */
-static inline void block_add(struct sse_sums s, int64_t *d, struct sum192 *acc)
-{
-    int64_t v = *d;
-    i128 t = (i128)v * v * SSE_BLOCK + 2 * (i128)v * s.sum + (i128)s.sq;
-    sum192_add(acc, (u128)t);
-    *d = v + s.last;
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-
-/*
- * AVX2, chosen at run time when the CPU has it: two consecutive blocks at once, one in each
- * 128-bit half of the registers. Each half does exactly sse_block's computation (in-lane
- * shifts and shuffles only, its own carry), so its sums are the same integers within the
- * same bounds; r[0] is the block at p, r[1] the one at p + SSE_BLOCK.
- */
-__attribute__((target("avx2"))) static inline __m256i avx2_load2(const int16_t *p)
-{
-    __m128i lo = _mm_loadu_si128((const __m128i *)(const void *)p);
-    __m128i hi = _mm_loadu_si128((const __m128i *)(const void *)(p + SSE_BLOCK));
-    return _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
-}
-
-__attribute__((target("avx2"))) static inline __m256i avx2_scan4(__m256i x)
-{
-    x = _mm256_add_epi32(x, _mm256_slli_si256(x, 4)); /* within each 128-bit half */
-    return _mm256_add_epi32(x, _mm256_slli_si256(x, 8));
-}
-
-__attribute__((target("avx2"))) static inline __m256i avx2_sq(__m256i v)
-{
-    __m256i odd = _mm256_srli_epi64(v, 32);
-    return _mm256_add_epi64(_mm256_mul_epu32(v, v), _mm256_mul_epu32(odd, odd));
-}
-
-__attribute__((target("avx2"))) static void avx2_pair(const int16_t *p0, const int16_t *p1,
-                                                      const int16_t *p2, struct sse_sums r[2])
-{
-    __m256i carry = _mm256_set1_epi32(SSE_OFF), vs = _mm256_setzero_si256(), vq = vs;
-    for (int j = 0; j < SSE_BLOCK; j += 8) {
-        __m256i a = avx2_load2(p0 + j), b = avx2_load2(p1 + j), e = avx2_load2(p2 + j);
-        __m256i dl = _mm256_add_epi16(_mm256_sub_epi16(_mm256_sub_epi16(e, b), b), a);
-        __m256i lo = _mm256_srai_epi32(_mm256_unpacklo_epi16(dl, dl), 16);
-        __m256i hi = _mm256_srai_epi32(_mm256_unpackhi_epi16(dl, dl), 16);
-        lo = _mm256_add_epi32(avx2_scan4(lo), carry);
-        carry = _mm256_shuffle_epi32(lo, 0xFF);
-        hi = _mm256_add_epi32(avx2_scan4(hi), carry);
-        carry = _mm256_shuffle_epi32(hi, 0xFF);
-        vs = _mm256_add_epi32(vs, _mm256_add_epi32(lo, hi));
-        vq = _mm256_add_epi64(vq, _mm256_add_epi64(avx2_sq(lo), avx2_sq(hi)));
-    }
-    int32_t s8[8], c8[8];
-    uint64_t q4[4];
-    _mm256_storeu_si256((__m256i *)(void *)s8, vs);
-    _mm256_storeu_si256((__m256i *)(void *)c8, carry);
-    _mm256_storeu_si256((__m256i *)(void *)q4, vq);
-    r[0] = sse_sums_of(q4[0] + q4[1], (int64_t)s8[0] + s8[1] + s8[2] + s8[3], c8[0]);
-    r[1] = sse_sums_of(q4[2] + q4[3], (int64_t)s8[4] + s8[5] + s8[6] + s8[7], c8[4]);
-}
-
-/* Pairs of blocks from step *k while a pair fits before nc (only on a CPU with AVX2). */
-static void ovl_avx2(const int16_t *c, size_t m, size_t nc, size_t *k, int64_t *d,
-                     struct sum192 *acc)
-{
-    if (!__builtin_cpu_supports("avx2"))
-        return;
-    for (; *k + 2 * SSE_BLOCK < nc; *k += 2 * SSE_BLOCK) {
-        struct sse_sums r[2];
-        avx2_pair(c + *k, c + *k + m, c + *k + 2 * m, r);
-        block_add(r[0], d, acc);
-        block_add(r[1], d, acc);
-    }
-}
-#else
-static void ovl_avx2(const int16_t *c, size_t m, size_t nc, size_t *k, int64_t *d,
-                     struct sum192 *acc)
-{
-    (void)c, (void)m, (void)nc, (void)k, (void)d, (void)acc;
-}
-#endif
-
-/* Whole blocks of steps from k = 0 (pairs by AVX2 when it can); returns the first step not
- * done, *d updated. */
-static size_t ovl_sse2(const int16_t *c, size_t m, size_t nc, int64_t *d, struct sum192 *acc)
-{
-    size_t k = 0;
-    ovl_avx2(c, m, nc, &k, d, acc);
-    for (; k + SSE_BLOCK < nc; k += SSE_BLOCK)
-        block_add(sse_block(c + k, c + k + m, c + k + 2 * m), d, acc);
-    return k;
-}
-#endif
-
 /* Overlapping, no lost sample: D_0^2, then the SSE2 blocks if they apply, then scalar. */
-static void ovl_clean(const int16_t *c, size_t m, size_t nc, int64_t amax, struct sum192 *acc)
+static void ovl_clean(const int16_t *c, size_t m, size_t nc, int64_t amax, struct avar_sum192 *acc)
 {
     int64_t d = counts_sum_clean(c, m, 2 * m) - counts_sum_clean(c, 0, m);
-    size_t k = 0;
-    sum192_add(acc, square128(d));
-#if defined(__SSE2__)
-    if (amax <= SSE_AMAX)
-        k = ovl_sse2(c, m, nc, &d, acc);
-#endif
+    avar_sum192_add(acc, square128(d));
+    size_t k = avar_simd_ovl(c, m, nc, amax, &d, acc);
     ovl_scalar(c, m, k, nc, 2 * (uint64_t)amax * m, &d, acc);
 }
 
 /* Overlapping with lost samples: the window [k, k+2m) must hold none. */
-static uint64_t ovl_lost(const int16_t *c, size_t m, size_t nc, struct sum192 *acc)
+static uint64_t ovl_lost(const int16_t *c, size_t m, size_t nc, struct avar_sum192 *acc)
 {
     int64_t d = counts_sum(c, m, 2 * m) - counts_sum(c, 0, m);
     size_t lost = 0;
@@ -637,7 +410,7 @@ static uint64_t ovl_lost(const int16_t *c, size_t m, size_t nc, struct sum192 *a
         lost += cmiss(c[i]);
     for (size_t k = 0;; k++) {
         if (lost == 0) {
-            sum192_add(acc, square128(d));
+            avar_sum192_add(acc, square128(d));
             used++;
         }
         if (k + 1 == nc)
@@ -661,7 +434,8 @@ static int64_t block_sum(const int16_t *c, size_t a, size_t b, bool missing, siz
 }
 
 /* Non-overlapping: block sums B_j over [jm, (j+1)m), D = B_{j+1} - B_j. */
-static uint64_t novl_counts(const int16_t *c, size_t n, size_t m, bool missing, struct sum192 *acc)
+static uint64_t novl_counts(const int16_t *c, size_t n, size_t m, bool missing,
+                            struct avar_sum192 *acc)
 {
     size_t nb = n / m, prev_lost = 0;
     uint64_t used = 0;
@@ -670,7 +444,7 @@ static uint64_t novl_counts(const int16_t *c, size_t n, size_t m, bool missing, 
         size_t cur_lost = 0;
         int64_t cur = block_sum(c, j * m, (j + 1) * m, missing, &cur_lost);
         if (prev_lost == 0 && cur_lost == 0) {
-            sum192_add(acc, square128(cur - prev));
+            avar_sum192_add(acc, square128(cur - prev));
             used++;
         }
         prev = cur;
@@ -681,7 +455,7 @@ static uint64_t novl_counts(const int16_t *c, size_t n, size_t m, bool missing, 
 
 /* Sum of D^2 over the usable clusters of cluster size @m (m <= n / 2). */
 static uint64_t counts_one(const int16_t *c, size_t n, size_t m, enum avar_estimator est,
-                           int64_t amax, bool missing, struct sum192 *acc)
+                           int64_t amax, bool missing, struct avar_sum192 *acc)
 {
     size_t nc = n - 2 * m + 1;
     if (est == AVAR_NON_OVERLAPPING)
@@ -703,7 +477,7 @@ int avar_counts(const int16_t *c, size_t n, double lsb, double tau0, enum avar_e
     bool missing = false;
     int64_t amax = counts_scan(c, n, &missing);
     for (size_t i = 0; i < nm; i++) {
-        struct sum192 acc = {0, 0};
+        struct avar_sum192 acc = {0, 0};
         uint64_t used = 0;
         if (m[i] <= n / 2)
             used = counts_one(c, n, (size_t)m[i], est, amax, missing, &acc);
@@ -718,11 +492,11 @@ int avar_counts(const int16_t *c, size_t n, double lsb, double tau0, enum avar_e
 
 void avar_sum_squares(const int64_t *d, size_t n, uint64_t w[3])
 {
-    struct sum192 acc = {0, 0};
+    struct avar_sum192 acc = {0, 0};
     if (!w)
         return;
     for (size_t i = 0; d && i < n; i++)
-        sum192_add(&acc, square128(d[i]));
+        avar_sum192_add(&acc, square128(d[i]));
     w[0] = (uint64_t)acc.lo;
     w[1] = (uint64_t)(acc.lo >> 64);
     w[2] = acc.hi;
