@@ -100,7 +100,7 @@ int savelog_write(struct savelog *sl, const struct cansock_frame *fr, int n)
 
 int savelog_close(struct savelog *sl)
 {
-    if (sl->fd < 0)
+    if (!sl || sl->fd < 0)
         return 0;
     int r = close(sl->fd);
     sl->fd = -1;

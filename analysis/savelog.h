@@ -63,7 +63,10 @@ int savelog_open(struct savelog *sl, const char *path, const char *iface);
  */
 int savelog_write(struct savelog *sl, const struct cansock_frame *fr, int n);
 
-/** savelog_close() - close the file. Return: 0, or -errno of close(2). */
+/**
+ * savelog_close() - close the file. NULL, or a log already closed (or never opened), does
+ * nothing. Return: 0, or -errno of close(2).
+ */
 int savelog_close(struct savelog *sl);
 
 #endif

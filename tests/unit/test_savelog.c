@@ -131,6 +131,26 @@ static void test_savelog_unwritable(void **state)
     assert_int_equal(savelog_close(&sl), 0);
 }
 
+/* NULL does nothing; a second close of the same log does nothing either. */
+static void test_savelog_close_null_and_twice(void **state)
+{
+    static struct savelog sl;
+    char path[] = "/tmp/test_savelog.XXXXXX";
+    (void)state;
+
+    assert_int_equal(savelog_close(NULL), 0);
+    int tfd = mkstemp(path);
+    assert_true(tfd >= 0);
+    close(tfd);
+    assert_int_equal(savelog_open(&sl, path, "vcan0"), 0);
+    assert_true(sl.fd >= 0);
+    assert_int_equal(savelog_close(&sl), 0);
+    assert_int_equal(sl.fd, -1);
+    assert_int_equal(savelog_close(&sl), 0);
+    assert_int_equal(sl.fd, -1);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -138,6 +158,7 @@ int main(void)
         cmocka_unit_test(test_savelog_format_refusals),
         cmocka_unit_test(test_savelog_file_batches),
         cmocka_unit_test(test_savelog_unwritable),
+        cmocka_unit_test(test_savelog_close_null_and_twice),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
