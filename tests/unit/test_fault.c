@@ -8,6 +8,8 @@
 #include <linux/can.h>
 #include <string.h>
 
+#include <gsl/gsl_errno.h>
+
 #include "sim/fault.h"
 #include "core/frame.h"
 
@@ -206,6 +208,7 @@ static void test_fault_apply_in_order(void **state)
 
 int main(void)
 {
+    gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fault_parse),
         cmocka_unit_test(test_fault_none_passes_frames),
