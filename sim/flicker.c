@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_halfcomplex.h>
 #include <gsl/gsl_fft_real.h>
 #include <gsl/gsl_randist.h>
@@ -53,6 +54,18 @@ void flicker_coefs(double *h, size_t n)
     h[0] = 1.0;
     for (size_t j = 1; j < n; j++) /* h_{j-1} (2j - 1) first: exact while it fits 53 bits */
         h[j] = h[j - 1] * (double)(2 * j - 1) / (double)(2 * j);
+}
+
+/*
+ * A GSL FFT status as 0 or -errno (with GSL's error handler off, as the programs set it).
+ * The radix-2 transforms fail only with GSL_EDOM, for a length that is not a power of two;
+ * the lengths here (2P) always are.
+ */
+static int fft_status(int status)
+{
+    if (status == GSL_SUCCESS)
+        return 0;
+    return status == GSL_ENOMEM ? -ENOMEM : -EDOM;
 }
 
 static size_t pow2_at_least(size_t n)
@@ -93,7 +106,12 @@ struct flicker *flicker_create(double sigma_white, uint64_t record_samples, gsl_
     flicker_coefs(f->H, f->len);
     for (size_t j = 0; j < f->len; j++)
         f->H[j] *= sigma_white;
-    gsl_fft_real_radix2_transform(f->H, 1, 2 * f->P);
+    int err = fft_status(gsl_fft_real_radix2_transform(f->H, 1, 2 * f->P));
+    if (err) {
+        flicker_destroy(f);
+        errno = -err;
+        return NULL;
+    }
     return f;
 }
 
@@ -112,8 +130,8 @@ void flicker_destroy(struct flicker *f)
     free(f);
 }
 
-/* The next P outputs into work[P .. 2P-1]. */
-static void next_block(struct flicker *f)
+/* The next P outputs into work[P .. 2P-1]. Return: 0, or -errno of a failed FFT. */
+static int next_block(struct flicker *f)
 {
     const size_t P = f->P, n = 2 * P;
     double *w = f->work;
@@ -123,7 +141,9 @@ static void next_block(struct flicker *f)
     for (size_t i = 0; i < P; i++)
         w[P + i] = gsl_ran_gaussian_ziggurat(f->rng, 1.0);
     memcpy(f->prev, w + P, P * sizeof *w);
-    gsl_fft_real_radix2_transform(w, 1, n);
+    int err = fft_status(gsl_fft_real_radix2_transform(w, 1, n));
+    if (err)
+        return err;
     w[0] *= H[0];
     w[P] *= H[P];
     for (size_t i = 1; i < P; i++) {
@@ -132,23 +152,30 @@ static void next_block(struct flicker *f)
         w[i] = a * c - b * d;
         w[n - i] = a * d + b * c;
     }
-    gsl_fft_halfcomplex_radix2_inverse(w, 1, n);
+    err = fft_status(gsl_fft_halfcomplex_radix2_inverse(w, 1, n));
+    if (err)
+        return err;
     f->pos = 0;
+    return 0;
 }
 
-void flicker_fill(struct flicker *f, double *out, size_t n)
+int flicker_fill(struct flicker *f, double *out, size_t n)
 {
     if (!f || !out)
-        return;
+        return -EINVAL;
     while (n > 0) {
         size_t k;
 
-        if (f->pos == f->P)
-            next_block(f);
+        if (f->pos == f->P) {
+            int err = next_block(f);
+            if (err)
+                return err;
+        }
         k = f->P - f->pos < n ? f->P - f->pos : n;
         memcpy(out, f->work + f->P + f->pos, k * sizeof *out);
         f->pos += k;
         out += k;
         n -= k;
     }
+    return 0;
 }

@@ -56,7 +56,8 @@ void flicker_coefs(double *h, size_t n);
  * @record_samples (>= 1; above FLICKER_MAX_FILTER the filter is truncated there). @rng is
  * borrowed, not owned: it must outlive the generator and is advanced only by
  * flicker_fill(). Draws nothing at creation.
- * Return: the generator, or NULL with errno EINVAL (bad parameter, NULL @rng) or ENOMEM.
+ * Return: the generator, or NULL with errno EINVAL (bad parameter, NULL @rng), ENOMEM, or
+ * EDOM (GSL's FFT of the filter failed; with GSL's error handler off).
  */
 struct flicker *flicker_create(double sigma_white, uint64_t record_samples, gsl_rng *rng);
 
@@ -64,10 +65,12 @@ struct flicker *flicker_create(double sigma_white, uint64_t record_samples, gsl_
 size_t flicker_block(const struct flicker *f);
 
 /**
- * flicker_fill() - write the next @n samples into @out (overwrites). @n = 0, or a NULL @f
- * or @out, does nothing.
+ * flicker_fill() - write the next @n samples into @out (overwrites). @n = 0 does nothing.
+ * Return: 0; -EINVAL for a NULL @f or @out (nothing done); or -EDOM / -ENOMEM when GSL's
+ * FFT of a block fails (with GSL's error handler off): @out is then written only up to
+ * the failed block and the generator's later output is undefined (destroy it).
  */
-void flicker_fill(struct flicker *f, double *out, size_t n);
+int flicker_fill(struct flicker *f, double *out, size_t n);
 
 /** flicker_destroy() - free (not the rng); NULL does nothing. */
 void flicker_destroy(struct flicker *f);

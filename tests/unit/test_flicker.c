@@ -47,7 +47,7 @@ static double *generate(double sigma, uint64_t record, unsigned long seed, size_
 
     assert_non_null(f);
     assert_non_null(y);
-    flicker_fill(f, y, n);
+    assert_int_equal(flicker_fill(f, y, n), 0);
     flicker_destroy(f);
     gsl_rng_free(r);
     return y;
@@ -151,7 +151,7 @@ static void test_split_invariance(void **state)
         size_t k = chunk[c % (sizeof chunk / sizeof chunk[0])];
 
         k = k > n - done ? n - done : k;
-        flicker_fill(f, parts + done, k);
+        assert_int_equal(flicker_fill(f, parts + done, k), 0);
         done += k;
     }
     assert_memory_equal(whole, parts, n * sizeof *whole);
@@ -236,7 +236,7 @@ static void test_create_rejects_and_cap(void **state)
     f = flicker_create(1.0, 1, r); /* one tap: y = sigma w */
     assert_non_null(f);
     assert_int_equal(flicker_block(f), 1);
-    flicker_fill(f, y, 4);
+    assert_int_equal(flicker_fill(f, y, 4), 0);
     flicker_destroy(f);
     gsl_rng_set(r, 1);
     for (size_t i = 0; i < 4; i++) /* FFT of 2: rounding of w_{k-1} + w_k, |w| < 10 */
@@ -244,21 +244,53 @@ static void test_create_rejects_and_cap(void **state)
     f = flicker_create(1.0, FLICKER_MAX_FILTER + 1, r); /* truncated at the cap */
     assert_non_null(f);
     assert_int_equal(flicker_block(f), FLICKER_MAX_FILTER);
-    flicker_fill(f, NULL, 4);
-    flicker_fill(NULL, y, 4);
-    flicker_fill(f, y, 0);
+    assert_int_equal(flicker_fill(f, y, 0), 0);
     flicker_destroy(f);
     flicker_destroy(NULL);
     assert_int_equal(flicker_block(NULL), 0);
     gsl_rng_free(r);
 }
 
+/*
+ * flicker_fill() reports its status: 0 over several blocks (each one a forward and an
+ * inverse GSL FFT, whose status is checked), -EINVAL for a NULL generator or output with
+ * nothing written and no draw taken. (A failing FFT cannot be provoked through the API:
+ * the block lengths are powers of two.)
+ */
+static void test_flicker_fill_status(void **state)
+{
+    gsl_rng *r = rng_seeded(3);
+    struct flicker *f = flicker_create(1.0, 64, r);
+    double y[3 * 64 + 5], z[3 * 64 + 5];
+
+    (void)state;
+    assert_non_null(f);
+    assert_int_equal(flicker_block(f), 64);
+    y[0] = 12345.0;
+    assert_int_equal(flicker_fill(f, NULL, 4), -EINVAL);
+    assert_int_equal(flicker_fill(NULL, y, 4), -EINVAL);
+    assert_true(y[0] == 12345.0);
+    assert_int_equal(flicker_fill(f, y, sizeof y / sizeof y[0]), 0); /* 4 blocks */
+    flicker_destroy(f);
+    gsl_rng_set(r, 3); /* the refused calls drew nothing: the same run again */
+    f = flicker_create(1.0, 64, r);
+    assert_non_null(f);
+    assert_int_equal(flicker_fill(f, z, sizeof z / sizeof z[0]), 0);
+    assert_memory_equal(y, z, sizeof y);
+    flicker_destroy(f);
+    gsl_rng_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_coefs_exact),      cmocka_unit_test(test_matches_direct_convolution),
-        cmocka_unit_test(test_split_invariance), cmocka_unit_test(test_exact_avar_flat),
-        cmocka_unit_test(test_avar_statistics),  cmocka_unit_test(test_create_rejects_and_cap),
+        cmocka_unit_test(test_coefs_exact),
+        cmocka_unit_test(test_matches_direct_convolution),
+        cmocka_unit_test(test_split_invariance),
+        cmocka_unit_test(test_exact_avar_flat),
+        cmocka_unit_test(test_avar_statistics),
+        cmocka_unit_test(test_create_rejects_and_cap),
+        cmocka_unit_test(test_flicker_fill_status),
     };
 
     gsl_set_error_handler_off();
