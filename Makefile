@@ -5,7 +5,7 @@
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
 #   make soak     three gyros over vcan for >= 10 min (SOAK_S), nothing lost, peak RSS reported
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
-#   make bench    speed, side by side with references and bounds (BENCHMARKS.md; ~11 min)
+#   make bench    speed, side by side with references and bounds (docs/benchmarks.md; ~11 min)
 #   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
 #   make check-stats     interval coverage and bias over 200 seeds (quick.ini, calib-b.ini)
 #   make format   clang-format every C file in place
@@ -215,7 +215,7 @@ build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ) | $(VIEWS)
 
 fuzz: $(patsubst %,build/fuzz/fuzz_%,$(FUZZ_TARGETS))
 	@scripts/fuzz.sh $(FUZZ_TIME) $(FUZZ_TARGETS)
-# Benchmarks (BENCHMARKS.md): release flags, no sanitizers; the vcan part runs in vcan-setup.
+# Benchmarks (docs/benchmarks.md): release flags, no sanitizers; the vcan part runs in vcan-setup.
 build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c $(REL_ALL) | $(VIEWS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_REL) -Ibuild/inc/tests -Itests/perf $(HARDEN_LD) -o $@ $< tests/perf/measure.c \

@@ -25,7 +25,7 @@
  * (the device's 14-bit range): an exact SIMD block kernel, AVX2 when the CPU has it
  * (chosen at run time), else SSE2; about 0.3 ns per sample per tau on one core with
  * AVX2 (0.45 ns with SSE2), about 0.8 ns for wider counts; 1e7 counts on the octave grid
- * up to n/4 (22 taus) take ~0.06 s of CPU (BENCHMARKS.md, `make bench`). Non-overlapping: one
+ * up to n/4 (22 taus) take ~0.06 s of CPU (docs/benchmarks.md, `make bench`). Non-overlapping: one
  * summing pass per tau (~0.3 ns per sample). avar_counts() is re-entrant (no state): callers may
  * spread taus over threads.
  */
