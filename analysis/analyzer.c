@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/adis_limits.h"
 #include "core/j1939.h"
 #include "sim/noise.h"
 #include "sim/profile.h"
@@ -53,7 +54,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .bootstrap = opt->bootstrap,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
         .filter_m = g ? g->filter_m : opt->filter_m,
-        .sat_counts = g ? g->sat_counts : 8191,
+        .sat_counts = g ? g->sat_counts : ADIS_SAT_MAX,
         .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
     };
 }

@@ -29,6 +29,8 @@
  */
 #include "analysis/avar.h"
 
+#include "core/adis_limits.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -464,7 +466,7 @@ static void ovl_scalar(const int16_t *c, size_t m, size_t k0, size_t nc, uint64_
  */
 #define SSE_BLOCK 256
 #define SSE_OFF   (1 << 23)
-#define SSE_AMAX  8191
+#define SSE_AMAX  ADIS_GYRO_COUNTS_MAX /* the 14-bit GYRO_OUT word */
 
 struct sse_sums {
     uint64_t sq;  /* sum of I_j^2 */

@@ -43,8 +43,9 @@ static struct adis *filtered_device(const struct bootstrap_setup *s)
 /* A neutral device whose only use is its SENS_AVG filter of 2^M taps (adis_filter_rate). */
 static struct adis *rate_filter(unsigned filter_m)
 {
+    /* sat_counts at its largest: no saturation, only the filter is used */
     struct adis_config ac = {.range_code = FRAME_RANGE_320,
-                             .sat_counts = 8191, /* no saturation: only the filter is used */
+                             .sat_counts = ADIS_SAT_MAX,
                              .filter_m = filter_m,
                              .temp_c = 25.0};
     return adis_create(&ac);

@@ -3,6 +3,7 @@
  */
 #include "core/busload.h"
 
+#include "core/adis_limits.h"
 #include "core/frame.h"
 #include "core/scene.h"
 #include "core/units.h"
@@ -24,10 +25,6 @@
 #define FD_STUFF_COUNT   4u  /* stuff count: 3 bits Gray code + parity */
 #define FD_CRC_DELIMITER 1u
 #define FD_MAX_BYTES     64u
-#define SMPL_TB_FAST_S   1.953e-3
-#define SMPL_TB_SLOW_S   60.54e-3
-#define SMPL_TB_BIT      0x80u
-#define SMPL_NS_COUNT    128u
 
 /* Worst-case stuff bits over @bits bits: one after the first 5 equal, then every 4. */
 static unsigned stuff_bits(unsigned bits)
@@ -154,9 +151,9 @@ static int fastest_smpl_prd(const struct busload_result *r, double *hz)
     int best = -1;
 
     *hz = 0.0;
-    for (unsigned v = 0; v < 2u * SMPL_NS_COUNT; v++) {
-        double tb = (v & SMPL_TB_BIT) ? SMPL_TB_SLOW_S : SMPL_TB_FAST_S;
-        double rate = 1.0 / (tb * (double)((v & (SMPL_NS_COUNT - 1u)) + 1u));
+    for (unsigned v = 0; v <= ADIS_SMPL_PRD_MAX; v++) {
+        double tb = (v & ADIS_SMPL_PRD_TB_BIT) ? ADIS_SMPL_TB_SLOW_S : ADIS_SMPL_TB_FAST_S;
+        double rate = 1.0 / (tb * (double)((v & ADIS_SMPL_PRD_NS_MASK) + 1u));
         if (load_of(r->period_bits, rate, r->bitrate_bps) <= BUSLOAD_LIMIT && rate > *hz) {
             best = (int)v;
             *hz = rate;

@@ -12,6 +12,7 @@
 #include "frame.h"
 
 #include "crc8.h"
+#include "core/adis_limits.h"
 
 #include <errno.h>
 #include <stddef.h>
@@ -290,17 +291,20 @@ static unsigned flag_bits(bool nd, bool ea)
 
 uint16_t frame_gyro_word(int counts, bool nd, bool ea)
 {
-    return (uint16_t)(clamp_bits(counts, -8192, 8191, FRAME_GYRO_DATA) | flag_bits(nd, ea));
+    unsigned data = clamp_bits(counts, ADIS_GYRO_COUNTS_MIN, ADIS_GYRO_COUNTS_MAX, FRAME_GYRO_DATA);
+
+    return (uint16_t)(data | flag_bits(nd, ea));
 }
 
 uint16_t frame_temp_word(int counts, bool nd, bool ea)
 {
-    return (uint16_t)(clamp_bits(counts, -2048, 2047, FRAME_TEMP_DATA) | flag_bits(nd, ea));
+    return (uint16_t)(clamp_bits(counts, ADIS_TEMP_OUT_MIN, ADIS_TEMP_OUT_MAX, FRAME_TEMP_DATA) |
+                      flag_bits(nd, ea));
 }
 
 uint16_t frame_u12_word(int counts, bool nd, bool ea)
 {
-    return (uint16_t)(clamp_bits(counts, 0, 4095, FRAME_TEMP_DATA) | flag_bits(nd, ea));
+    return (uint16_t)(clamp_bits(counts, 0, ADIS_U12_MAX, FRAME_TEMP_DATA) | flag_bits(nd, ea));
 }
 
 uint16_t frame_angle_word(int64_t counts, bool nd, bool ea)

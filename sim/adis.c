@@ -30,11 +30,6 @@
 #include <stdbool.h>
 #include <stdlib.h>
 
-#define ADIS_FILTER_M_MAX 7u
-#define ADIS_SAT_MAX      8191 /* largest 14-bit two's-complement magnitude that fits +/- */
-#define ADIS_TEMP_MIN     (-2048)
-#define ADIS_TEMP_MAX     2047
-
 /* One moving-average stage of len = 2^M taps. */
 struct boxcar {
     double *ring;
@@ -95,14 +90,14 @@ static int temp_counts(double temp_c)
 {
     double v = (temp_c - FRAME_TEMP_ZERO_C) / FRAME_TEMP_LSB_C;
 
-    if (v < (double)ADIS_TEMP_MIN)
-        v = (double)ADIS_TEMP_MIN;
-    if (v > (double)ADIS_TEMP_MAX)
-        v = (double)ADIS_TEMP_MAX;
+    if (v < (double)ADIS_TEMP_OUT_MIN)
+        v = (double)ADIS_TEMP_OUT_MIN;
+    if (v > (double)ADIS_TEMP_OUT_MAX)
+        v = (double)ADIS_TEMP_OUT_MAX;
     return (int)nearbyint(v);
 }
 
-/* The optional error model: finite values within the limits of adis.h. */
+/* The optional error model: finite values within the limits of core/adis_limits.h. */
 static bool errors_ok(const struct adis_config *cfg)
 {
     if (!isfinite(cfg->temp_slope_c_per_s) || !isfinite(cfg->tau0_s) || cfg->tau0_s < 0.0)

@@ -66,22 +66,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "core/adis_limits.h" /* the register limits: ADIS_GYRO_OFF_MIN, ADIS_SAT_MAX, ... */
 #include "core/frame.h"
-
-/* GYRO_OFF and GYRO_SCALE registers. */
-#define ADIS_GYRO_OFF_LSB_DPS 0.018315 /* deg/s per GYRO_OFF LSB [I] (ADIS16260 driver) */
-#define ADIS_GYRO_OFF_MIN     (-2048)
-#define ADIS_GYRO_OFF_MAX     2047
-#define ADIS_GYRO_SCALE_ONE   0x0800u /* x1.0; LSB 1/2048 */
-#define ADIS_GYRO_SCALE_MAX   0x0FFFu
-
-/* Limits of the error model, checked by adis_create() (and by the scene reader). */
-#define ADIS_SCALE_ERROR_MAX  0.5                         /* |scale_error| < 50 % */
-#define ADIS_ASYMMETRY_MAX    0.5                         /* |asymmetry| < 50 % */
-#define ADIS_NONLINEARITY_MAX 0.1                         /* nonlinearity 0..10 % of FS */
-#define ADIS_TEMPCO_MAX       1.0                         /* |tempco| < 1 deg/s/degC */
-#define ADIS_SUPPLY_MAX_V     (4095 * FRAME_SUPPLY_LSB_V) /* 12-bit SUPPLY_OUT */
-#define ADIS_AUX_MAX_V        (4095 * FRAME_AUX_LSB_V)    /* 12-bit AUX_ADC */
 
 /**
  * Device settings. Fields after temp_c are optional: zero (has_gyro_scale false) is no
