@@ -78,7 +78,7 @@
  *
  * The device error keys are optional and neutral when absent (sim/adis.h has the model
  * and its order: errors on the physical rate, tempco, SENS_AVG, GYRO_SCALE, GYRO_OFF,
- * rounding, saturation). Their units, read by scene.c's own small table (units.c has no
+ * rounding, saturation). Their units, read by scene_keys.c's own small table (units.c has no
  * such kinds): temperature_slope degC/s, degC/min, degC/h; tempco deg/s/degC, dps/degC,
  * deg/h/degC; scale_error and asymmetry %, ppm; nonlinearity %FS. A UTF-8 "°" reads as
  * "deg" and blanks in the unit are ignored, as in units.c. Ranges: |scale_error| < 50 %,
