@@ -7,6 +7,8 @@
  */
 #include "analysis/avar_simd.h"
 
+#include "core/adis_limits.h"
+
 #include <stdint.h>
 
 #if defined(__SSE2__)
@@ -64,7 +66,7 @@ int64_t avar_simd_sum(const int16_t *c, size_t *a, size_t b)
  */
 #define SSE_BLOCK 256
 #define SSE_OFF   (1 << 23)
-#define SSE_AMAX  8191
+#define SSE_AMAX  ADIS_GYRO_COUNTS_MAX /* the 14-bit GYRO_OUT word */
 
 struct sse_sums {
     uint64_t sq;  /* sum of I_j^2 */
