@@ -10,6 +10,10 @@
  * before it is fed to the stream (the --save log; a non-zero return, a negative errno,
  * stops the capture after that batch is fed: end CAPTURE_HOOK_FAILED); on_tick after
  * every pass of the loop (each batch, or each CAPTURE_POLL_MS without one: progress).
+ *
+ * capture_live() is gyro-analyze's live capture around that loop: it opens the socket
+ * (and the --save log), signals the ready descriptor, shows the progress line, watches
+ * the controller's state and says on stderr how the capture went.
  */
 #ifndef GB_CAPTURE_H
 #define GB_CAPTURE_H
@@ -17,7 +21,9 @@
 #include <signal.h>
 #include <stdint.h>
 
+#include "core/canif.h"
 #include "core/cansock.h"
+#include "core/scene.h"
 #include "analysis/stream.h"
 
 /** Why a capture ended. */
@@ -64,5 +70,49 @@ const char *capture_end_name(enum capture_end e);
  */
 int capture_run(int fd, struct stream *st, const struct capture_options *opt,
                 volatile sig_atomic_t *stop, struct capture_stats *cs);
+
+/** A live capture's settings (gyro-analyze --iface and the options that go with it). */
+struct capture_live_options {
+    const char *iface;
+    int rcvbuf;       /* socket receive buffer, bytes */
+    int ready_fd;     /* one byte written to it (and closed) once the socket is bound; -1 */
+    int idle_ms;      /* > 0 */
+    int start_ms;     /* > 0 */
+    const char *save; /* every frame received into this candump -L log (savelog.h); NULL */
+    int progress;     /* 1: the progress line even when stderr is not a terminal */
+    int quiet;        /* no summary lines, no progress line unless @progress */
+};
+
+/** What a live capture leaves for the report. */
+struct capture_result {
+    int64_t drops;            /* frames the socket dropped (cansock_drops()) */
+    struct canif_status ctrl; /* the controller's state at the end (CANIF_STATE_NA: none) */
+    const char *partial;      /* why the capture was cut short ("SIGINT", "save failed"), NULL */
+};
+
+/** capture_live()'s outcome: the values are gyro-analyze's exit statuses but the last. */
+enum capture_status {
+    CAPTURE_OK = 0,
+    CAPTURE_IO_ERROR = 3,   /* the socket failed, nothing arrived, or --save failed */
+    CAPTURE_PARTIAL = 4,    /* stopped by a signal (*@stop): what arrived is analyzed */
+    CAPTURE_UNREADABLE = 5, /* the socket or the --save file could not be opened: no data */
+};
+
+/**
+ * capture_live() - capture @sc's frames live into @st as @opt says, until one of the stop
+ * conditions of capture_run() (*@stop: the signal that stopped it, or 0). Messages on
+ * stderr (prefix "gyro-analyze: "): a socket or --save error, the controller's state when
+ * it is not error-active, the summary unless quiet, a stop by signal. @res is written
+ * (drops, controller, partial) unless CAPTURE_UNREADABLE is returned.
+ * Return: an enum capture_status.
+ */
+int capture_live(const struct capture_live_options *opt, const struct scene *sc, struct stream *st,
+                 volatile sig_atomic_t *stop, struct capture_result *res);
+
+/**
+ * capture_ready() - tell the process waiting on @fd that the source is open: one byte
+ * written, then @fd closed. Nothing when @fd < 0.
+ */
+void capture_ready(int fd);
 
 #endif

@@ -1,0 +1,470 @@
+/*
+ * anaopts.c - gyro-analyze's command line (anaopts.h).
+ */
+#include "analysis/anaopts.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/cli.h"
+#include "core/terms.h"
+
+/* An option group's answer for an option that is not one of its own. */
+#define NOT_MINE 1
+
+void anaopts_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: gyro-analyze --scene SCENE.ini (--iface IFACE | --log FILE) [options]\n"
+            "       gyro-analyze (--csv FILE | --raw FILE --format F) --rate HZ --unit U\n"
+            "                    [--lsb DPS] [--column K] [--scene SCENE.ini --gyro NAME]\n"
+            "  -s, --scene FILE       the scene: gyros, CAN ids, injected terms\n"
+            "  -i, --iface IFACE      capture live on a SocketCAN interface (e.g. vcan0)\n"
+            "  -l, --log FILE         read a can-utils log (candump -L format) instead\n"
+            "      --csv FILE         one rate sample per line (or --column K), any logger\n"
+            "      --raw FILE         little-endian binary samples, --format s16|s32|f32|f64\n"
+            "      --rate HZ          sample rate of a --csv/--raw record\n"
+            "      --unit U           deg/s, rad/s, deg/h or LSB (with --lsb DPS: deg/s per LSB)\n"
+            "      --gyro NAME        compare a --csv/--raw record with this scene gyro\n"
+            "      --fit METHOD       scene (the scene's terms, NNLS; default), auto (terms kept\n"
+            "                         by a significance test; default without a scene), slope\n"
+            "                         (IEEE/MATLAB slope lines, for comparison)\n"
+            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default the\n"
+            "                         five N,K,B,R,Q); also G (Gauss-Markov: sigma deg/s, its\n"
+            "                         Tc in s fitted) and V (vibration: peak amplitude deg/s)\n"
+            "      --vib-hz HZ        V's known frequency for --terms with V\n"
+            "  -r, --report FILE      write the JSON report there\n"
+            "      --avar-out FILE    write the Allan-variance curves as CSV\n"
+            "      --decode-out FILE  with --log: each frame of the scene as DBC-named signals,\n"
+            "                         one line per frame (analysis/decode.h), for DBC checks\n"
+            "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
+            "      --json             the JSON report on stdout instead of the table\n"
+            "      --filter M         characterization: the part ran SENS_AVG M (2^M taps)\n"
+            "      --typical S.ini[:G] characterization: typical values beside the estimates\n"
+            "                         from scene S (gyro G); 'none'; default: the ADIS16250's\n"
+            "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
+            "                         its band, fit, terms and truth; the moving average\n"
+            "      --seed N           the run's seed, for the report (default: the scene's)\n"
+            "      --taus GRID        tau grid: octave (default), decade (1-2-5), K/decade,\n"
+            "                         all, or a list of tau in seconds (0.1,1,10); the stop is\n"
+            "                         m <= n/4 (overlapping) or n/2 (non-overlapping)\n"
+            "      --estimator E      overlapping (default) or non-overlapping\n"
+            "      --confidence C     of the coefficient intervals (default 0.95)\n"
+            "      --bootstrap R      bootstrap replicas for the intervals (default 200)\n"
+            "      --idle SEC         stop when the bus is quiet this long (default 5)\n"
+            "      --start-timeout SEC  give up when no frame comes (default 30)\n"
+            "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
+            "      --ready-fd FD      write one byte to FD once the socket is bound\n"
+            "      --save FILE        live: save every frame received as a candump -L log\n"
+            "                         (kernel receive times, 6 digits), written per batch;\n"
+            "                         a write error stops the capture (exit 3)\n"
+            "      --progress         live: a progress line on stderr even when it is not a\n"
+            "                         terminal (default: only on a terminal, not with -q)\n"
+            "      --speed X          the sender paced at X times real time (gyro-sim --speed;\n"
+            "                         default 1): J1939 ARI losses are receive-time gaps of\n"
+            "                         more than 1.5 periods of tau0 / X\n"
+            "      --fast             the sender was unpaced (gyro-sim --fast): ARI losses only\n"
+            "                         from the end-of-run frame's count\n"
+            "  -q, --quiet            no table on stdout, no progress line\n"
+            "  -h, --help, --version\n"
+            "exit: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene error, 3 I/O or bus\n"
+            "      (or --save failed), 4 stopped by SIGINT/SIGTERM (partial report written)\n"
+            "examples: gyro-analyze --scene config/quick.ini --iface vcan0 --report out.json\n"
+            "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");
+}
+
+/* An explicit grid: tau values in seconds, comma separated. */
+static int parse_tau_list(const char *s, struct analyzer_options *ao, double *taus)
+{
+    const char *p = s;
+    char *end;
+    size_t n = 0;
+
+    while (*p) {
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno || !(v > 0.0) || !isfinite(v) || n == ANAOPTS_MAX_TAUS ||
+            (*end && *end != ','))
+            return -EINVAL;
+        taus[n++] = v;
+        p = *end ? end + 1 : end;
+    }
+    ao->taus_s = taus;
+    ao->ntaus = n;
+    return n ? 0 : -EINVAL;
+}
+
+/* --taus: a named grid, K/decade, or a list of tau values. */
+static int parse_grid(const char *s, struct analyzer_options *ao, double *taus)
+{
+    char *end;
+    if (strchr(s, ',') || (s[0] >= '0' && s[0] <= '9' && !strchr(s, '/')))
+        return parse_tau_list(s, ao, taus);
+    if (strcmp(s, "octave") == 0)
+        ao->grid = AVAR_GRID_OCTAVE;
+    else if (strcmp(s, "decade") == 0)
+        ao->grid = AVAR_GRID_DECADE;
+    else if (strcmp(s, "all") == 0)
+        ao->grid = AVAR_GRID_ALL;
+    else {
+        unsigned long k = strtoul(s, &end, 10);
+        if (end == s || strcmp(end, "/decade") != 0 || k < 1 || k > 1000)
+            return -EINVAL;
+        ao->grid = AVAR_GRID_PER_DECADE;
+        ao->per_decade = (unsigned)k;
+    }
+    return 0;
+}
+
+enum {
+    OPT_SEED = 256,
+    OPT_GRID,
+    OPT_EST,
+    OPT_CONF,
+    OPT_BOOT,
+    OPT_IDLE,
+    OPT_START,
+    OPT_RCVBUF,
+    OPT_READY,
+    OPT_VERSION,
+    OPT_CSV,
+    OPT_RAW,
+    OPT_FORMAT,
+    OPT_RATE,
+    OPT_UNIT,
+    OPT_LSB,
+    OPT_COLUMN,
+    OPT_GYRO,
+    OPT_FIT,
+    OPT_TERMS,
+    OPT_AVAR_OUT,
+    OPT_JUNIT,
+    OPT_PLOT,
+    OPT_TYPICAL,
+    OPT_FILTER,
+    OPT_JSON,
+    OPT_VIB_HZ,
+    OPT_SPEED,
+    OPT_FAST,
+    OPT_SAVE,
+    OPT_PROGRESS,
+    OPT_DECODE_OUT
+};
+
+static int parse_terms(const char *s, unsigned *mask)
+{
+    char buf[64], *save = NULL;
+    if (strlen(s) >= sizeof buf)
+        return -EINVAL;
+    strcpy(buf, s);
+    *mask = 0;
+    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        int k = term_from_name(t);
+        if (k < 0)
+            return -EINVAL;
+        *mask |= TERM_BIT(k);
+    }
+    return *mask ? 0 : -EINVAL;
+}
+
+static int parse_fit(const char *s, enum analyze_fit *f)
+{
+    if (strcmp(s, "scene") == 0)
+        *f = ANALYZE_FIT_SCENE;
+    else if (strcmp(s, "auto") == 0)
+        *f = ANALYZE_FIT_AUTO;
+    else if (strcmp(s, "slope") == 0)
+        *f = ANALYZE_FIT_SLOPE;
+    else
+        return -EINVAL;
+    return 0;
+}
+
+/* Options of file records (--csv, --raw). */
+static int input_opt(int c, const char *arg, struct anaopts *cf)
+{
+    double v;
+    switch (c) {
+    case OPT_CSV:
+        cf->file = arg;
+        cf->in.format = INPUT_CSV;
+        return 0;
+    case OPT_RAW:
+        cf->file = arg;
+        cf->raw = 1;
+        return 0;
+    case OPT_FORMAT:
+        return input_parse_format(arg, &cf->in.format);
+    case OPT_RATE:
+        return cli_double(arg, 1e-6, 1e7, &cf->rate_hz);
+    case OPT_UNIT:
+        return input_parse_unit(arg, &cf->in.unit);
+    case OPT_LSB:
+        return cli_double(arg, 1e-12, 1e6, &cf->in.lsb_dps);
+    case OPT_COLUMN:
+        if (cli_double(arg, 1, 1000, &v))
+            return -EINVAL;
+        cf->in.column = (unsigned)v;
+        return 0;
+    case OPT_GYRO:
+        cf->gyro = arg;
+        return 0;
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* The source and the live capture: --scene, --iface, --log, --idle ... */
+static int source_opt(int c, const char *arg, struct anaopts *cf)
+{
+    double v;
+    switch (c) {
+    case 's':
+        cf->scene_path = arg;
+        return 0;
+    case 'i':
+        cf->iface = arg;
+        return 0;
+    case 'l':
+        cf->log = arg;
+        return 0;
+    case OPT_IDLE:
+        if (cli_double(arg, 0.1, 86400, &v))
+            return -EINVAL;
+        cf->idle_ms = (int)(v * 1000);
+        return 0;
+    case OPT_START:
+        if (cli_double(arg, 0.1, 86400, &v))
+            return -EINVAL;
+        cf->start_ms = (int)(v * 1000);
+        return 0;
+    case OPT_RCVBUF:
+        if (cli_double(arg, 0, 1 << 30, &v))
+            return -EINVAL;
+        cf->rcvbuf = (int)v;
+        return 0;
+    case OPT_READY:
+        if (cli_double(arg, 0, 1 << 20, &v))
+            return -EINVAL;
+        cf->ready_fd = (int)v;
+        return 0;
+    case OPT_SPEED:
+        return cli_double(arg, 1e-3, 1e6, &cf->speed);
+    case OPT_FAST:
+        cf->fast = 1;
+        return 0;
+    case OPT_SAVE:
+        cf->save = arg;
+        return 0;
+    case OPT_PROGRESS:
+        cf->progress = 1;
+        return 0;
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* The estimate and the fit: --seed, --taus, --estimator, --fit, --terms ... */
+static int analysis_opt(int c, const char *arg, struct anaopts *cf)
+{
+    unsigned long u;
+    double v;
+    switch (c) {
+    case OPT_SEED:
+        if (cli_double(arg, 0, 1.8e19, &v))
+            return -EINVAL;
+        cf->seed = strtoull(arg, NULL, 0);
+        cf->has_seed = 1;
+        return 0;
+    case OPT_GRID:
+        return parse_grid(arg, &cf->ao, cf->taus);
+    case OPT_EST:
+        if (strcmp(arg, "overlapping") == 0)
+            cf->ao.est = AVAR_OVERLAPPING;
+        else if (strcmp(arg, "non-overlapping") == 0)
+            cf->ao.est = AVAR_NON_OVERLAPPING;
+        else
+            return -EINVAL;
+        return 0;
+    case OPT_CONF:
+        return cli_double(arg, 0.5, 0.999, &cf->ao.confidence);
+    case OPT_BOOT:
+        if (cli_double(arg, 20, 100000, &v))
+            return -EINVAL;
+        cf->ao.bootstrap = (unsigned)v;
+        return 0;
+    case OPT_FIT:
+        return parse_fit(arg, &cf->ao.fit);
+    case OPT_TERMS:
+        return parse_terms(arg, &cf->ao.terms);
+    case OPT_FILTER:
+        if (cli_ulong(arg, 7, &u))
+            return -EINVAL;
+        cf->ao.filter_m = (unsigned)u;
+        return 0;
+    case OPT_VIB_HZ:
+        return cli_double(arg, 1e-300, 1e300, &cf->ao.vib_hz);
+    default:
+        return NOT_MINE;
+    }
+}
+
+/* Where the results go: --report, --json, --avar-out, --junit, --plot ... */
+static int output_opt(int c, const char *arg, struct anaopts *cf)
+{
+    switch (c) {
+    case 'r':
+        cf->report = arg;
+        return 0;
+    case 'q':
+        cf->quiet = 1;
+        return 0;
+    case OPT_AVAR_OUT:
+        cf->avar_out = arg;
+        return 0;
+    case OPT_DECODE_OUT:
+        cf->decode_out = arg;
+        return 0;
+    case OPT_JUNIT:
+        cf->junit = arg;
+        return 0;
+    case OPT_TYPICAL:
+        cf->typical = arg;
+        return 0;
+    case OPT_PLOT:
+        cf->plot = arg;
+        return 0;
+    case OPT_JSON:
+        cf->json_stdout = 1;
+        return 0;
+    default:
+        return NOT_MINE;
+    }
+}
+
+static int anaopts_option(void *arg, int c, const char *optarg)
+{
+    struct anaopts *cf = arg;
+    int rc = source_opt(c, optarg, cf);
+    if (rc == NOT_MINE)
+        rc = analysis_opt(c, optarg, cf);
+    if (rc == NOT_MINE)
+        rc = output_opt(c, optarg, cf);
+    if (rc == NOT_MINE)
+        rc = input_opt(c, optarg, cf);
+    return rc == NOT_MINE ? -EINVAL : rc;
+}
+
+static int check_args(const struct anaopts *cf, int extra)
+{
+    int sources = !!cf->iface + !!cf->log + !!cf->file;
+    if (extra || sources != 1) {
+        fprintf(stderr, "gyro-analyze: need exactly one of --iface, --log, --csv, --raw\n");
+        return -EINVAL;
+    }
+    if (!cf->file && !cf->scene_path) {
+        fprintf(stderr, "gyro-analyze: --iface and --log need --scene\n");
+        return -EINVAL;
+    }
+    if ((cf->save || cf->progress) && !cf->iface) {
+        fprintf(stderr, "gyro-analyze: --save and --progress are for a live capture (--iface)\n");
+        return -EINVAL;
+    }
+    if (cf->raw && cf->in.format == INPUT_CSV) {
+        fprintf(stderr, "gyro-analyze: --raw needs --format s16|s32|f32|f64\n");
+        return -EINVAL;
+    }
+    if (cf->file && !(cf->rate_hz > 0.0)) {
+        fprintf(stderr, "gyro-analyze: --csv/--raw need --rate HZ\n");
+        return -EINVAL;
+    }
+    if ((cf->ao.terms & TERM_BIT(TERM_V)) && !(cf->ao.vib_hz > 0.0)) {
+        fprintf(stderr, "gyro-analyze: --terms with V needs --vib-hz HZ (its known frequency)\n");
+        return -EINVAL;
+    }
+    if (cf->decode_out && !cf->log) {
+        fprintf(stderr, "gyro-analyze: --decode-out needs --log\n");
+        return -EINVAL;
+    }
+    if (cf->file && cf->scene_path && !cf->gyro) {
+        fprintf(stderr, "gyro-analyze: with --scene, a --csv/--raw record needs --gyro NAME\n");
+        return -EINVAL;
+    }
+    return 0;
+}
+
+static int anaopts_operands(void *cf, int argc, char **argv, int first)
+{
+    (void)argv;
+    return check_args(cf, argc - first);
+}
+
+static const struct option anaopts_longopts[] = {
+    {"scene", required_argument, 0, 's'},
+    {"iface", required_argument, 0, 'i'},
+    {"log", required_argument, 0, 'l'},
+    {"report", required_argument, 0, 'r'},
+    {"quiet", no_argument, 0, 'q'},
+    {"help", no_argument, 0, 'h'},
+    {"seed", required_argument, 0, OPT_SEED},
+    {"grid", required_argument, 0, OPT_GRID},
+    {"taus", required_argument, 0, OPT_GRID},
+    {"estimator", required_argument, 0, OPT_EST},
+    {"confidence", required_argument, 0, OPT_CONF},
+    {"bootstrap", required_argument, 0, OPT_BOOT},
+    {"idle", required_argument, 0, OPT_IDLE},
+    {"start-timeout", required_argument, 0, OPT_START},
+    {"rcvbuf", required_argument, 0, OPT_RCVBUF},
+    {"ready-fd", required_argument, 0, OPT_READY},
+    {"csv", required_argument, 0, OPT_CSV},
+    {"raw", required_argument, 0, OPT_RAW},
+    {"format", required_argument, 0, OPT_FORMAT},
+    {"rate", required_argument, 0, OPT_RATE},
+    {"unit", required_argument, 0, OPT_UNIT},
+    {"lsb", required_argument, 0, OPT_LSB},
+    {"column", required_argument, 0, OPT_COLUMN},
+    {"gyro", required_argument, 0, OPT_GYRO},
+    {"fit", required_argument, 0, OPT_FIT},
+    {"terms", required_argument, 0, OPT_TERMS},
+    {"avar-out", required_argument, 0, OPT_AVAR_OUT},
+    {"junit", required_argument, 0, OPT_JUNIT},
+    {"json", no_argument, 0, OPT_JSON},
+    {"plot", required_argument, 0, OPT_PLOT},
+    {"typical", required_argument, 0, OPT_TYPICAL},
+    {"filter", required_argument, 0, OPT_FILTER},
+    {"vib-hz", required_argument, 0, OPT_VIB_HZ},
+    {"speed", required_argument, 0, OPT_SPEED},
+    {"fast", no_argument, 0, OPT_FAST},
+    {"save", required_argument, 0, OPT_SAVE},
+    {"progress", no_argument, 0, OPT_PROGRESS},
+    {"decode-out", required_argument, 0, OPT_DECODE_OUT},
+    {"version", no_argument, 0, OPT_VERSION},
+    {0, 0, 0, 0}};
+
+void anaopts_init(struct anaopts *cf)
+{
+    *cf = (struct anaopts){.ready_fd = -1,
+                           .idle_ms = 5000,
+                           .start_ms = 30000,
+                           .rcvbuf = 8 << 20,
+                           .speed = 1.0,
+                           .ao = {.confidence = 0.95, .bootstrap = 200}};
+    input_options_default(&cf->in);
+}
+
+int anaopts_parse(int argc, char **argv, struct anaopts *cf)
+{
+    static const struct cli cl = {.prog = "gyro-analyze",
+                                  .shortopts = "s:i:l:r:qh",
+                                  .longopts = anaopts_longopts,
+                                  .version = OPT_VERSION,
+                                  .usage = anaopts_usage,
+                                  .option = anaopts_option,
+                                  .operands = anaopts_operands,
+                                  .hint = "see --help",
+                                  .usage_on_error = 1};
+    return cli_parse(&cl, argc, argv, cf);
+}

@@ -1,0 +1,55 @@
+/*
+ * anaopts.h - gyro-analyze's command line: its options into a struct anaopts, their
+ * consistency (one source; a scene for a bus source; --save and --progress only live ...),
+ * and its --help text. Messages and the usage text go to stderr (cli.h).
+ */
+#ifndef GB_ANAOPTS_H
+#define GB_ANAOPTS_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "analysis/analyzer.h"
+#include "analysis/input.h"
+
+/* The most tau values of an explicit --taus list. */
+#define ANAOPTS_MAX_TAUS 128
+
+/** gyro-analyze's options. */
+struct anaopts {
+    const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
+    const char *decode_out; /* --decode-out: the log's frames as DBC signals (decode.h) */
+    const char *typical;    /* --typical FILE.ini[:GYRO] | none; NULL: the ADIS16250's */
+    int json_stdout;        /* --json */
+    const char *file;       /* --csv or --raw */
+    const char *gyro;       /* --gyro: the scene gyro a file record is compared with */
+    struct input_options in;
+    double rate_hz;
+    int raw; /* --raw given: --format is required */
+    uint64_t seed;
+    int has_seed;
+    int ready_fd;
+    int idle_ms, start_ms, rcvbuf;
+    int quiet;
+    int progress;     /* --progress: 1 forced; else on when stderr is a terminal */
+    const char *save; /* --save FILE: the live capture as a candump -L log */
+    double speed;     /* the sender's pace (gyro-sim --speed): ARI period tau0 / speed */
+    int fast;         /* the sender was unpaced: no ARI loss detection by time */
+    struct analyzer_options ao;
+    double taus[ANAOPTS_MAX_TAUS]; /* an explicit --taus list (ao.taus_s points here) */
+};
+
+/** anaopts_init() - the defaults: no source, 5 s idle, 30 s start, 8 MiB buffer, ... */
+void anaopts_init(struct anaopts *cf);
+
+/**
+ * anaopts_parse() - gyro-analyze's @argc words @argv into @cf (anaopts_init() first).
+ * Return: 0, CLI_DONE (--help or --version printed), or -EINVAL (a usage error: said,
+ * and the usage text printed on stderr).
+ */
+int anaopts_parse(int argc, char **argv, struct anaopts *cf);
+
+/** anaopts_usage() - the --help text to @f. */
+void anaopts_usage(FILE *f);
+
+#endif
