@@ -18,7 +18,6 @@
  * are sent; what was injected is counted in the summary ("faults injected: ...").
  */
 #include <errno.h>
-#include <getopt.h>
 #include <linux/can.h>
 #include <inttypes.h>
 #include <math.h>
@@ -31,6 +30,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "core/busload.h"
+#include "core/cli.h"
 #include "core/canif.h"
 #include "core/canlog.h"
 #include "core/cansock.h"
@@ -39,14 +39,12 @@
 #include "core/scene.h"
 #include "sim/pacing.h"
 #include "sim/simrun.h"
+#include "sim/simopts.h"
 #include "core/units.h"
 
 #define SEND_TIMEOUT_MS 2000
 
-#define TRUTH_COLUMNS                                                                              \
-    "k,t_s,gyro,true_dps,bias_dps,N_dps,K_dps,B_dps,R_dps,Q_dps,G_dps,V_dps,input_dps,counts,"     \
-    "sample,nd"
-#define TRUTH_HEADER TRUTH_COLUMNS "\n"
+#define TRUTH_HEADER SIMOPTS_TRUTH_COLUMNS "\n"
 
 static volatile sig_atomic_t stop_flag;
 
@@ -56,17 +54,6 @@ static void on_signal(int sig)
     stop_flag = 1;
 }
 
-struct config {
-    const char *scene_path, *iface, *out, *log_iface;
-    uint64_t seed;
-    int has_seed, fast, quiet, no_end;
-    double speed, t0;
-    int has_t0;
-    double bitrate;          /* bit/s; 0: the scene's */
-    const char *truth;       /* --truth FILE */
-    struct fault_spec fault; /* --fault SPEC (repeatable) */
-};
-
 /* Where frames go: a socket or a log file. */
 struct sink {
     int fd;
@@ -75,156 +62,6 @@ struct sink {
     double t0, tau0;
     uint64_t frames, retries;
 };
-
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: gyro-sim SCENE.ini (--iface IFACE | --out FILE) [options]\n"
-            "  -i, --iface IFACE   send on a SocketCAN interface, paced in real time\n"
-            "  -o, --out FILE      write a candump -L log instead ('-' = stdout)\n"
-            "      --seed N        seed of the run (default: the scene's); printed\n"
-            "      --fast          no pacing: as fast as the bus takes frames (none lost)\n"
-            "      --speed X       pace at X times real time (default 1)\n"
-            "      --t0 SEC        log timestamps start here (default: now)\n"
-            "      --log-iface N   interface name written in the log (default vcan0)\n"
-            "      --no-end        do not send the end-of-run frame\n"
-            "      --truth FILE    per read and gyro (k = read, t_s = k / read_rate; sample =\n"
-            "                      the internal sample it returned, nd = new data), the true\n"
-            "                      rate and every injected component of that sample\n"
-            "                      (CSV: " TRUTH_COLUMNS ")\n"
-            "      --bitrate BPS   bus bit rate for the load check: 500000, 250k, '500 kbit/s'\n"
-            "                      (default: the controller's, else the scene's bitrate);\n"
-            "                      a scene above 80 %% worst-case load is refused on a bus\n"
-            "      --fault SPEC    inject faults (repeatable; comma-separated): drop=P,\n"
-            "                      burst=L@K (reads K..K+L-1 dropped), dup=P, reorder=P (a\n"
-            "                      frame sent after the next one), corrupt=P (one bit flipped),\n"
-            "                      stuck=GYRO@K+N (frame of read K-1 repeated, ND = 0, for N\n"
-            "                      reads), errframes=N (CAN error frames), foreign=P (a frame\n"
-            "                      of an unused id after a read); P per frame, seeded by --seed\n"
-            "  -q, --quiet         no summary on stderr\n"
-            "  -h, --help, --version\n"
-            "exit: 0 done, 2 usage/scene error (also: too heavy for the bus), 3 I/O or bus error\n"
-            "example: gyro-sim config/quick.ini --iface vcan0 --seed 7\n");
-}
-
-static int parse_double(const char *s, double lo, double hi, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(s, &end);
-    return (end == s || *end || errno || !(*v >= lo && *v <= hi)) ? -EINVAL : 0;
-}
-
-static int parse_seed(const char *s, uint64_t *v)
-{
-    char *end;
-    errno = 0;
-    if (*s == '-')
-        return -EINVAL;
-    *v = strtoull(s, &end, 0);
-    return (end == s || *end || errno) ? -EINVAL : 0;
-}
-
-enum {
-    OPT_SEED = 256,
-    OPT_FAST,
-    OPT_SPEED,
-    OPT_T0,
-    OPT_LOGIF,
-    OPT_NOEND,
-    OPT_VERSION,
-    OPT_BITRATE,
-    OPT_TRUTH,
-    OPT_FAULT
-};
-
-static int parse_opt(int c, const char *arg, struct config *cf)
-{
-    switch (c) {
-    case 'i':
-        cf->iface = arg;
-        return 0;
-    case 'o':
-        cf->out = arg;
-        return 0;
-    case 'q':
-        cf->quiet = 1;
-        return 0;
-    case OPT_SEED:
-        cf->has_seed = 1;
-        return parse_seed(arg, &cf->seed);
-    case OPT_FAST:
-        cf->fast = 1;
-        return 0;
-    case OPT_SPEED:
-        return parse_double(arg, 1e-3, 1e6, &cf->speed);
-    case OPT_T0:
-        cf->has_t0 = 1;
-        return parse_double(arg, 0, 1e10, &cf->t0);
-    case OPT_LOGIF:
-        cf->log_iface = arg;
-        return strlen(arg) < CANLOG_IFNAME_MAX ? 0 : -EINVAL;
-    case OPT_NOEND:
-        cf->no_end = 1;
-        return 0;
-    case OPT_BITRATE:
-        return busload_parse_bitrate(arg, &cf->bitrate);
-    case OPT_TRUTH:
-        cf->truth = arg;
-        return 0;
-    case OPT_FAULT: {
-        char msg[FAULT_ERR_MSG];
-        int err = fault_parse(arg, &cf->fault, msg, sizeof msg);
-        if (err)
-            fprintf(stderr, "gyro-sim: %s\n", msg);
-        return err;
-    }
-    default:
-        return -EINVAL;
-    }
-}
-
-static int parse_args(int argc, char **argv, struct config *cf)
-{
-    static const struct option opts[] = {{"iface", required_argument, 0, 'i'},
-                                         {"out", required_argument, 0, 'o'},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"seed", required_argument, 0, OPT_SEED},
-                                         {"fast", no_argument, 0, OPT_FAST},
-                                         {"speed", required_argument, 0, OPT_SPEED},
-                                         {"t0", required_argument, 0, OPT_T0},
-                                         {"log-iface", required_argument, 0, OPT_LOGIF},
-                                         {"no-end", no_argument, 0, OPT_NOEND},
-                                         {"version", no_argument, 0, OPT_VERSION},
-                                         {"bitrate", required_argument, 0, OPT_BITRATE},
-                                         {"truth", required_argument, 0, OPT_TRUTH},
-                                         {"fault", required_argument, 0, OPT_FAULT},
-                                         {0, 0, 0, 0}};
-    int c;
-
-    while ((c = getopt_long(argc, argv, "i:o:qh", opts, NULL)) != -1) {
-        if (c == 'h') {
-            usage(stdout);
-            exit(0);
-        }
-        if (c == OPT_VERSION) {
-            printf("gyro-sim (gyrobench) %s\n", GB_VERSION);
-            exit(0);
-        }
-        if (c == '?' || parse_opt(c, optarg, cf)) {
-            if (c != '?')
-                fprintf(stderr, "gyro-sim: invalid value '%s' (see --help)\n", optarg);
-            return -EINVAL;
-        }
-    }
-    if (optind + 1 != argc || (!cf->iface == !cf->out)) {
-        fprintf(stderr, "gyro-sim: need one SCENE and exactly one of --iface, --out\n");
-        return -EINVAL;
-    }
-    cf->scene_path = argv[optind];
-    return 0;
-}
 
 static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
@@ -315,7 +152,7 @@ static int send_read(struct sink *s, struct fault *fi, uint64_t k, const struct 
     return err;
 }
 
-static int run(const struct config *cf, const struct scene *sc, struct simrun *r, struct sink *s,
+static int run(const struct simopts *cf, const struct scene *sc, struct simrun *r, struct sink *s,
                struct pacing *pc, FILE *truth, struct fault *fi)
 {
     struct simrun_frame fr[SIMRUN_FRAMES_MAX];
@@ -345,7 +182,7 @@ static int run(const struct config *cf, const struct scene *sc, struct simrun *r
     return err;
 }
 
-static int open_sink(const struct config *cf, const struct scene *sc, struct sink *s)
+static int open_sink(const struct simopts *cf, const struct scene *sc, struct sink *s)
 {
     struct timespec now;
 
@@ -386,7 +223,7 @@ static int close_sink(struct sink *s)
  * else the interface's configured bit rate (libsocketcan, a real controller), else the
  * scene's (a virtual bus, or a log).
  */
-static double bus_bitrate(const struct config *cf, const struct scene *sc, char *why, size_t size)
+static double bus_bitrate(const struct simopts *cf, const struct scene *sc, char *why, size_t size)
 {
     uint32_t bps;
 
@@ -407,7 +244,7 @@ static double bus_bitrate(const struct config *cf, const struct scene *sc, char 
  * that does not fit when sending on a bus; with a log only says so. The one-line budget
  * goes to @line for the summary.
  */
-static int check_bus(const struct config *cf, const struct scene *sc, char *line, size_t size)
+static int check_bus(const struct simopts *cf, const struct scene *sc, char *line, size_t size)
 {
     char msg[BUSLOAD_MSG_MAX], why[64];
     struct busload_result bl;
@@ -438,7 +275,8 @@ static int check_bus(const struct config *cf, const struct scene *sc, char *line
  * The fault injector of --fault, or NULL (none asked, or an error: *@bad set, a message
  * printed). The stuck gyro must be a raw-format gyro of the scene.
  */
-static struct fault *make_faults(struct config *cf, const struct scene *sc, uint64_t seed, int *bad)
+static struct fault *make_faults(struct simopts *cf, const struct scene *sc, uint64_t seed,
+                                 int *bad)
 {
     uint32_t ids[SCENE_MAX_GYROS + 1];
     size_t n = 0;
@@ -482,98 +320,119 @@ static void note_ari_rate(const struct scene *sc)
                 n, n == 1 ? "" : "s", 1e3 * sc->tau0_s, J1939_ARI_PERIOD_MS);
 }
 
-int main(int argc, char **argv)
+/* What the run is, on stderr (not with --quiet): scene, seed, reads, bus budget, ARI. */
+static void announce(const struct simopts *cf, const struct scene *sc, uint64_t seed,
+                     const char *busline)
 {
-    static struct scene sc;
-    struct config cf = {.speed = 1.0};
-    char msg[SCENE_ERR_MAX];
-    struct simrun *r;
-    struct sink s;
-    int err;
-
-    gsl_set_error_handler_off();
-    if (parse_args(argc, argv, &cf)) {
-        usage(stderr);
-        return 2;
-    }
-    if (scene_load(cf.scene_path, &sc, msg, sizeof msg)) {
-        fprintf(stderr, "gyro-sim: %s\n", msg);
-        return 2;
-    }
-    char busline[BUSLOAD_MSG_MAX];
-    if (check_bus(&cf, &sc, busline, sizeof busline))
-        return 2;
-    uint64_t seed = cf.has_seed ? cf.seed : sc.seed;
-    r = simrun_create(&sc, seed, cf.truth != NULL, msg, sizeof msg);
-    if (!r) {
-        fprintf(stderr, "gyro-sim: %s\n", msg[0] ? msg : strerror(errno));
-        return 2;
-    }
-    int bad_fault;
-    struct fault *fi = make_faults(&cf, &sc, seed, &bad_fault);
-    if (bad_fault) {
-        simrun_destroy(r);
-        return 2;
-    }
-    if (!cf.quiet)
-        fprintf(stderr,
-                "gyro-sim: scene %s, seed %" PRIu64 ", %zu gyros, %" PRIu64
-                " samples each at %.6g Hz -> %s (%s)\n",
-                sc.name, seed, sc.ngyros, sc.samples, sc.rate_hz, cf.iface ? cf.iface : cf.out,
-                cf.out    ? "log"
-                : cf.fast ? "fast"
-                          : "paced");
-    if (!cf.quiet && sc.read_rate_hz != sc.rate_hz)
+    if (cf->quiet)
+        return;
+    fprintf(stderr,
+            "gyro-sim: scene %s, seed %" PRIu64 ", %zu gyros, %" PRIu64
+            " samples each at %.6g Hz -> %s (%s)\n",
+            sc->name, seed, sc->ngyros, sc->samples, sc->rate_hz, cf->iface ? cf->iface : cf->out,
+            cf->out    ? "log"
+            : cf->fast ? "fast"
+                       : "paced");
+    if (sc->read_rate_hz != sc->rate_hz)
         fprintf(stderr, "gyro-sim: host reads at %.6g Hz: %" PRIu64 " reads (frames) per gyro\n",
-                sc.read_rate_hz, sc.reads);
-    if (!cf.quiet)
-        fprintf(stderr, "gyro-sim: %s\n", busline);
-    if (!cf.quiet)
-        note_ari_rate(&sc);
-    if (open_sink(&cf, &sc, &s)) {
-        fault_destroy(fi);
-        simrun_destroy(r);
-        return 3;
-    }
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    struct pacing pc;
-    FILE *truth = open_truth(cf.truth);
-    if (cf.truth && !truth) {
-        close_sink(&s);
-        fault_destroy(fi);
-        simrun_destroy(r);
-        return 3;
-    }
-    err = run(&cf, &sc, r, &s, &pc, truth, fi);
-    int cerr = close_sink(&s);
-    if (truth && fclose(truth) != 0 && !cerr)
-        cerr = -EIO;
-    if (!cf.quiet)
+                sc->read_rate_hz, sc->reads);
+    fprintf(stderr, "gyro-sim: %s\n", busline);
+    note_ari_rate(sc);
+}
+
+/* What was sent, on stderr: frames, pacing lateness, faults injected (not with --quiet). */
+static void summarize(const struct simopts *cf, const struct simrun *r, const struct sink *s,
+                      const struct pacing *pc, const struct fault *fi)
+{
+    if (!cf->quiet)
         fprintf(stderr,
                 "gyro-sim: sent %" PRIu64 " frames (%" PRIu64 " reads of %" PRIu64
                 " samples per gyro), %" PRIu64 " ENOBUFS retries%s\n",
-                s.frames, simrun_reads(r), simrun_index(r), s.retries,
+                s->frames, simrun_reads(r), simrun_index(r), s->retries,
                 stop_flag ? ", stopped by signal" : "");
-    if (!cf.quiet && pc.count)
+    if (!cf->quiet && pc->count)
         fprintf(stderr,
                 "gyro-sim: pacing lateness over %" PRIu64 " deadlines (histogram bins of 9 %%): "
                 "p50 %.2g ms, p99 %.2g ms, p99.9 %.2g ms, max %.3g ms; %" PRIu64
                 " later than 1 ms\n",
-                pc.count, 1e3 * pacing_percentile(&pc, 0.5), 1e3 * pacing_percentile(&pc, 0.99),
-                1e3 * pacing_percentile(&pc, 0.999), 1e3 * pc.max_s, pc.late_1ms);
+                pc->count, 1e3 * pacing_percentile(pc, 0.5), 1e3 * pacing_percentile(pc, 0.99),
+                1e3 * pacing_percentile(pc, 0.999), 1e3 * pc->max_s, pc->late_1ms);
     if (fi) {
         char line[FAULT_ERR_MSG];
         fault_format_counts(fault_counts(fi), line, sizeof line);
-        if (!cf.quiet)
+        if (!cf->quiet)
             fprintf(stderr, "gyro-sim: faults injected: %s\n", line);
-        fault_destroy(fi);
     }
-    simrun_destroy(r);
+}
+
+/*
+ * Send the run of @r to the sink (a socket or a log, and the --truth file), then say what
+ * was sent. Return: the exit status: 0, or 3 (I/O or bus error, or stopped by a signal).
+ */
+static int simulate(const struct simopts *cf, const struct scene *sc, struct simrun *r,
+                    struct fault *fi)
+{
+    struct pacing pc;
+    struct sink s;
+    FILE *truth;
+    int err, cerr;
+
+    if (open_sink(cf, sc, &s))
+        return 3;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    truth = open_truth(cf->truth);
+    if (cf->truth && !truth)
+        goto out_close_sink;
+    err = run(cf, sc, r, &s, &pc, truth, fi);
+    cerr = close_sink(&s);
+    if (truth && fclose(truth) != 0 && !cerr)
+        cerr = -EIO;
+    summarize(cf, r, &s, &pc, fi);
     if (err || cerr) {
-        fprintf(stderr, "gyro-sim: %s: %s\n", cf.iface ? cf.iface : cf.out,
+        fprintf(stderr, "gyro-sim: %s: %s\n", cf->iface ? cf->iface : cf->out,
                 strerror(err ? -err : -cerr));
         return 3;
     }
     return stop_flag ? 3 : 0;
+
+out_close_sink:
+    close_sink(&s);
+    return 3;
+}
+
+int main(int argc, char **argv)
+{
+    static struct scene sc;
+    struct simopts cf;
+    char msg[SCENE_ERR_MAX], busline[BUSLOAD_MSG_MAX];
+    struct fault *fi;
+    int rc, bad_fault;
+
+    gsl_set_error_handler_off();
+    simopts_init(&cf);
+    if ((rc = simopts_parse(argc, argv, &cf)) != 0)
+        return cli_exit_status(rc);
+    if (scene_load(cf.scene_path, &sc, msg, sizeof msg)) {
+        fprintf(stderr, "gyro-sim: %s\n", msg);
+        return 2;
+    }
+    if (check_bus(&cf, &sc, busline, sizeof busline))
+        return 2;
+    uint64_t seed = cf.has_seed ? cf.seed : sc.seed;
+    struct simrun *r = simrun_create(&sc, seed, cf.truth != NULL, msg, sizeof msg);
+    if (!r) {
+        fprintf(stderr, "gyro-sim: %s\n", msg[0] ? msg : strerror(errno));
+        return 2;
+    }
+    rc = 2;
+    fi = make_faults(&cf, &sc, seed, &bad_fault);
+    if (bad_fault)
+        goto out_destroy_run;
+    announce(&cf, &sc, seed, busline);
+    rc = simulate(&cf, &sc, r, fi);
+    fault_destroy(fi);
+out_destroy_run:
+    simrun_destroy(r);
+    return rc;
 }
