@@ -21,7 +21,6 @@
  * when the simulator failed: 2 if it refused the scene (usage, scene, bus budget), else 3.
  */
 #include <errno.h>
-#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <poll.h>
@@ -35,7 +34,9 @@
 #include <gsl/gsl_errno.h>
 
 #include "core/busload.h"
+#include "bench/benchopts.h"
 #include "bench/calib.h"
+#include "core/cli.h"
 #include "core/canif.h"
 #include "bench/plan.h"
 #include "core/scene.h"
@@ -43,103 +44,11 @@
 
 #define MAX_ARGS 32
 
-struct config {
-    const char *scene, *iface, *report, *seed, *speed, *bootstrap, *bitrate;
-    int fast, quiet;
-    int restart_ms; /* --restart-ms, -1 when not given */
-    int controller; /* a real controller was configured */
-};
-
 static volatile sig_atomic_t got_signal;
 
 static void on_signal(int sig)
 {
     got_signal = sig;
-}
-
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: gyro-bench run SCENE.ini [options]\n"
-            "  -i, --iface IFACE    interface (default vcan0)\n"
-            "  -r, --report FILE    the analyzer's JSON report\n"
-            "      --seed N         the run's seed (default: the scene's)\n"
-            "      --fast           simulator unpaced (as fast as the bus takes frames)\n"
-            "      --speed X        simulator paced at X times real time (default 1)\n"
-            "      --bootstrap R    replicas for the coefficient intervals (default 200)\n"
-            "      --bitrate BPS    bus bit rate (500000, 250k, '500 kbit/s'): set on a real\n"
-            "                       controller, and the simulator's load check\n"
-            "      --restart-ms MS  a real controller restarts MS ms after bus-off (0: never)\n"
-            "  -q, --quiet          no summaries from the two nodes\n"
-            "  -h, --help, --version\n"
-            "exit: the analyzer's: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene,\n"
-            "      3 I/O or bus error, 4 stopped by a signal (partial report); the simulator\n"
-            "      failing: 2 if it refused the scene, else 3\n"
-            "example: gyro-bench run config/quick.ini --iface vcan0 --speed 8\n"
-            "without a bus: gyro-bench tradeoff|merge|calibrate|plan (gyro-bench tradeoff -h)\n");
-}
-
-static int parse_args(int argc, char **argv, struct config *cf)
-{
-    static const struct option opts[] = {
-        {"iface", required_argument, 0, 'i'},   {"report", required_argument, 0, 'r'},
-        {"seed", required_argument, 0, 'S'},    {"fast", no_argument, 0, 'F'},
-        {"speed", required_argument, 0, 'X'},   {"bootstrap", required_argument, 0, 'B'},
-        {"bitrate", required_argument, 0, 'R'}, {"restart-ms", required_argument, 0, 'M'},
-        {"quiet", no_argument, 0, 'q'},         {"help", no_argument, 0, 'h'},
-        {"version", no_argument, 0, 'V'},       {0, 0, 0, 0}};
-    int c;
-
-    while ((c = getopt_long(argc, argv, "i:r:qh", opts, NULL)) != -1) {
-        switch (c) {
-        case 'i':
-            cf->iface = optarg;
-            break;
-        case 'r':
-            cf->report = optarg;
-            break;
-        case 'S':
-            cf->seed = optarg;
-            break;
-        case 'F':
-            cf->fast = 1;
-            break;
-        case 'X':
-            cf->speed = optarg;
-            break;
-        case 'B':
-            cf->bootstrap = optarg;
-            break;
-        case 'R':
-            cf->bitrate = optarg;
-            break;
-        case 'M': {
-            char *end;
-            long v = strtol(optarg, &end, 10);
-            if (end == optarg || *end || v < 0 || v > 600000)
-                return -EINVAL;
-            cf->restart_ms = (int)v;
-            break;
-        }
-        case 'q':
-            cf->quiet = 1;
-            break;
-        case 'h':
-            usage(stdout);
-            exit(0);
-        case 'V':
-            printf("gyro-bench (gyrobench) %s\n", GB_VERSION);
-            exit(0);
-        default:
-            return -EINVAL;
-        }
-    }
-    if (optind + 2 != argc || strcmp(argv[optind], "run") != 0) {
-        fprintf(stderr, "gyro-bench: usage: gyro-bench run SCENE [options]\n");
-        return -EINVAL;
-    }
-    cf->scene = argv[optind + 1];
-    return 0;
 }
 
 /* The directory this executable lives in: the two nodes are its siblings. */
@@ -201,7 +110,7 @@ static int sibling(char *path, const char *dir, const char *name)
     return n < 0 || n >= PATH_MAX ? -ENAMETOOLONG : 0;
 }
 
-static pid_t start_analyzer(const struct config *cf, const char *dir)
+static pid_t start_analyzer(const struct benchopts *cf, const char *dir)
 {
     char path[PATH_MAX], fdarg[16];
     const char *argv[MAX_ARGS];
@@ -235,7 +144,7 @@ static pid_t start_analyzer(const struct config *cf, const char *dir)
     return pid;
 }
 
-static pid_t start_sim(const struct config *cf, const char *dir)
+static pid_t start_sim(const struct benchopts *cf, const char *dir)
 {
     char path[PATH_MAX];
     const char *argv[MAX_ARGS];
@@ -259,7 +168,7 @@ static pid_t start_sim(const struct config *cf, const char *dir)
  * A real controller gets --bitrate and --restart-ms and is brought up; a virtual one is
  * left alone (said so when they were given). Return: 0, or an exit status.
  */
-static int setup_interface(struct config *cf)
+static int setup_interface(struct benchopts *cf)
 {
     double bps = 0;
     int err;
@@ -300,160 +209,6 @@ static int setup_interface(struct config *cf)
 
 /* ---- tradeoff, merge, calibrate, plan: no bus ---- */
 
-struct sweep_config {
-    const char *scene, *out, *gnuplot;
-    unsigned runs, bootstrap, workers;
-    int jobs, check;
-    int only_set, only_run;
-    uint64_t max_samples;
-    struct {
-        int term;
-        double frac;
-    } target[TERM_COUNT];
-    size_t ntargets;
-};
-
-static int parse_uint(const char *s, unsigned long max, unsigned long *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtoul(s, &end, 10);
-    return end == s || *end || errno || *v > max ? -EINVAL : 0;
-}
-
-/* --target K=10% (or K=0.1): the relative half-width wanted for term K. */
-static int parse_target(const char *s, struct sweep_config *cf)
-{
-    char name[8], *end;
-    const char *eq = strchr(s, '=');
-    if (!eq || eq == s || (size_t)(eq - s) >= sizeof name || cf->ntargets >= TERM_COUNT)
-        return -EINVAL;
-    memcpy(name, s, (size_t)(eq - s));
-    name[eq - s] = '\0';
-    double v = strtod(eq + 1, &end);
-    if (end == eq + 1 || !(v > 0.0))
-        return -EINVAL;
-    if (*end == '%') {
-        v /= 100.0;
-        end++;
-    }
-    int t = term_from_name(name);
-    if (*end || t < 0 || !(v < 1.0))
-        return -EINVAL;
-    cf->target[cf->ntargets].term = t;
-    cf->target[cf->ntargets++].frac = v;
-    return 0;
-}
-
-static int parse_only(const char *s, struct sweep_config *cf)
-{
-    unsigned a, b;
-    char tail;
-    if (sscanf(s, "%u:%u%c", &a, &b, &tail) != 2 || a >= TRADEOFF_MAX_SETTINGS)
-        return -EINVAL;
-    cf->only_set = (int)a;
-    cf->only_run = (int)b;
-    return 0;
-}
-
-static int sweep_opt(int c, const char *arg, struct sweep_config *cf)
-{
-    unsigned long v;
-    switch (c) {
-    case 'n':
-        return parse_uint(arg, 100000, &v) || v < 1 ? -EINVAL : (cf->runs = (unsigned)v, 0);
-    case 'B':
-        return parse_uint(arg, 100000, &v) || v < 20 ? -EINVAL : (cf->bootstrap = (unsigned)v, 0);
-    case 'w':
-        return parse_uint(arg, 256, &v) || v < 1 ? -EINVAL : (cf->workers = (unsigned)v, 0);
-    case 'm':
-        return parse_uint(arg, 1000000000, &v) || v < 16 ? -EINVAL : (cf->max_samples = v, 0);
-    case 'o':
-        cf->out = arg;
-        return 0;
-    case 'g':
-        cf->gnuplot = arg;
-        return 0;
-    case 'j':
-        cf->jobs = 1;
-        return 0;
-    case 'c':
-        cf->check = 1;
-        return 0;
-    case 'O':
-        return parse_only(arg, cf);
-    case 't':
-        return parse_target(arg, cf);
-    default:
-        return -EINVAL;
-    }
-}
-
-static void sweep_usage(FILE *f)
-{
-    fprintf(f,
-            "usage: gyro-bench tradeoff SCENE.ini [options]   speed-accuracy trade, no bus\n"
-            "       gyro-bench merge DIR                      job files -> summary\n"
-            "       gyro-bench calibrate SCENE.ini [options]  interval coverage and bias\n"
-            "       gyro-bench plan SCENE.ini --target T=P%% [--target ...]\n"
-            "  -n, --runs M         seeded realizations per setting (tradeoff 20, calibrate 200)\n"
-            "      --bootstrap R    replicas per analysis (default 200)\n"
-            "  -o, --out DIR        job files, summary.csv, summary.md, tradeoff.png\n"
-            "                       (default tradeoff-SCENE or calibrate-SCENE)\n"
-            "      --workers N      local processes (default: all cores)\n"
-            "      --jobs           print one command per job (GNU parallel, Slurm array) and\n"
-            "                       write DIR/settings.csv; run them, then gyro-bench merge DIR\n"
-            "      --only S:R       run job S:R (setting index, run index) into DIR only\n"
-            "      --max-samples N  skip settings whose record exceeds N samples per gyro\n"
-            "                       (default %llu; also a cap of %.3g sample-replicas per run)\n"
-            "      --check          calibrate: exit 1 when a term fails the binomial/bias check\n"
-            "  -t, --target T=P%%    plan: the relative 95 %% half-width wanted for term T\n"
-            "      --gnuplot PROG   the plotting program (default gnuplot)\n"
-            "seeds: job S:R simulates with tradeoff_seed(scene seed, S, R); results do not depend\n"
-            "on where or in which order jobs run.\n",
-            (unsigned long long)TRADEOFF_MAX_SAMPLES, (double)TRADEOFF_MAX_WORK);
-}
-
-static int sweep_args(int argc, char **argv, struct sweep_config *cf)
-{
-    static const struct option opts[] = {{"runs", required_argument, 0, 'n'},
-                                         {"bootstrap", required_argument, 0, 'B'},
-                                         {"out", required_argument, 0, 'o'},
-                                         {"workers", required_argument, 0, 'w'},
-                                         {"jobs", no_argument, 0, 'j'},
-                                         {"only", required_argument, 0, 'O'},
-                                         {"max-samples", required_argument, 0, 'm'},
-                                         {"check", no_argument, 0, 'c'},
-                                         {"target", required_argument, 0, 't'},
-                                         {"gnuplot", required_argument, 0, 'g'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {0, 0, 0, 0}};
-    int c, li = -1;
-
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "n:o:t:h", opts, &li)) != -1) {
-        if (c == 'h') {
-            sweep_usage(stdout);
-            exit(0);
-        }
-        if (c == '?' || sweep_opt(c, optarg, cf)) {
-            if (c != '?')
-                fprintf(stderr, "gyro-bench %s: invalid value '%s' of %s%s (gyro-bench %s -h)\n",
-                        argv[0], optarg ? optarg : "", li >= 0 ? "--" : "-",
-                        li >= 0 ? opts[li].name : (char[]){(char)c, '\0'}, argv[0]);
-            return -EINVAL;
-        }
-        li = -1;
-    }
-    if (optind + 1 != argc) {
-        fprintf(stderr, "gyro-bench %s: one %s expected (gyro-bench %s -h)\n", argv[0],
-                strcmp(argv[0], "merge") ? "SCENE" : "DIR", argv[0]);
-        return -EINVAL;
-    }
-    cf->scene = argv[optind];
-    return 0;
-}
-
 static int load_scene(const char *path, struct scene *sc)
 {
     char err[SCENE_ERR_MAX];
@@ -464,7 +219,7 @@ static int load_scene(const char *path, struct scene *sc)
     return 0;
 }
 
-static const char *default_out(const struct sweep_config *cf, const char *what,
+static const char *default_out(const struct benchopts_sweep *cf, const char *what,
                                const struct scene *sc, char *buf, size_t size)
 {
     if (cf->out)
@@ -514,7 +269,7 @@ static int write_summary(const char *dir, const char *gnuplot)
     return rc;
 }
 
-static void print_jobs(const char *self, const struct sweep_config *cf, const char *dir,
+static void print_jobs(const char *self, const struct benchopts_sweep *cf, const char *dir,
                        const struct tradeoff_setting *set, size_t nset)
 {
     for (size_t s = 0; s < nset; s++)
@@ -532,13 +287,13 @@ static unsigned cores(void)
 static int cmd_tradeoff(int argc, char **argv, const char *self)
 {
     static struct scene sc;
-    struct sweep_config cf = {.runs = 20, .bootstrap = 200, .only_set = -1, .only_run = -1};
+    struct benchopts_sweep cf = {.runs = 20, .bootstrap = 200, .only_set = -1, .only_run = -1};
     struct tradeoff_setting set[TRADEOFF_MAX_SETTINGS];
     char dirbuf[PATH_MAX];
     int st;
 
-    if (sweep_args(argc, argv, &cf))
-        return 2;
+    if ((st = benchopts_parse_sweep(argc, argv, &cf)) != 0)
+        return cli_exit_status(st);
     if ((st = load_scene(cf.scene, &sc)) != 0)
         return st;
     struct tradeoff_limits lim = {.max_samples = cf.max_samples, .bootstrap = cf.bootstrap};
@@ -568,23 +323,24 @@ static int cmd_tradeoff(int argc, char **argv, const char *self)
 
 static int cmd_merge(int argc, char **argv)
 {
-    struct sweep_config cf = {.runs = 1};
-    if (sweep_args(argc, argv, &cf))
-        return 2;
+    struct benchopts_sweep cf = {.runs = 1};
+    int rc;
+    if ((rc = benchopts_parse_sweep(argc, argv, &cf)) != 0)
+        return cli_exit_status(rc);
     return write_summary(cf.scene, cf.gnuplot);
 }
 
 static int cmd_calibrate(int argc, char **argv)
 {
     static struct scene sc;
-    struct sweep_config cf = {.runs = 200, .bootstrap = 200};
+    struct benchopts_sweep cf = {.runs = 200, .bootstrap = 200};
     struct tradeoff_setting set[TRADEOFF_MAX_SETTINGS];
     struct tradeoff_stat *st = NULL;
     char dirbuf[PATH_MAX], err[512];
     int rc;
 
-    if (sweep_args(argc, argv, &cf))
-        return 2;
+    if ((rc = benchopts_parse_sweep(argc, argv, &cf)) != 0)
+        return cli_exit_status(rc);
     if ((rc = load_scene(cf.scene, &sc)) != 0)
         return rc;
     struct tradeoff_limits lim = {.bootstrap = cf.bootstrap};
@@ -624,7 +380,7 @@ static double analysis_time(const struct scene *sc, unsigned reps, uint64_t n)
 }
 
 static void plan_gyro(const struct scene *sc, const struct scene_gyro *g,
-                      const struct sweep_config *cf, uint64_t *n_max)
+                      const struct benchopts_sweep *cf, uint64_t *n_max)
 {
     double tau0 = scene_record_tau0(sc);
     uint64_t len = scene_record_len(sc);
@@ -655,14 +411,14 @@ static void plan_gyro(const struct scene *sc, const struct scene_gyro *g,
 static int cmd_plan(int argc, char **argv)
 {
     static struct scene sc;
-    struct sweep_config cf = {.bootstrap = 200};
+    struct benchopts_sweep cf = {.bootstrap = 200};
     struct busload_result bl;
     char line[BUSLOAD_MSG_MAX];
     uint64_t n_max = 0;
     int rc;
 
-    if (sweep_args(argc, argv, &cf))
-        return 2;
+    if ((rc = benchopts_parse_sweep(argc, argv, &cf)) != 0)
+        return cli_exit_status(rc);
     if (cf.ntargets == 0) {
         fprintf(stderr, "gyro-bench plan: at least one --target TERM=PCT%% needed\n");
         return 2;
@@ -687,7 +443,7 @@ static int cmd_plan(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    struct config cf = {.iface = "vcan0", .restart_ms = -1};
+    struct benchopts cf = {.iface = "vcan0", .restart_ms = -1};
     struct sigaction sa = {.sa_handler = on_signal};
     char dir[PATH_MAX];
 
@@ -700,10 +456,9 @@ int main(int argc, char **argv)
         return cmd_calibrate(argc - 1, argv + 1);
     if (argc >= 2 && strcmp(argv[1], "plan") == 0)
         return cmd_plan(argc - 1, argv + 1);
-    if (parse_args(argc, argv, &cf)) {
-        usage(stderr);
-        return 2;
-    }
+    int rc = benchopts_parse_run(argc, argv, &cf);
+    if (rc)
+        return cli_exit_status(rc);
     if (self_dir(dir, sizeof dir)) {
         fprintf(stderr, "gyro-bench: cannot find my own directory\n");
         return 3;
