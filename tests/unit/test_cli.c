@@ -1,0 +1,310 @@
+/*
+ * test_cli.c - the command-line helper (core/cli.c): a bad value's message with and
+ * without the option's name, getopt_long's message for an unknown option followed by the
+ * usage text, --help and --version stopping the parse (CLI_DONE, text on stdout), the
+ * operands' check, a second parse starting afresh, the exit statuses, and the numeric
+ * values with their ranges. stdout and stderr are captured through temporary files.
+ */
+#include "testutil.h"
+
+#include "core/cli.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#define USAGE_TEXT "usage: prog [--count N] [-q] ARG\n"
+
+struct opts {
+    double count;
+    int quiet;
+    int calls;    /* options seen */
+    int operands; /* operands seen by the check, -1: not called */
+    const char *first;
+};
+
+static void usage(FILE *f)
+{
+    fputs(USAGE_TEXT, f);
+}
+
+static int option(void *arg, int c, const char *optarg)
+{
+    struct opts *o = arg;
+    o->calls++;
+    switch (c) {
+    case 'n':
+        return cli_double(optarg, 1, 100, &o->count);
+    case 'q':
+        o->quiet = 1;
+        return 0;
+    default:
+        return -EINVAL;
+    }
+}
+
+/* Exactly one operand. */
+static int operands(void *arg, int argc, char **argv, int first)
+{
+    struct opts *o = arg;
+    o->operands = argc - first;
+    if (argc - first != 1) {
+        fprintf(stderr, "prog: need one ARG\n");
+        return -EINVAL;
+    }
+    o->first = argv[first];
+    return 0;
+}
+
+static const struct option longopts[] = {{"count", required_argument, 0, 'n'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
+
+static const struct cli named = {.prog = "prog sub",
+                                 .shortopts = "n:qh",
+                                 .longopts = longopts,
+                                 .usage = usage,
+                                 .option = option,
+                                 .operands = operands,
+                                 .hint = "prog sub -h",
+                                 .name_option = 1};
+
+static const struct cli plain = {.prog = "prog",
+                                 .shortopts = "n:qh",
+                                 .longopts = longopts,
+                                 .version = 'V',
+                                 .usage = usage,
+                                 .option = option,
+                                 .operands = operands,
+                                 .hint = "see --help",
+                                 .usage_on_error = 1};
+
+/* What a parse printed, and what it returned. */
+struct run {
+    int rc;
+    char out[1024], err[1024];
+};
+
+static void slurp(FILE *f, char *buf, size_t size)
+{
+    rewind(f);
+    size_t n = fread(buf, 1, size - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+}
+
+/* cli_parse(@cl) of the NULL-terminated words @words into @o, stdout and stderr captured. */
+static void parse(const struct cli *cl, const char *const *words, struct opts *o, struct run *r)
+{
+    char *argv[16];
+    int argc = 0;
+    while (words[argc]) {
+        argv[argc] = (char *)words[argc];
+        argc++;
+    }
+    argv[argc] = NULL;
+    *o = (struct opts){.operands = -1};
+
+    FILE *out = tmpfile(), *err = tmpfile();
+    assert_non_null(out);
+    assert_non_null(err);
+    fflush(stdout);
+    fflush(stderr);
+    int saved_out = dup(STDOUT_FILENO), saved_err = dup(STDERR_FILENO);
+    dup2(fileno(out), STDOUT_FILENO);
+    dup2(fileno(err), STDERR_FILENO);
+    r->rc = cli_parse(cl, argc, argv, o);
+    fflush(stdout);
+    fflush(stderr);
+    dup2(saved_out, STDOUT_FILENO);
+    dup2(saved_err, STDERR_FILENO);
+    close(saved_out);
+    close(saved_err);
+    slurp(out, r->out, sizeof r->out);
+    slurp(err, r->err, sizeof r->err);
+}
+
+static void test_cli_bad_value_names_option(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    parse(&named, (const char *[]){"sub", "--count", "abc", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog sub: invalid value 'abc' of --count (prog sub -h)\n");
+    assert_string_equal(r.out, "");
+    assert_int_equal(o.operands, -1); /* the operands are not looked at after a bad value */
+
+    /* the short spelling is named as given; out of range is as bad as no number */
+    parse(&named, (const char *[]){"sub", "-q", "-n", "1000", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog sub: invalid value '1000' of -n (prog sub -h)\n");
+    assert_int_equal(o.quiet, 1);
+}
+
+static void test_cli_bad_value_plain_then_usage(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    parse(&plain, (const char *[]){"prog", "--count=7x", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: invalid value '7x' (see --help)\n" USAGE_TEXT);
+
+    /* no hint: the usage text alone */
+    struct cli silent = plain;
+    silent.hint = NULL;
+    parse(&silent, (const char *[]){"prog", "--count", "0", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, USAGE_TEXT);
+}
+
+static void test_cli_unknown_option(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    parse(&plain, (const char *[]){"prog", "--bogus", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: unrecognized option '--bogus'\n" USAGE_TEXT);
+    assert_int_equal(o.calls, 0);
+    assert_int_equal(o.operands, -1);
+
+    /* a missing argument is getopt_long's message too; no usage where not asked for */
+    parse(&named, (const char *[]){"sub", "x", "--count", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "sub: option '--count' requires an argument\n");
+}
+
+static void test_cli_help(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    /* --help stops the parse: the bad value after it is never read */
+    parse(&plain, (const char *[]){"prog", "-q", "--help", "--count", "abc", NULL}, &o, &r);
+    assert_int_equal(r.rc, CLI_DONE);
+    assert_string_equal(r.out, USAGE_TEXT);
+    assert_string_equal(r.err, "");
+    assert_int_equal(o.calls, 1);
+    assert_int_equal(o.operands, -1);
+    assert_int_equal(cli_exit_status(r.rc), 0);
+
+    parse(&named, (const char *[]){"sub", "-h", NULL}, &o, &r);
+    assert_int_equal(r.rc, CLI_DONE);
+    assert_string_equal(r.out, USAGE_TEXT);
+}
+
+static void test_cli_version(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    parse(&plain, (const char *[]){"prog", "--version", NULL}, &o, &r);
+    assert_int_equal(r.rc, CLI_DONE);
+    assert_string_equal(r.out, "prog (gyrobench) " GB_VERSION "\n");
+    assert_string_equal(r.err, "");
+
+    /* without .version, --version is just another option: the program's to refuse */
+    parse(&named, (const char *[]){"sub", "--version", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.out, "");
+    assert_int_equal(o.calls, 1);
+}
+
+static void test_cli_operands_checked(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    /* options and operands in any order (getopt_long permutes) */
+    parse(&plain, (const char *[]){"prog", "x", "--count", "2.5", "-q", NULL}, &o, &r);
+    assert_int_equal(r.rc, 0);
+    assert_string_equal(r.err, "");
+    assert_true(o.count == 2.5);
+    assert_int_equal(o.quiet, 1);
+    assert_int_equal(o.operands, 1);
+    assert_string_equal(o.first, "x");
+
+    parse(&plain, (const char *[]){"prog", "x", "y", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: need one ARG\n" USAGE_TEXT);
+    assert_int_equal(o.operands, 2);
+    assert_int_equal(cli_exit_status(r.rc), 2);
+}
+
+static void test_cli_second_parse_starts_afresh(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    /* the first stops in the middle of "-hq"; the second must not resume there */
+    parse(&plain, (const char *[]){"prog", "-hq", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, CLI_DONE);
+    parse(&plain, (const char *[]){"prog", "-n", "3", "y", NULL}, &o, &r);
+    assert_int_equal(r.rc, 0);
+    assert_true(o.count == 3.0);
+    assert_int_equal(o.quiet, 0);
+    assert_string_equal(o.first, "y");
+}
+
+static void test_cli_numbers_in_range(void **state)
+{
+    double d;
+    long l;
+    unsigned long u;
+    uint64_t q;
+    (void)state;
+
+    assert_int_equal(cli_double("0.5", 0.5, 1, &d), 0);
+    assert_true(d == 0.5);
+    assert_int_equal(cli_double("1e3", 0, 1000, &d), 0);
+    assert_int_equal(cli_double("1.0001", 0, 1, &d), -EINVAL);
+    assert_int_equal(cli_double("", 0, 1, &d), -EINVAL);
+    assert_int_equal(cli_double("0.5s", 0, 1, &d), -EINVAL);
+    assert_int_equal(cli_double("nan", 0, 1, &d), -EINVAL);
+    assert_int_equal(cli_double("1e999", 0, 1e308, &d), -EINVAL);
+
+    assert_int_equal(cli_long("600000", 0, 600000, &l), 0);
+    assert_int_equal(l, 600000);
+    assert_int_equal(cli_long("-1", 0, 10, &l), -EINVAL);
+    assert_int_equal(cli_long("0x10", 0, 100, &l), -EINVAL); /* decimal only */
+
+    assert_int_equal(cli_ulong("7", 7, &u), 0);
+    assert_int_equal(u, 7);
+    assert_int_equal(cli_ulong("8", 7, &u), -EINVAL);
+    assert_int_equal(cli_ulong("99999999999999999999999", ~0ul, &u), -EINVAL);
+
+    assert_int_equal(cli_u64("0x10", &q), 0);
+    assert_int_equal(q, 16);
+    assert_int_equal(cli_u64("18446744073709551615", &q), 0);
+    assert_true(q == UINT64_MAX);
+    assert_int_equal(cli_u64("-1", &q), -EINVAL);
+    assert_int_equal(cli_u64("18446744073709551616", &q), -EINVAL);
+    assert_int_equal(cli_u64("12a", &q), -EINVAL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cli_bad_value_names_option),
+        cmocka_unit_test(test_cli_bad_value_plain_then_usage),
+        cmocka_unit_test(test_cli_unknown_option),
+        cmocka_unit_test(test_cli_help),
+        cmocka_unit_test(test_cli_version),
+        cmocka_unit_test(test_cli_operands_checked),
+        cmocka_unit_test(test_cli_second_parse_starts_afresh),
+        cmocka_unit_test(test_cli_numbers_in_range),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
