@@ -40,9 +40,8 @@
 #include "sim/pacing.h"
 #include "sim/simrun.h"
 #include "sim/simopts.h"
+#include "sim/sink.h"
 #include "core/units.h"
-
-#define SEND_TIMEOUT_MS 2000
 
 #define TRUTH_HEADER SIMOPTS_TRUTH_COLUMNS "\n"
 
@@ -52,51 +51,6 @@ static void on_signal(int sig)
 {
     (void)sig;
     stop_flag = 1;
-}
-
-/* Where frames go: a socket or a log file. */
-struct sink {
-    int fd;
-    FILE *log;
-    const char *log_iface;
-    double t0, tau0;
-    uint64_t frames, retries;
-};
-
-static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
-{
-    bool error = (fr->id & CAN_ERR_FLAG) != 0; /* an injected error frame (fault.h) */
-    struct canlog_frame f = {.kind = error    ? CANLOG_ERROR
-                                     : fr->fd ? CANLOG_FD
-                                              : CANLOG_DATA,
-                             .can_id = error ? fr->id & CAN_ERR_MASK : fr->id,
-                             .extended = fr->extended,
-                             .len = fr->len,
-                             .fd_flags = fr->fd ? 0x01u : 0u}; /* CANFD_BRS */
-    char line[CANLOG_LINE_MAX];
-    /* truncated to the microsecond, with 1 ns of slack: k * 0.02 s (not exact in binary)
-     * must not print as .039999 */
-    uint64_t us = (uint64_t)floorl(
-        ((long double)s->t0 + (long double)k * (long double)s->tau0) * 1e6L + 1e-3L);
-
-    f.sec = us / 1000000u;
-    f.nsec = (uint32_t)(us % 1000000u) * 1000u;
-    snprintf(f.iface, sizeof f.iface, "%s", s->log_iface);
-    memcpy(f.data, fr->data, fr->len);
-    int n = canlog_format(&f, line, sizeof line);
-    if (n < 0)
-        return n;
-    return fwrite(line, 1, (size_t)n, s->log) == (size_t)n ? 0 : -EIO;
-}
-
-static int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)
-{
-    uint32_t id = fr->id | (fr->extended ? CAN_EFF_FLAG : 0u);
-    int err = s->log ? sink_log(s, fr, k)
-                     : cansock_send(s->fd, id, fr->data, fr->len, SEND_TIMEOUT_MS, &s->retries);
-    if (!err)
-        s->frames++;
-    return err;
 }
 
 /* One line per gyro of read k into the --truth file: the internal sample it returned. */
@@ -179,42 +133,6 @@ static int run(const struct simopts *cf, const struct scene *sc, struct simrun *
         simrun_end_frame(r, fr[0].data);
         err = sink_put(s, &fr[0], simrun_reads(r));
     }
-    return err;
-}
-
-static int open_sink(const struct simopts *cf, const struct scene *sc, struct sink *s)
-{
-    struct timespec now;
-
-    *s = (struct sink){
-        .fd = -1, .tau0 = sc->read_tau_s, .log_iface = cf->log_iface ? cf->log_iface : "vcan0"};
-    if (cf->iface) {
-        s->fd = cansock_open(cf->iface, 0, false);
-        if (s->fd < 0) {
-            fprintf(stderr, "gyro-sim: %s: cannot open CAN socket: %s%s\n", cf->iface,
-                    strerror(-s->fd), cansock_hint(s->fd));
-            return -1;
-        }
-        return 0;
-    }
-    clock_gettime(CLOCK_REALTIME, &now);
-    s->t0 = cf->has_t0 ? cf->t0 : (double)now.tv_sec + (double)(now.tv_nsec / 1000) * 1e-6;
-    s->log = strcmp(cf->out, "-") == 0 ? stdout : fopen(cf->out, "w");
-    if (!s->log) {
-        fprintf(stderr, "gyro-sim: %s: %s\n", cf->out, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-static int close_sink(struct sink *s)
-{
-    int err = 0;
-    if (s->log && (fflush(s->log) != 0 || ferror(s->log)))
-        err = -EIO;
-    if (s->log && s->log != stdout && fclose(s->log) != 0)
-        err = -EIO;
-    cansock_close(s->fd);
     return err;
 }
 
@@ -377,7 +295,7 @@ static int simulate(const struct simopts *cf, const struct scene *sc, struct sim
     FILE *truth;
     int err, cerr;
 
-    if (open_sink(cf, sc, &s))
+    if (sink_open(&s, cf, sc->read_tau_s))
         return 3;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -385,7 +303,7 @@ static int simulate(const struct simopts *cf, const struct scene *sc, struct sim
     if (cf->truth && !truth)
         goto out_close_sink;
     err = run(cf, sc, r, &s, &pc, truth, fi);
-    cerr = close_sink(&s);
+    cerr = sink_close(&s);
     if (truth && fclose(truth) != 0 && !cerr)
         cerr = -EIO;
     summarize(cf, r, &s, &pc, fi);
@@ -397,7 +315,7 @@ static int simulate(const struct simopts *cf, const struct scene *sc, struct sim
     return stop_flag ? 3 : 0;
 
 out_close_sink:
-    close_sink(&s);
+    sink_close(&s);
     return 3;
 }
 
