@@ -5,7 +5,7 @@
 # nominal). In the one-CPU sandbox on a loaded host the sender cannot keep that pace (it
 # then sends flat out, the highest rate the bench produces; the run takes longer than
 # GB_SOAK_S, never less) and the analyzer keeps up with it: the frame rate achieved is
-# printed (README "Soak"). Nothing may be
+# printed (docs/testing.md, "Soak"). Nothing may be
 # lost: every gyro has every sample the end-of-run frame counts, no sequence gap, and the
 # socket's SO_MEMINFO drop counter is 0 - the two accounts agree. The analyzer's peak RSS
 # and bytes per sample (JSON "resources") are printed.

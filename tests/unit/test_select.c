@@ -128,7 +128,7 @@ static void run_subset(gsl_rng *rng, size_t k, unsigned *hits, unsigned *bad)
  * 95.7 % ({N,B,K}), 98.1 % ({Q,N,K,R}); an absent term is kept in 0.15-4.4 % of the runs
  * (mostly R and B), well ABOVE the nominal alpha = 1 %, from the skewed chi-square scatter
  * of the last points (EDF 2..13). That is a known weakness of the test statistic (a finding,
- * see the README), so the bound states the measured rate: with p = 0.044 per run,
+ * see docs/analysis.md), so the bound states the measured rate: with p = 0.044 per run,
  * P(X >= 9 | 80) = 0.005. A first version demanded "never" (it failed on seed 13 of
  * {Q,N,K,R}: B kept with dchi2 = 8.05, genuine 2-sigma scatter): that bound could not hold
  * at any honest false-keep rate. */
