@@ -9,9 +9,10 @@
  * ignores what neighbouring tau points add and how they correlate. Measured with 200
  * runs and 200 replicas (an earlier measurement; docs/analysis.md has the latest): quick
  * N 1.09, K 1.12; calib-b N 0.83, B 1.24. The sampling error of a 20-run median is a
- * few % (the K and B half-widths scale with their estimates, relative sd 10-15 %: ~3-4 % for the median), small beside the tolerance.
- * Also: plan_length() returns the shortest record within its 1 % bisection; N's needed
- * length scales as 1 / target^2 (its half-width as 1 / sqrt(n)); bad arguments.
+ * few % (the K and B half-widths scale with their estimates, relative sd 10-15 %: ~3-4 % for the
+ * median), small beside the tolerance. Also: plan_length() returns the shortest record within its 1
+ * % bisection; N's needed length scales as 1 / target^2 (its half-width as 1 / sqrt(n)); bad
+ * arguments.
  */
 #include "testutil.h"
 
