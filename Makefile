@@ -179,6 +179,8 @@ install: $(BINS)
 	install -m 0644 config/*.ini $(wildcard config/*.csv) $(SHARE)/gyrobench/config/
 	install -m 0644 core/gyrobench.dbc $(SHARE)/gyrobench/
 	install -m 0644 README.md $(SHARE)/doc/gyrobench/
+	install -d $(SHARE)/doc/gyrobench/docs
+	install -m 0644 docs/*.md $(SHARE)/doc/gyrobench/docs/
 
 uninstall:
 	rm -f $(patsubst bin/%,$(DESTDIR)$(PREFIX)/bin/%,$(BINS)) $(DESTDIR)$(PREFIX)/bin/vcan-setup
