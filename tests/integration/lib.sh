@@ -41,6 +41,11 @@ scratch() {
 # fails COMMAND...: succeeds when COMMAND fails (for check).
 fails() { ! "$@"; }
 
+# exited_saying STATUS WANT FILE TEXT: succeeds when STATUS is WANT and FILE contains TEXT
+# (a fixed string), for check: the status and the message in one condition
+# (`check "..." [ "$st" -eq 3 ] && grep ...` would leave the grep outside the check).
+exited_saying() { [ "$1" -eq "$2" ] && grep -qF -- "$4" "$3"; }
+
 # candump_start IFACE: candump -L of IFACE in the background, for candump_stop. In the
 # user-mode-Linux sandbox the kernel is ours: candump gets a big receive buffer (-r needs
 # rmem_max) and writes to the sandbox's own tmpfs (hostfs writes cost a slow system call);

@@ -63,7 +63,7 @@ if command -v setpriv >/dev/null; then
   st=$?
   cat "$T_DIR/perm.err"
   check "unprivileged gyro-bench --bitrate: exit 3 naming CAP_NET_ADMIN (got $st)" \
-    [ "$st" -eq 3 ] && grep -q CAP_NET_ADMIN "$T_DIR/perm.err"
+    exited_saying "$st" 3 "$T_DIR/perm.err" CAP_NET_ADMIN
 fi
 
 # slcan has no restart after bus-off: the driver refuses restart-ms, said so, exit 3,
@@ -73,7 +73,7 @@ fi
 st=$?
 cat "$T_DIR/rs.err"
 check "slcan refuses --restart-ms: exit 3 naming the step (got $st)" \
-  [ "$st" -eq 3 ] && grep -q "refused the restart-ms step" "$T_DIR/rs.err"
+  exited_saying "$st" 3 "$T_DIR/rs.err" "refused the restart-ms step"
 check "the controller is up again after the refusal" \
   grep -q "state UP" <<<"$(ip link show "$IF")"
 
@@ -121,7 +121,7 @@ if [ -d /sys/class/net/vcan0 ]; then
   st=$?
   cat "$T_DIR/v.err"
   check "gyro-bench on vcan0 with --restart-ms says it does not apply and carries on (exit $st)" \
-    [ "$st" -eq 0 ] && grep -q "vcan0: virtual interface: bit rate and state not applicable" "$T_DIR/v.err"
+    exited_saying "$st" 0 "$T_DIR/v.err" "vcan0: virtual interface: bit rate and state not applicable"
   "$BIN/gyro-sim" "$T_DIR/s.ini" --iface vcan0 --fast 2>"$T_DIR/v.err"
   check "on vcan0 gyro-sim uses the scene's bit rate and says why" \
     grep -q "of 500 kbit/s.*bit rate from the scene, the interface has no bit timing" "$T_DIR/v.err"

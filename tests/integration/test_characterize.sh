@@ -97,7 +97,7 @@ check "--typical none: no typical values" \
   --typical config/datasheet.ini:Q --quiet 2>"$T_DIR/e.txt"
 st=$?
 check "--typical with an unknown gyro: exit 2, named (got $st)" \
-  [ "$st" -eq 2 ] && grep -q "no gyro 'Q'" "$T_DIR/e.txt"
+  exited_saying "$st" 2 "$T_DIR/e.txt" "no gyro 'Q'"
 "$A" --csv "$T_DIR/part.csv" --column 2 --rate 256 --unit LSB --lsb 0.07326 --filter 8 \
   --quiet 2>/dev/null
 check "--filter 8: exit 2 (SENS_AVG M is 0..7)" [ $? -eq 2 ]

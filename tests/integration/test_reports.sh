@@ -113,13 +113,13 @@ GB_GNUPLOT=/nonexistent/gnuplot "$A" --scene config/quick.ini --log "$LOG" --plo
   --bootstrap 50 --quiet 2>"$T_DIR/e.txt"
 st=$?
 check "--plot without gnuplot: exit 3 with the apt-get hint (got $st)" \
-  [ "$st" -eq 3 ] && grep -q 'gnuplot not found: apt-get install gnuplot-nox' "$T_DIR/e.txt"
+  exited_saying "$st" 3 "$T_DIR/e.txt" 'gnuplot not found: apt-get install gnuplot-nox'
 
 # An unwritable JUnit path: exit 3, named.
 "$A" --scene config/quick.ini --log "$LOG" --junit /nonexistent/dir/j.xml --bootstrap 50 \
   --quiet 2>"$T_DIR/e.txt"
 st=$?
 check "unwritable --junit: exit 3 naming the path (got $st)" \
-  [ "$st" -eq 3 ] && grep -q '/nonexistent/dir/j.xml: cannot write the JUnit report' "$T_DIR/e.txt"
+  exited_saying "$st" 3 "$T_DIR/e.txt" '/nonexistent/dir/j.xml: cannot write the JUnit report'
 
 summary test_reports
