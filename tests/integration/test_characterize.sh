@@ -102,7 +102,26 @@ check "--typical with an unknown gyro: exit 2, named (got $st)" \
   --quiet 2>/dev/null
 check "--filter 8: exit 2 (SENS_AVG M is 0..7)" [ $? -eq 2 ]
 
-# The built-in typical values are those of config/datasheet.ini (one source of truth).
-check "built-in ADIS16250 typical values = config/datasheet.ini's N and B" \
-  [ "$(sed -n 's/^\(N\|B\) *= *\([0-9.]*\) .*/\1=\2/p' config/datasheet.ini | tr '\n' ' ')" = "N=0.056 B=0.016 " ]
+# The built-in typical values (analysis/typical.c) are those of config/datasheet.ini (one
+# source of truth), as the analyzer reports them: the five IEEE terms fitted by slopes so
+# that each is in the report, with the built-in values and with --typical
+# config/datasheet.ini:Z (the file as the analyzer reads it, units converted).
+slopes() { # REPORT [--typical ...]
+  "$A" --csv "$T_DIR/part.csv" --column 2 --rate 256 --unit LSB --lsb 0.07326 --filter 2 \
+    --terms Q,N,B,K,R --fit slope --quiet --report "$@"
+}
+slopes "$T_DIR/typ-builtin.json"
+slopes "$T_DIR/typ-file.json" --typical config/datasheet.ini:Z
+check "built-in ADIS16250 typical values (report) = config/datasheet.ini's, term by term" \
+  python3 - "$T_DIR/typ-builtin.json" "$T_DIR/typ-file.json" config/datasheet.ini <<'PY'
+import json, re, sys
+b, f = (json.load(open(p))["gyros"][0]["terms"] for p in sys.argv[1:3])
+val = lambda ts: {t: (v["typical"] or {}).get("value") for t, v in ts.items()}
+named = set(re.findall(r"^([A-Z]) *=", open(sys.argv[3]).read().split("[gyro Z]")[1], re.M))
+assert sorted(b) == sorted("QNBKR") and sorted(f) == sorted(b), (b, f)
+assert val(b) == val(f), (val(b), val(f))
+assert {t for t, v in val(b).items() if v is not None} == named, (val(b), named)
+assert all(v["typical"]["source"] == "ADIS16250 datasheet, unconfirmed" for v in b.values() if v["typical"])
+print("typical values: built-in %s, config/datasheet.ini %s" % (val(b), val(f)))
+PY
 summary test_characterize
