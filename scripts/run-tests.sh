@@ -67,6 +67,8 @@ for t in "$@"; do
 done
 
 if [ "$unit_only" -eq 0 ]; then
+  echo "== the test scripts: no check with its message test outside it"
+  run_script check-tests scripts/check-tests.sh
   echo "== programs on files (host)"
   run_script cli tests/integration/test_cli.sh
   run_script reports tests/integration/test_reports.sh
