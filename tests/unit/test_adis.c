@@ -48,7 +48,7 @@ static int step_counts(struct adis *d, double rate, struct frame_raw *f)
 
 /* ---- adis_quantize ------------------------------------------------------------------- */
 
-static void test_quantize_ties_to_even(void **state)
+static void test_adis_quantize_ties_to_even(void **state)
 {
     (void)state;
     expect_q(0.5, 1.0, 0, 0);
@@ -72,7 +72,7 @@ static void test_quantize_ties_to_even(void **state)
     }
 }
 
-static void test_quantize_saturation(void **state)
+static void test_adis_quantize_saturation(void **state)
 {
     (void)state;
     expect_q(4368.0, 1.0, SAT, 0);
@@ -99,7 +99,7 @@ static void test_quantize_saturation(void **state)
 
 /* ---- device words ---------------------------------------------------------------------- */
 
-static void test_every_range(void **state)
+static void test_adis_every_range(void **state)
 {
     (void)state;
     for (int i = 0; i < 3; i++) {
@@ -125,7 +125,7 @@ static void test_every_range(void **state)
     assert_rel(frame_range_lsb(FRAME_RANGE_320), 0.07326, 0.0);
 }
 
-static void test_over_range_flags(void **state)
+static void test_adis_over_range_flags(void **state)
 {
     (void)state;
     for (int i = 0; i < 3; i++) {
@@ -149,7 +149,7 @@ static void test_over_range_flags(void **state)
     }
 }
 
-static void test_nd_always_set(void **state)
+static void test_adis_nd_always_set(void **state)
 {
     struct adis *d = make(FRAME_RANGE_320, 3, 25.0);
     struct frame_raw f;
@@ -163,7 +163,7 @@ static void test_nd_always_set(void **state)
     adis_destroy(d);
 }
 
-static void test_temp_out(void **state)
+static void test_adis_temp_out(void **state)
 {
     const double temp[] = {25.0, 30.0, -40.0, 85.0, 1000.0, -1000.0, 25.0 + 0.1453};
     const int want[] = {0, 34, -447, 413, 2047, -2048, 1};
@@ -182,7 +182,7 @@ static void test_temp_out(void **state)
     }
 }
 
-static void test_seq_wraps(void **state)
+static void test_adis_seq_wraps(void **state)
 {
     struct adis *d = make(FRAME_RANGE_160, 2, 25.0);
     struct frame_raw f;
@@ -198,7 +198,7 @@ static void test_seq_wraps(void **state)
 /* ---- SENS_AVG filter ------------------------------------------------------------------ */
 
 /* M = 0: counts equal adis_quantize() of the input, whatever the input. */
-static void test_filter_m0_passthrough(void **state)
+static void test_adis_filter_m0_passthrough(void **state)
 {
     struct adis *d = make(FRAME_RANGE_320, 0, 25.0);
     double lsb = adis_lsb(d), x = 0.3;
@@ -222,7 +222,7 @@ static void test_filter_m0_passthrough(void **state)
  * h = [1 2 3 4 3 2 1]/16. Input amplitude A = 1024 lsb keeps every output an integer
  * number of counts: impulse -> 64 [1 2 3 4 3 2 1]; step -> 64 [1 3 6 10 13 15 16].
  */
-static void test_filter_m2_triangle(void **state)
+static void test_adis_filter_m2_triangle(void **state)
 {
     static const int impulse[] = {0, 64, 128, 192, 256, 192, 128, 64, 0, 0};
     static const int step[] = {0, 64, 192, 384, 640, 832, 960, 1024, 1024, 1024};
@@ -255,7 +255,7 @@ static double tie_rate(double lsb, bool even)
  * wrap has run). A constant on a rounding tie detects any 1-ulp error: k + 0.5 with k
  * even rounds to k unless the filter output is high, with k odd to k + 1 unless low.
  */
-static void test_filter_constant_exact(void **state)
+static void test_adis_filter_constant_exact(void **state)
 {
     (void)state;
     for (unsigned m = 0; m <= 7; m++) {
@@ -277,7 +277,7 @@ static void test_filter_constant_exact(void **state)
 }
 
 /* A non-finite input saturates while it is in a window; the filter then recovers. */
-static void test_filter_recovers_from_inf(void **state)
+static void test_adis_filter_recovers_from_inf(void **state)
 {
     const double bad[] = {INFINITY, -INFINITY, NAN};
 
@@ -325,7 +325,7 @@ static struct adis *make_cfg(const struct adis_config *c)
 }
 
 /* Every neutral setting written out gives the plain device's words, bit for bit. */
-static void test_neutral_settings_bit_identical(void **state)
+static void test_adis_neutral_settings_bit_identical(void **state)
 {
     (void)state;
     for (unsigned m = 0; m <= 3; m += 3) {
@@ -364,7 +364,7 @@ static void test_neutral_settings_bit_identical(void **state)
 }
 
 /* scale_error 10 %: 7.326 deg/s (100 LSB at +-320) reads 110 LSB, both signs. */
-static void test_scale_error(void **state)
+static void test_adis_scale_error(void **state)
 {
     struct adis_config c = base_config(FRAME_RANGE_320, 0, SAT);
     struct adis *d;
@@ -386,7 +386,7 @@ static void test_scale_error(void **state)
 }
 
 /* asymmetry a: scale (1 + a/2) for positive rates, (1 - a/2) for negative ones. */
-static void test_asymmetry_signs(void **state)
+static void test_adis_asymmetry_signs(void **state)
 {
     struct adis_config c = base_config(FRAME_RANGE_320, 0, SAT);
     struct adis *d;
@@ -421,7 +421,7 @@ static void test_asymmetry_signs(void **state)
  * NL = 1 %FS: -3.2 deg/s at +FS/2 (156.8 deg/s = 2140.3 LSB), +3.2 at +FS (323.2 deg/s =
  * 4411.7 LSB).
  */
-static void test_nonlinearity_shape(void **state)
+static void test_adis_nonlinearity_shape(void **state)
 {
     static const struct {
         double rate;
@@ -458,7 +458,7 @@ static void test_nonlinearity_shape(void **state)
  * +-100 LSB input filtered by M = 1 ([1 2 1]/4 from the third sample) averages to 0 on
  * a plain device, but with asymmetry 20 % the filter sees 110, -90, ... and gives 10.
  */
-static void test_errors_before_filter(void **state)
+static void test_adis_errors_before_filter(void **state)
 {
     struct adis_config c = base_config(FRAME_RANGE_320, 1, SAT);
     struct adis *d, *plain;
@@ -482,7 +482,7 @@ static void test_errors_before_filter(void **state)
 }
 
 /* GYRO_SCALE: x gyro_scale/2048 after the filter; 0x0FFF is the largest (x1.9995). */
-static void test_gyro_scale(void **state)
+static void test_adis_gyro_scale(void **state)
 {
     struct adis_config c = base_config(FRAME_RANGE_320, 0, SAT);
     double lsb = frame_range_lsb(FRAME_RANGE_320);
@@ -516,7 +516,7 @@ static void test_gyro_scale(void **state)
 }
 
 /* GYRO_OFF: + gyro_off * 0.018315 deg/s after GYRO_SCALE, whatever the range. */
-static void test_gyro_off(void **state)
+static void test_adis_gyro_off(void **state)
 {
     static const struct {
         unsigned range;
@@ -567,7 +567,7 @@ static void test_gyro_off(void **state)
  * ramp reads 3(k - 3) from k = 6 on. A negative slope from 45 degC, and tempco without a
  * ramp (a constant bias), and a ramp without tempco (GYRO_OUT untouched).
  */
-static void test_tempco_ramp(void **state)
+static void test_adis_tempco_ramp(void **state)
 {
     double lsb = frame_range_lsb(FRAME_RANGE_320);
     struct adis_config c = base_config(FRAME_RANGE_320, 0, SAT);
@@ -637,7 +637,7 @@ static void expect_einval(const struct adis_config *c)
     assert_int_equal(errno, EINVAL);
 }
 
-static void test_create_rejects(void **state)
+static void test_adis_create_rejects(void **state)
 {
     const struct adis_config ok = {
         .range_code = FRAME_RANGE_320, .sat_counts = SAT, .filter_m = 2, .temp_c = 25.0};
@@ -672,7 +672,7 @@ static void test_create_rejects(void **state)
 }
 
 /* The error model's limits: finite values, |e| < 50 %, |a| < 50 %, NL 0..10 %FS, ... */
-static void test_create_rejects_error_model(void **state)
+static void test_adis_create_rejects_error_model(void **state)
 {
     const struct adis_config ok = {
         .range_code = FRAME_RANGE_320, .sat_counts = SAT, .filter_m = 0, .temp_c = 25.0};
@@ -777,7 +777,7 @@ static void test_adis_filter_rate(void **state)
  * integers at +-160 (rate LSB = angle LSB) and +-320 (2 angle LSB) with tau0 = 1/256 s, both
  * signs, through several wraps; within one angle LSB of S lsb tau0 at +-80.
  */
-static void test_housekeeping_angle(void **state)
+static void test_adis_housekeeping_angle(void **state)
 {
     static const struct {
         unsigned range;
@@ -822,7 +822,7 @@ static void test_housekeeping_angle(void **state)
 }
 
 /* SUPPLY_OUT and AUX_ADC counts, the supply STATUS bits (and EA) in every sample. */
-static void test_housekeeping_supply(void **state)
+static void test_adis_housekeeping_supply(void **state)
 {
     static const struct {
         bool has;
@@ -911,29 +911,29 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_adis_filter_rate),
         cmocka_unit_test(test_adis_magnitude_alarms),
-        cmocka_unit_test(test_quantize_ties_to_even),
-        cmocka_unit_test(test_quantize_saturation),
-        cmocka_unit_test(test_every_range),
-        cmocka_unit_test(test_over_range_flags),
-        cmocka_unit_test(test_nd_always_set),
-        cmocka_unit_test(test_temp_out),
-        cmocka_unit_test(test_seq_wraps),
-        cmocka_unit_test(test_filter_m0_passthrough),
-        cmocka_unit_test(test_filter_m2_triangle),
-        cmocka_unit_test(test_filter_constant_exact),
-        cmocka_unit_test(test_filter_recovers_from_inf),
-        cmocka_unit_test(test_create_rejects),
-        cmocka_unit_test(test_neutral_settings_bit_identical),
-        cmocka_unit_test(test_scale_error),
-        cmocka_unit_test(test_asymmetry_signs),
-        cmocka_unit_test(test_nonlinearity_shape),
-        cmocka_unit_test(test_errors_before_filter),
-        cmocka_unit_test(test_gyro_scale),
-        cmocka_unit_test(test_gyro_off),
-        cmocka_unit_test(test_tempco_ramp),
-        cmocka_unit_test(test_create_rejects_error_model),
-        cmocka_unit_test(test_housekeeping_angle),
-        cmocka_unit_test(test_housekeeping_supply),
+        cmocka_unit_test(test_adis_quantize_ties_to_even),
+        cmocka_unit_test(test_adis_quantize_saturation),
+        cmocka_unit_test(test_adis_every_range),
+        cmocka_unit_test(test_adis_over_range_flags),
+        cmocka_unit_test(test_adis_nd_always_set),
+        cmocka_unit_test(test_adis_temp_out),
+        cmocka_unit_test(test_adis_seq_wraps),
+        cmocka_unit_test(test_adis_filter_m0_passthrough),
+        cmocka_unit_test(test_adis_filter_m2_triangle),
+        cmocka_unit_test(test_adis_filter_constant_exact),
+        cmocka_unit_test(test_adis_filter_recovers_from_inf),
+        cmocka_unit_test(test_adis_create_rejects),
+        cmocka_unit_test(test_adis_neutral_settings_bit_identical),
+        cmocka_unit_test(test_adis_scale_error),
+        cmocka_unit_test(test_adis_asymmetry_signs),
+        cmocka_unit_test(test_adis_nonlinearity_shape),
+        cmocka_unit_test(test_adis_errors_before_filter),
+        cmocka_unit_test(test_adis_gyro_scale),
+        cmocka_unit_test(test_adis_gyro_off),
+        cmocka_unit_test(test_adis_tempco_ramp),
+        cmocka_unit_test(test_adis_create_rejects_error_model),
+        cmocka_unit_test(test_adis_housekeeping_angle),
+        cmocka_unit_test(test_adis_housekeeping_supply),
     };
 
     gsl_set_error_handler_off();

@@ -78,7 +78,7 @@ static double oracle_avar(const int16_t *c, size_t n, size_t m, enum avar_estima
 
 /* ---- (a) NBS14 10-point ---- */
 
-static void test_nbs14_10pt_freq(void **state)
+static void test_avar_nbs14_10pt_freq(void **state)
 {
     (void)state;
     size_t n;
@@ -104,7 +104,7 @@ static void test_nbs14_10pt_freq(void **state)
  * deviations from them still land within half a unit of the table's last digit (their
  * errors are 2e-6, 3e-6 and 2e-6 against tolerances of 5e-6, 5e-5 and 5e-6).
  */
-static void test_nbs14_10pt_phase(void **state)
+static void test_avar_nbs14_10pt_phase(void **state)
 {
     (void)state;
     size_t n;
@@ -136,7 +136,7 @@ static void check_1000pt(const struct avar_point *ovl, const struct avar_point *
     assert_printed(sqrt(non[2].avar), "0.03897804");
 }
 
-static void test_nbs14_1000pt(void **state)
+static void test_avar_nbs14_1000pt(void **state)
 {
     (void)state;
     size_t ny, nx;
@@ -182,7 +182,7 @@ static void check_against_oracle(const int16_t *c, size_t n, const uint64_t *m, 
     }
 }
 
-static void test_counts_oracle(void **state)
+static void test_avar_counts_oracle(void **state)
 {
     (void)state;
     const size_t n = 10007;
@@ -197,7 +197,7 @@ static void test_counts_oracle(void **state)
 }
 
 /* Short records: fewer steps than one SIMD block, and m at the n/2 limit. */
-static void test_counts_short(void **state)
+static void test_avar_counts_short(void **state)
 {
     (void)state;
     const uint64_t m[] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
@@ -287,7 +287,7 @@ static void check_exact(int16_t offset)
     free(c);
 }
 
-static void test_counts_exact_offset(void **state)
+static void test_avar_counts_exact_offset(void **state)
 {
     (void)state;
     check_exact(8190);  /* 8189..8191: the 14-bit (SIMD) path */
@@ -302,7 +302,7 @@ static void test_counts_exact_offset(void **state)
  * 14-bit counts, n not a multiple of the 256-step block, m across both scalar regimes
  * (64-bit squares below 2^32, 128-bit above: 2 * 16382 * m >= 2^32 from m = 131077).
  */
-static void test_counts_block_kernel_vs_scalar(void **state)
+static void test_avar_counts_block_kernel_vs_scalar(void **state)
 {
     (void)state;
     const size_t n = 600011;
@@ -324,7 +324,7 @@ static void test_counts_block_kernel_vs_scalar(void **state)
 
 /* ---- (e) constant input ---- */
 
-static void test_constant_input(void **state)
+static void test_avar_constant_input(void **state)
 {
     (void)state;
     const size_t n = 1000;
@@ -360,7 +360,7 @@ static void test_constant_input(void **state)
 
 /* ---- (f) lost samples ---- */
 
-static void test_missing_samples(void **state)
+static void test_avar_missing_samples(void **state)
 {
     (void)state;
     const size_t n = 3000;
@@ -390,7 +390,7 @@ static void test_missing_samples(void **state)
     free(y);
 }
 
-static void test_missing_edge_cases(void **state)
+static void test_avar_missing_edge_cases(void **state)
 {
     (void)state;
     int16_t c[10] = {5, -3, 7, 1, AVAR_MISSING, 2, 2, -8, 4, 0};
@@ -422,7 +422,7 @@ static void test_missing_edge_cases(void **state)
 
 /* ---- (g) counts against rates ---- */
 
-static void test_counts_vs_rate(void **state)
+static void test_avar_counts_vs_rate(void **state)
 {
     (void)state;
     const size_t n = 10007;
@@ -465,7 +465,7 @@ static void check_grid(enum avar_grid_kind kind, unsigned k, uint64_t m_max, con
         assert_int_equal(got[i], want[i]);
 }
 
-static void test_grids(void **state)
+static void test_avar_grids(void **state)
 {
     (void)state;
     const uint64_t oct[] = {1, 2, 4, 8, 16, 32, 64};
@@ -495,7 +495,7 @@ static void test_grids(void **state)
     assert_int_equal(avar_grid(AVAR_GRID_PER_DECADE, 1, UINT64_MAX, NULL, 0), 20);
 }
 
-static void test_grid_cap(void **state)
+static void test_avar_grid_cap(void **state)
 {
     (void)state;
     uint64_t m[5] = {0, 0, 0, 77, 77};
@@ -512,7 +512,7 @@ static void test_grid_cap(void **state)
     assert_int_equal(m[0], 1);
 }
 
-static void test_default_m_max(void **state)
+static void test_avar_default_m_max(void **state)
 {
     (void)state;
     assert_int_equal(avar_default_m_max(100, AVAR_OVERLAPPING), 25);
@@ -527,7 +527,7 @@ static void test_default_m_max(void **state)
 
 /* ---- (i) invalid arguments ---- */
 
-static void test_invalid_args(void **state)
+static void test_avar_invalid_args(void **state)
 {
     (void)state;
     int16_t c[8] = {1, 2, 3, 4, 5, 6, 7, 8};
@@ -567,7 +567,7 @@ static void test_invalid_args(void **state)
 
 /* ---- (j) the 192-bit sum ---- */
 
-static void test_sum192_carry(void **state)
+static void test_avar_sum192_carry(void **state)
 {
     (void)state;
     const size_t n = ((size_t)1 << 17) + 3;
@@ -603,7 +603,7 @@ static void test_sum192_carry(void **state)
  * 128-bit path); non-overlapping: D = -+2m 8191 three times, AVAR = 2 8191^2.
  * Sample-alternating +-8191: 0 at even m, 2 8191^2 / m^2 at odd m.
  */
-static void test_big_closed_form(void **state)
+static void test_avar_big_closed_form(void **state)
 {
     (void)state;
     const size_t n = (size_t)1 << 20, mq = n / 4;
@@ -683,7 +683,7 @@ static void w_den_times(uint64_t w[3], uint64_t m, uint64_t cl, uint64_t x, int 
 }
 
 /* S = den q exactly with q a double: the result is q lsb^2 for lsb 1 or a power of two. */
-static void test_value_exact_quotient(void **state)
+static void test_avar_value_exact_quotient(void **state)
 {
     (void)state;
     const uint64_t mant = 0x1b7e151628aed2u; /* 53 bits */
@@ -727,7 +727,7 @@ static void test_value_exact_quotient(void **state)
  * (even) and (2^53 + 2) 2^t: it goes to the even one; S + 1 is just above the tie (up), S - 1
  * just below (down). (2^53 + 3) 2^t goes up to the even (2^53 + 4) 2^t. Sizes up to 2^187.
  */
-static void test_value_ties(void **state)
+static void test_avar_value_ties(void **state)
 {
     (void)state;
     const uint64_t b53 = (uint64_t)1 << 53;
@@ -784,7 +784,7 @@ static void test_value_ties(void **state)
  * 5e-324 and up to 1e200 (deep subnormal, zero and overflowed results); rows 17-21: lsb
  * chosen so that the value is near 1e-320, 3e-316, 2.2e-308, 1e307, 1.7e308.
  */
-static void test_value_python(void **state)
+static void test_avar_value_python(void **state)
 {
     (void)state;
     static const struct {
@@ -931,12 +931,12 @@ static void test_value_python(void **state)
 }
 
 /*
- * End to end through avar_counts(): the block record of test_big_closed_form at m = 2^18,
+ * End to end through avar_counts(): the block record of test_avar_big_closed_form at m = 2^18,
  * S = 4 8191^2 (2 m (m+1)(m+2)/3 - m^2) = 3223033614931479930863616 (82 bits), C = 2m + 1;
  * Python: float(Fraction(S) * Fraction(0.07326)**2 / (2*m*m*C)) = 240059.04727398828 and,
  * with lsb = 1, 44728491.29264553.
  */
-static void test_value_counts_python(void **state)
+static void test_avar_value_counts_python(void **state)
 {
     (void)state;
     const size_t n = (size_t)1 << 20, mq = n / 4;
@@ -956,27 +956,27 @@ static void test_value_counts_python(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nbs14_10pt_freq),
-        cmocka_unit_test(test_nbs14_10pt_phase),
-        cmocka_unit_test(test_nbs14_1000pt),
-        cmocka_unit_test(test_counts_oracle),
-        cmocka_unit_test(test_counts_short),
-        cmocka_unit_test(test_counts_exact_offset),
-        cmocka_unit_test(test_counts_block_kernel_vs_scalar),
-        cmocka_unit_test(test_constant_input),
-        cmocka_unit_test(test_missing_samples),
-        cmocka_unit_test(test_missing_edge_cases),
-        cmocka_unit_test(test_counts_vs_rate),
-        cmocka_unit_test(test_grids),
-        cmocka_unit_test(test_grid_cap),
-        cmocka_unit_test(test_default_m_max),
-        cmocka_unit_test(test_invalid_args),
-        cmocka_unit_test(test_sum192_carry),
-        cmocka_unit_test(test_big_closed_form),
-        cmocka_unit_test(test_value_exact_quotient),
-        cmocka_unit_test(test_value_ties),
-        cmocka_unit_test(test_value_python),
-        cmocka_unit_test(test_value_counts_python),
+        cmocka_unit_test(test_avar_nbs14_10pt_freq),
+        cmocka_unit_test(test_avar_nbs14_10pt_phase),
+        cmocka_unit_test(test_avar_nbs14_1000pt),
+        cmocka_unit_test(test_avar_counts_oracle),
+        cmocka_unit_test(test_avar_counts_short),
+        cmocka_unit_test(test_avar_counts_exact_offset),
+        cmocka_unit_test(test_avar_counts_block_kernel_vs_scalar),
+        cmocka_unit_test(test_avar_constant_input),
+        cmocka_unit_test(test_avar_missing_samples),
+        cmocka_unit_test(test_avar_missing_edge_cases),
+        cmocka_unit_test(test_avar_counts_vs_rate),
+        cmocka_unit_test(test_avar_grids),
+        cmocka_unit_test(test_avar_grid_cap),
+        cmocka_unit_test(test_avar_default_m_max),
+        cmocka_unit_test(test_avar_invalid_args),
+        cmocka_unit_test(test_avar_sum192_carry),
+        cmocka_unit_test(test_avar_big_closed_form),
+        cmocka_unit_test(test_avar_value_exact_quotient),
+        cmocka_unit_test(test_avar_value_ties),
+        cmocka_unit_test(test_avar_value_python),
+        cmocka_unit_test(test_avar_value_counts_python),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -24,7 +24,7 @@
 
 #define ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
 
-/* Stable32's "Confidence Factor = 0.683": the 1-sigma erf(1/sqrt 2) (test_stable32_bounds). */
+/* Stable32's "Confidence Factor = 0.683": the 1-sigma erf(1/sqrt 2) (test_edf_stable32_bounds). */
 #define CONF_STABLE32 0.6826894921370859
 
 static void assert_printed(double got, const char *printed)
@@ -35,7 +35,7 @@ static void assert_printed(double got, const char *printed)
     assert_abs(got, strtod(printed, NULL), tol);
 }
 
-static void test_stable32_edf(void **state)
+static void test_edf_stable32_edf(void **state)
 {
     (void)state;
     /* to the printed digits (5e-3, 5e-3, 5e-4: 6e-6 .. 5e-5 relative, inside 1e-3) */
@@ -127,7 +127,7 @@ static double check_bounds(const char *stat, enum avar_estimator est, double con
  * EDF > 100 (m <= 8) sit 1e-4 .. 3.7e-4 inside ours on both sides, whichever reading; the
  * largest errors are printed.
  */
-static void test_stable32_bounds(void **state)
+static void test_edf_stable32_bounds(void **state)
 {
     (void)state;
     double w1 = check_bounds("OADEV", AVAR_OVERLAPPING, CONF_STABLE32, 1e-3, 2e-4);
@@ -143,7 +143,7 @@ static void test_stable32_bounds(void **state)
  * edf = M / (1 + (2/9)(1 - 1/M) + (1/18)(1 - 2/M)), M = N - 2: about 0.78 (N - 2), not
  * N - 2 (the phase is modelled as averaged over tau0, which correlates adjacent terms).
  */
-static void test_m1_closed_form(void **state)
+static void test_edf_m1_closed_form(void **state)
 {
     (void)state;
     const uint64_t ns[] = {5, 11, 1001, 100001, 10000001};
@@ -171,7 +171,7 @@ static double sp1065_edf(double n, double m)
  * wherever J > 100, and <= 2 % where also r >= 10. (For J <= 100 the two differ by up to
  * 17 % at small m, where G&R's averaged-phase model matters: no cross-check there.)
  */
-static void test_sp1065_crosscheck(void **state)
+static void test_edf_sp1065_crosscheck(void **state)
 {
     (void)state;
     const uint64_t ns[] = {1001, 10001, 100001, 1000001};
@@ -190,7 +190,7 @@ static void test_sp1065_crosscheck(void **state)
 }
 
 /* White FM: strictly decreasing in m (overlapping, every m), non-increasing (non-overl.). */
-static void test_monotonic(void **state)
+static void test_edf_monotonic(void **state)
 {
     (void)state;
     const uint64_t ns[] = {1001, 10001};
@@ -216,7 +216,7 @@ static void test_monotonic(void **state)
 }
 
 /* Other noises: finite, positive; white PM closed form; flicker PM at huge m. */
-static void test_other_noises(void **state)
+static void test_edf_other_noises(void **state)
 {
     (void)state;
     for (int alpha = -2; alpha <= 2; alpha++) {
@@ -257,7 +257,7 @@ static void test_edf_invalid(void **state)
     assert_true(isnan(edf_avar(0, 1, 1001, (enum avar_estimator)4)));
 }
 
-static void test_interval_invalid(void **state)
+static void test_edf_interval_invalid(void **state)
 {
     (void)state;
     double lo = -1.0, hi = -1.0;
@@ -279,7 +279,7 @@ static void test_interval_invalid(void **state)
 }
 
 /* The interval holds the estimate, and widens (in ratio) as the EDF falls. */
-static void test_interval_widens(void **state)
+static void test_edf_interval_widens(void **state)
 {
     (void)state;
     const double edfs[] = {1e9, 1e7, 1e5, 1e4, 782.03, 100.0, 10.0, 3.0, 1.0, 0.5};
@@ -331,7 +331,7 @@ static double chisq_cf(double nu, double z)
  * 2.7's own upper-tail inverse is wrong; from 1e7 the implementation uses the expansion
  * itself, GSL's gamma being wrong there), and the round trip through GSL's P and Q.
  */
-static void test_quantiles(void **state)
+static void test_edf_quantiles(void **state)
 {
     (void)state;
     double ql, qu;
@@ -370,11 +370,11 @@ static void test_quantiles(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_stable32_edf),    cmocka_unit_test(test_stable32_bounds),
-        cmocka_unit_test(test_m1_closed_form),  cmocka_unit_test(test_sp1065_crosscheck),
-        cmocka_unit_test(test_monotonic),       cmocka_unit_test(test_other_noises),
-        cmocka_unit_test(test_edf_invalid),     cmocka_unit_test(test_interval_invalid),
-        cmocka_unit_test(test_interval_widens), cmocka_unit_test(test_quantiles),
+        cmocka_unit_test(test_edf_stable32_edf),    cmocka_unit_test(test_edf_stable32_bounds),
+        cmocka_unit_test(test_edf_m1_closed_form),  cmocka_unit_test(test_edf_sp1065_crosscheck),
+        cmocka_unit_test(test_edf_monotonic),       cmocka_unit_test(test_edf_other_noises),
+        cmocka_unit_test(test_edf_invalid),         cmocka_unit_test(test_edf_interval_invalid),
+        cmocka_unit_test(test_edf_interval_widens), cmocka_unit_test(test_edf_quantiles),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -215,7 +215,7 @@ static double oracle_avar(const int16_t *c, size_t n, size_t m, enum avar_estima
  * needed): every count is equal, the AVAR is exactly 0 at every point, and the analysis
  * says -ERANGE ("below resolution") with no NaN in what it filled in.
  */
-static void test_sub_lsb_constant(void **state)
+static void test_extremes_sub_lsb_constant(void **state)
 {
     (void)state;
     const double n_sub = 0.05 * LSB * sqrt(TAU0);
@@ -249,7 +249,7 @@ static void test_sub_lsb_constant(void **state)
  * which re-simulates around the measured mean, need not bracket the estimate: no verdict
  * or coverage is checked, only printed (all fail with these seeds).
  */
-static void test_sub_lsb_sticky(void **state)
+static void test_extremes_sub_lsb_sticky(void **state)
 {
     (void)state;
     const double n_sub = 0.05 * LSB * sqrt(TAU0);
@@ -292,7 +292,7 @@ static void test_sub_lsb_sticky(void **state)
  * on its first pass and weight them by the model afterwards: no log(0), no NaN, finite
  * coefficients and chi2.
  */
-static void test_periodic_zero_avar(void **state)
+static void test_extremes_periodic_zero_avar(void **state)
 {
     (void)state;
     const size_t n = 65536;
@@ -362,7 +362,7 @@ static void test_periodic_zero_avar(void **state)
  * coefficients finite, >= 0 and not above the zero-free fit, chi2 finite, no NaN from a
  * log(0) or 1/0. With 1 positive point and two terms: -EDOM; with none: -ERANGE.
  */
-static void test_fit_many_zero_points(void **state)
+static void test_extremes_fit_many_zero_points(void **state)
 {
     (void)state;
     const double coef[TERM_COUNT] = {[TERM_N] = 0.05, [TERM_K] = 0.1};
@@ -424,7 +424,7 @@ static void test_fit_many_zero_points(void **state)
  * that curve says -ERANGE, and so does the analysis (counts, and the same record as
  * doubles: 1234 * LSB deg/s, and 0.1 deg/s, which is not a binary fraction).
  */
-static void test_constant_input(void **state)
+static void test_extremes_constant_input(void **state)
 {
     (void)state;
     const size_t n = 4096;
@@ -500,7 +500,7 @@ static void test_constant_input(void **state)
  * asserted. The same counts with the saturated samples left in (unmarked +-4368) must not
  * pass.
  */
-static void test_saturated_stretches(void **state)
+static void test_extremes_saturated_stretches(void **state)
 {
     (void)state;
     const double coef[TERM_COUNT] = {[TERM_N] = N_WHITE};
@@ -553,7 +553,7 @@ static void test_saturated_stretches(void **state)
  * -EDOM (no usable samples); fed unmarked (every count at +-4368, what a host ignoring the
  * over-range flag would see) it is constant, -ERANGE. Never a pass.
  */
-static void test_saturated_always(void **state)
+static void test_extremes_saturated_always(void **state)
 {
     (void)state;
     const double coef[TERM_COUNT] = {[TERM_N] = N_WHITE};
@@ -586,7 +586,7 @@ static void test_saturated_always(void **state)
  * deg/s here, printed), so its replicas saturate about twice as early as the record; the
  * intervals come out wider than the record's own information, not narrower.
  */
-static void test_ramp_into_saturation(void **state)
+static void test_extremes_ramp_into_saturation(void **state)
 {
     (void)state;
     const double coef[TERM_COUNT] = {[TERM_N] = N_WHITE, [TERM_R] = 8.0};
@@ -625,7 +625,7 @@ static void test_ramp_into_saturation(void **state)
  * The whole analysis (bootstrap 20) too: estimates and interval bounds to 1e-9 (the
  * replicas are generated with the same per-sample sigma, so they are the same counts).
  */
-static void test_sample_rates(void **state)
+static void test_extremes_sample_rates(void **state)
 {
     (void)state;
     const double tau0s[] = {10.0, 1.0, 0.1, 1.0 / 256.0, 1e-3, 1.0 / 8192.0};
@@ -693,7 +693,7 @@ static void test_sample_rates(void **state)
  * with the non-overlapping estimator runs its octave grid to m = n/2 (one cluster) and
  * reports finite numbers.
  */
-static void test_tau_half_record(void **state)
+static void test_extremes_tau_half_record(void **state)
 {
     (void)state;
     const size_t sizes[] = {1000, 1001, 4096, 65537};
@@ -775,7 +775,7 @@ static void analyze_decades(const double coef[TERM_COUNT], struct analyze_result
  * scaled one EXACTLY: every step of the chain is then exact scaling, so anything that
  * underflowed, overflowed or had an absolute threshold would show.
  */
-static void test_decades(void **state)
+static void test_extremes_decades(void **state)
 {
     (void)state;
     const double base[TERM_COUNT] = {[TERM_N] = 1e-6, [TERM_K] = 1e-9};
@@ -857,7 +857,7 @@ static double rounded(u128 s, uint64_t m, uint64_t cl, double lsb)
  * must equal the closed form rounded as above bit for bit, and the prefix-sum oracle's
  * integer S (also at m = p/2 + 1, 3p/2 and n/2) bit for bit.
  */
-static void test_huge_sums(void **state)
+static void test_extremes_huge_sums(void **state)
 {
     (void)state;
     const size_t n = (size_t)1 << 24, p = (size_t)1 << 22;
@@ -903,18 +903,18 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sub_lsb_constant),
-        cmocka_unit_test(test_sub_lsb_sticky),
-        cmocka_unit_test(test_periodic_zero_avar),
-        cmocka_unit_test(test_fit_many_zero_points),
-        cmocka_unit_test(test_constant_input),
-        cmocka_unit_test(test_saturated_stretches),
-        cmocka_unit_test(test_saturated_always),
-        cmocka_unit_test(test_ramp_into_saturation),
-        cmocka_unit_test(test_sample_rates),
-        cmocka_unit_test(test_tau_half_record),
-        cmocka_unit_test(test_decades),
-        cmocka_unit_test(test_huge_sums),
+        cmocka_unit_test(test_extremes_sub_lsb_constant),
+        cmocka_unit_test(test_extremes_sub_lsb_sticky),
+        cmocka_unit_test(test_extremes_periodic_zero_avar),
+        cmocka_unit_test(test_extremes_fit_many_zero_points),
+        cmocka_unit_test(test_extremes_constant_input),
+        cmocka_unit_test(test_extremes_saturated_stretches),
+        cmocka_unit_test(test_extremes_saturated_always),
+        cmocka_unit_test(test_extremes_ramp_into_saturation),
+        cmocka_unit_test(test_extremes_sample_rates),
+        cmocka_unit_test(test_extremes_tau_half_record),
+        cmocka_unit_test(test_extremes_decades),
+        cmocka_unit_test(test_extremes_huge_sums),
     };
     return cmocka_run_group_tests_name("extremes", tests, NULL, NULL);
 }

@@ -78,7 +78,7 @@ static void check_exact(const double *coef, unsigned mask, double tau0, uint64_t
 }
 
 /* (a) noiseless curves recover every coefficient. */
-static void test_exact_masks(void **state)
+static void test_fit_exact_masks(void **state)
 {
     (void)state;
     const unsigned masks[] = {BIT(N), BIT(N) | BIT(K), BIT(N) | BIT(K) | BIT(R),
@@ -89,7 +89,7 @@ static void test_exact_masks(void **state)
 
 /* (b1) tau0 = 1 ms, tau to 1.07e6 s: each term dominates somewhere though the
  * coefficients span 1e-12..2e-8 and the basis 18 decades. */
-static void test_exact_wide_dominant(void **state)
+static void test_fit_exact_wide_dominant(void **state)
 {
     (void)state;
     const double tau0 = 1e-3;
@@ -105,7 +105,7 @@ static void test_exact_wide_dominant(void **state)
 
 /* (b2) B = 1e-12 and R = 1e-18 are buried (share < 1e-9): only N, Q, K are identifiable;
  * the buried ones must come out finite and >= 0 and must not spoil the others. */
-static void test_exact_wide_buried(void **state)
+static void test_fit_exact_wide_buried(void **state)
 {
     (void)state;
     const double tau0 = 1e-3;
@@ -130,7 +130,7 @@ static void test_exact_wide_buried(void **state)
 }
 
 /* (c) R in the mask, not in the data: R ~ 0 at the scale where it would show. */
-static void test_absent_term(void **state)
+static void test_fit_absent_term(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -150,7 +150,7 @@ static void test_absent_term(void **state)
 /* (d) data = N,K model minus a constant: the unconstrained solution has B^2 < 0 (the data
  * are exactly N^2/tau + K^2 basis_K + x_B basis_B with x_B = -d / basis_B), so the NNLS
  * must clamp B to exactly 0 and keep N, K. */
-static void test_negative_clamped(void **state)
+static void test_fit_negative_clamped(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -176,7 +176,7 @@ static void test_negative_clamped(void **state)
  * and must be stepped back out (an unconstrained solve would make them negative, i.e.
  * NaN coefficients). They end at 0 or at rounding level (share of the AVAR <= 1e-10 at
  * every point); the present terms are recovered. */
-static void test_backtrack_exact(void **state)
+static void test_fit_backtrack_exact(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -210,7 +210,7 @@ static void test_backtrack_exact(void **state)
 }
 
 /* (e) AVAR x s -> coefficients x sqrt(s). */
-static void test_scaling(void **state)
+static void test_fit_scaling(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0, scale[] = {1e-20, 1e20};
@@ -232,7 +232,7 @@ static void test_scaling(void **state)
 }
 
 /* (f) argument errors and refusals. */
-static void test_errors(void **state)
+static void test_fit_errors(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -273,7 +273,7 @@ static void assert_same_fit(const struct fit_result *a, const struct fit_result 
 }
 
 /* (f) NaN points and points with no cluster are skipped; m_min cuts the short taus. */
-static void test_skipped_points(void **state)
+static void test_fit_skipped_points(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -306,7 +306,7 @@ static void test_skipped_points(void **state)
 
 /* A point with AVAR exactly 0 (e.g. quantised data below one LSB) is kept, weighted by the
  * model from the second pass; the fit still succeeds and stays finite. */
-static void test_zero_point(void **state)
+static void test_fit_zero_point(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -357,7 +357,7 @@ static double fit_white_once(gsl_rng *rng, double *theta, size_t n, double tau0,
  * relative sd of sqrt(2/EDF) = 0.68 % on AVAR, 0.34 % on N; the fit pools all points, so
  * sd ~ 0.3 %: the 2 % bound is loose (about 6 sd of the sd estimate away) but would
  * catch a wrong weighting or a unit error. */
-static void test_white_statistics(void **state)
+static void test_fit_white_statistics(void **state)
 {
     (void)state;
     const size_t n = 65536, runs = 50;
@@ -405,7 +405,7 @@ static double b_curve(uint64_t m)
  * its excess there, +22.6 %, is 0.8 x N's AVAR): a noiseless curve N^2/tau + B^2 b(m),
  * b from the generator's AVAR computed here, gives back N and B exactly, with and without
  * K and Q in the mask. On the asymptotic basis N comes out 1.38 x too high, B 0.984 x. */
-static void test_b_excess_exact(void **state)
+static void test_fit_b_excess_exact(void **state)
 {
     (void)state;
     const double tau0 = 0.02, nc = 0.01, bc = 0.2;
@@ -436,7 +436,7 @@ static void test_b_excess_exact(void **state)
  * (the generator's +-3 % ripple beyond m = 4 is not modelled: measured over 1000 seeds
  * N +0.24 % +- 0.17 %, B -0.10 % +- 0.03 %; sd 5.2 % and 1.0 %). The asymptotic basis
  * gave N +38 % and B -1.7 % here (40 seeds: +38.6 %, -2.0 %). */
-static void test_b_excess_statistics(void **state)
+static void test_fit_b_excess_statistics(void **state)
 {
     (void)state;
     const size_t n = 32768, runs = 40;
@@ -494,7 +494,7 @@ static size_t make_curve_sh(const double *coef, unsigned mask, const struct term
  * sigma and A; golden section stops at 1e-6 in ln Tc, so Tc to ~1e-6 and the linear
  * coefficients to the same order. A fixed Tc gives the same fit; Tc outside the tau range
  * is flagged. */
-static void test_gm_vib_exact(void **state)
+static void test_fit_gm_vib_exact(void **state)
 {
     (void)state;
     const double tau0 = 0.01,
@@ -544,7 +544,7 @@ static void test_gm_vib_exact(void **state)
  * the fit is unbiased to within what S records can tell; and each single estimate is
  * within 5 sd of the truth (no outlier fit).
  */
-static void test_gm_vib_seeded(void **state)
+static void test_fit_gm_vib_seeded(void **state)
 {
     (void)state;
     enum { S = 16 };
@@ -601,21 +601,21 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_gm_vib_exact),
-        cmocka_unit_test(test_gm_vib_seeded),
-        cmocka_unit_test(test_exact_masks),
-        cmocka_unit_test(test_exact_wide_dominant),
-        cmocka_unit_test(test_exact_wide_buried),
-        cmocka_unit_test(test_absent_term),
-        cmocka_unit_test(test_negative_clamped),
-        cmocka_unit_test(test_backtrack_exact),
-        cmocka_unit_test(test_scaling),
-        cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_skipped_points),
-        cmocka_unit_test(test_zero_point),
-        cmocka_unit_test(test_white_statistics),
-        cmocka_unit_test(test_b_excess_exact),
-        cmocka_unit_test(test_b_excess_statistics),
+        cmocka_unit_test(test_fit_gm_vib_exact),
+        cmocka_unit_test(test_fit_gm_vib_seeded),
+        cmocka_unit_test(test_fit_exact_masks),
+        cmocka_unit_test(test_fit_exact_wide_dominant),
+        cmocka_unit_test(test_fit_exact_wide_buried),
+        cmocka_unit_test(test_fit_absent_term),
+        cmocka_unit_test(test_fit_negative_clamped),
+        cmocka_unit_test(test_fit_backtrack_exact),
+        cmocka_unit_test(test_fit_scaling),
+        cmocka_unit_test(test_fit_errors),
+        cmocka_unit_test(test_fit_skipped_points),
+        cmocka_unit_test(test_fit_zero_point),
+        cmocka_unit_test(test_fit_white_statistics),
+        cmocka_unit_test(test_fit_b_excess_exact),
+        cmocka_unit_test(test_fit_b_excess_statistics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

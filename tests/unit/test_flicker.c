@@ -84,7 +84,7 @@ static double exact_avar(size_t n, size_t m)
 /* ---- the filter ------------------------------------------------------------------------ */
 
 /* h_k = C(2k, k) / 4^k exactly (dyadic, 53 bits hold C(2k, k) for k <= 26). */
-static void test_coefs_exact(void **state)
+static void test_flicker_coefs_exact(void **state)
 {
     enum { K = 26 };
     double h[K + 1];
@@ -108,7 +108,7 @@ static void test_coefs_exact(void **state)
  * fractional integral) and in later blocks (the filter truncated at L taps). The FFT's
  * rounding error is ~1e-16 log2(2P) of the output scale; 1e-12 of sum |h_j| is ample.
  */
-static void test_matches_direct_convolution(void **state)
+static void test_flicker_matches_direct_convolution(void **state)
 {
     const size_t L = 1000, n = 3500; /* P = 1024: four blocks */
     const double sigma = 0.37;
@@ -135,7 +135,7 @@ static void test_matches_direct_convolution(void **state)
     free(y);
 }
 
-static void test_split_invariance(void **state)
+static void test_flicker_split_invariance(void **state)
 {
     const size_t n = 20011, chunk[] = {1, 2, 3, 0, 5, 7, 11, 13, 97, 1000, 4999, 8191};
     double *whole = generate(1.0, 5000, 7, n), *parts = malloc(n * sizeof *parts);
@@ -168,7 +168,7 @@ static void test_split_invariance(void **state)
  * the stationary 2/pi (ratio 1/ln2, +44.3 %), m = 2..5 read high by 15.4, 8.0, 5.0, 3.4 %,
  * then within 3 % up to n/4 (the zero start costs -1.85 % there). Checked at n = 2^17.
  */
-static void test_exact_avar_flat(void **state)
+static void test_flicker_exact_avar_flat(void **state)
 {
     const size_t n = (size_t)1 << 17;
     const double flat = 2.0 * log(2.0) / M_PI;
@@ -187,7 +187,7 @@ static void test_exact_avar_flat(void **state)
  * (the estimator bound only), and against (0.664 B)^2 within 3 % + the bound for
  * 6 <= m <= n/128; m = 1 reads above +10 % (it is +44 %).
  */
-static void test_avar_statistics(void **state)
+static void test_flicker_avar_statistics(void **state)
 {
     enum { SEEDS = 16, NM = 11 };
     const size_t n = (size_t)1 << 17, ms[NM] = {1, 2, 4, 6, 8, 16, 64, 128, 256, 512, 1024};
@@ -221,7 +221,7 @@ static void expect_einval(double sigma, uint64_t record, gsl_rng *r)
     assert_int_equal(errno, EINVAL);
 }
 
-static void test_create_rejects_and_cap(void **state)
+static void test_flicker_create_rejects_and_cap(void **state)
 {
     const double bad[] = {0.0, -1.0, NAN, INFINITY};
     gsl_rng *r = rng_seeded(1);
@@ -284,12 +284,12 @@ static void test_flicker_fill_status(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_coefs_exact),
-        cmocka_unit_test(test_matches_direct_convolution),
-        cmocka_unit_test(test_split_invariance),
-        cmocka_unit_test(test_exact_avar_flat),
-        cmocka_unit_test(test_avar_statistics),
-        cmocka_unit_test(test_create_rejects_and_cap),
+        cmocka_unit_test(test_flicker_coefs_exact),
+        cmocka_unit_test(test_flicker_matches_direct_convolution),
+        cmocka_unit_test(test_flicker_split_invariance),
+        cmocka_unit_test(test_flicker_exact_avar_flat),
+        cmocka_unit_test(test_flicker_avar_statistics),
+        cmocka_unit_test(test_flicker_create_rejects_and_cap),
         cmocka_unit_test(test_flicker_fill_status),
     };
 

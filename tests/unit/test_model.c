@@ -62,7 +62,7 @@ static int check_row(char **f, struct csv_map *maps, size_t nmaps)
     return 0;
 }
 
-static void test_closed_form_csv(void **state)
+static void test_model_closed_form_csv(void **state)
 {
     (void)state;
     struct csv_map maps[] = {
@@ -90,14 +90,14 @@ static void test_closed_form_csv(void **state)
         assert_true(maps[k].seen >= 9);
 }
 
-static void test_basis_values(void **state)
+static void test_model_basis_values(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
     /* K at m = 1 is tau0/2, 1.5 x the continuous tau/3 */
     assert_rel(model_basis(TERM_K, 1, tau0), tau0 / 2.0, 1e-15);
     assert_rel(model_basis(TERM_K, 1000, tau0), 2000001.0 * tau0 / 6000.0, 1e-15);
-    /* B: asymptotic from m = 5, the generator's excess below (test_b_small_m) */
+    /* B: asymptotic from m = 5, the generator's excess below (test_model_b_small_m) */
     assert_rel(model_basis(TERM_B, 7, tau0), 2.0 * log(2.0) / M_PI, 1e-15);
     assert_rel(model_basis(TERM_B, 5, tau0), 2.0 * log(2.0) / M_PI, 1e-15);
     assert_rel(model_basis(TERM_B, UINT64_C(1) << 40, tau0), 2.0 * log(2.0) / M_PI, 1e-15);
@@ -128,7 +128,7 @@ static double b_generator_avar(unsigned J, unsigned m)
 
 /* The B basis at m <= 4 is the generator's exact AVAR (large J); from m = 5 it is the
  * asymptote, which the generator follows within its 3 % ripple (noise.h). */
-static void test_b_small_m(void **state)
+static void test_model_b_small_m(void **state)
 {
     (void)state;
     const double flat = 2.0 * log(2.0) / M_PI;
@@ -149,7 +149,7 @@ static void test_b_small_m(void **state)
     }
 }
 
-static void test_basis_bad_args(void **state)
+static void test_model_basis_bad_args(void **state)
 {
     (void)state;
     assert_true(isnan(model_basis(TERM_N, 0, 1.0)));
@@ -182,7 +182,7 @@ static void test_model_avar_sum(void **state)
 }
 
 /* N^2/m = K^2 (2m^2+1)/(6m) at tau0 = 1: m^2 = (6 N^2/K^2 - 1)/2, m* = 173.2 for N/K = 100 */
-static void test_alpha_crossover_nk(void **state)
+static void test_model_alpha_crossover_nk(void **state)
 {
     (void)state;
     const double coef[TERM_COUNT] = {[TERM_N] = 1.0, [TERM_K] = 0.01};
@@ -199,7 +199,7 @@ static void test_alpha_crossover_nk(void **state)
 }
 
 /* Five terms, each dominant on part of the grid: Q, N, B, K, R in order of tau. */
-static void test_alpha_five_terms(void **state)
+static void test_model_alpha_five_terms(void **state)
 {
     (void)state;
     const double tau0 = 1e-3;
@@ -273,7 +273,7 @@ static double gm_oracle(double h, uint64_t m)
 /* The closed form (model.h) and its eps series against the oracle, on both sides of the
  * switch at m eps = 0.1 and from Tc = tau0/2 to 1e7 tau0 (the oracle in long double keeps
  * about 1e-15 here); the CSV's AR(1) rows (Tc = 100 samples, variance 1). */
-static void test_gm_basis_exact(void **state)
+static void test_model_gm_basis_exact(void **state)
 {
     (void)state;
     const double tcs[] = {0.5, 1.0, 3.0, 10.0, 99.0, 1e3, 1e5, 1e7};
@@ -303,7 +303,7 @@ static void test_gm_basis_exact(void **state)
 
 /* The AVAR of the continuous process peaks at tau = 1.893 Tc at sigma = 0.6174 G (allan.md);
  * the discrete one with Tc = 1000 tau0 does too, within the grid step. */
-static void test_gm_peak(void **state)
+static void test_model_gm_peak(void **state)
 {
     (void)state;
     struct term_shape sh = {.gm_tc_s = 1000.0};
@@ -328,7 +328,7 @@ static double vib_oracle(double c, uint64_t m)
     return (double)(s / (2.0L * dm * dm));
 }
 
-static void test_vib_basis_exact(void **state)
+static void test_model_vib_basis_exact(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0, fs[] = {0.01, 1.0, 12.5, 50.0, 127.0};
@@ -360,7 +360,7 @@ static void test_vib_basis_exact(void **state)
 }
 
 /* V through SENS_AVG: the gain is |sum_j h_j e^{-i omega j}| of the triangle h (two boxcars). */
-static void test_vib_filtered_gain(void **state)
+static void test_model_vib_filtered_gain(void **state)
 {
     (void)state;
     const double tau0 = 1.0 / 256.0;
@@ -385,7 +385,7 @@ static void test_vib_filtered_gain(void **state)
 }
 
 /* Without a shape G and V are NaN; model_alpha_sh(): G as RW below Tc, white above; V never. */
-static void test_shaped_alpha_and_bad(void **state)
+static void test_model_shaped_alpha_and_bad(void **state)
 {
     (void)state;
     struct term_shape sh = {.gm_tc_s = 10.0, .vib_hz = 5.0};
@@ -405,7 +405,7 @@ static void test_shaped_alpha_and_bad(void **state)
 
 /* Reads at the internal rate: the read model is the filtered white basis (m >= its
  * minimum), with s = 1; integer r without a filter: white reads, N_read^2 = N^2 r. */
-static void test_decim_consistent_limits(void **state)
+static void test_model_decim_consistent_limits(void **state)
 {
     struct model_decim d;
 
@@ -496,13 +496,13 @@ static void decim_vs_simulation(unsigned fm)
         assert_rel(model_decim_n_gain(&d), 5.12, 1e-14);
 }
 
-static void test_decim_white_vs_simulation_m0(void **state)
+static void test_model_decim_white_vs_simulation_m0(void **state)
 {
     (void)state;
     decim_vs_simulation(0);
 }
 
-static void test_decim_white_vs_simulation_m3(void **state)
+static void test_model_decim_white_vs_simulation_m3(void **state)
 {
     (void)state;
     decim_vs_simulation(3);
@@ -512,22 +512,22 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_closed_form_csv),
-        cmocka_unit_test(test_basis_values),
-        cmocka_unit_test(test_basis_bad_args),
+        cmocka_unit_test(test_model_closed_form_csv),
+        cmocka_unit_test(test_model_basis_values),
+        cmocka_unit_test(test_model_basis_bad_args),
         cmocka_unit_test(test_model_avar_sum),
-        cmocka_unit_test(test_alpha_crossover_nk),
-        cmocka_unit_test(test_alpha_five_terms),
-        cmocka_unit_test(test_b_small_m),
+        cmocka_unit_test(test_model_alpha_crossover_nk),
+        cmocka_unit_test(test_model_alpha_five_terms),
+        cmocka_unit_test(test_model_b_small_m),
         cmocka_unit_test(test_model_filtered_white_exact),
-        cmocka_unit_test(test_gm_basis_exact),
-        cmocka_unit_test(test_gm_peak),
-        cmocka_unit_test(test_vib_basis_exact),
-        cmocka_unit_test(test_vib_filtered_gain),
-        cmocka_unit_test(test_shaped_alpha_and_bad),
-        cmocka_unit_test(test_decim_consistent_limits),
-        cmocka_unit_test(test_decim_white_vs_simulation_m0),
-        cmocka_unit_test(test_decim_white_vs_simulation_m3),
+        cmocka_unit_test(test_model_gm_basis_exact),
+        cmocka_unit_test(test_model_gm_peak),
+        cmocka_unit_test(test_model_vib_basis_exact),
+        cmocka_unit_test(test_model_vib_filtered_gain),
+        cmocka_unit_test(test_model_shaped_alpha_and_bad),
+        cmocka_unit_test(test_model_decim_consistent_limits),
+        cmocka_unit_test(test_model_decim_white_vs_simulation_m0),
+        cmocka_unit_test(test_model_decim_white_vs_simulation_m3),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

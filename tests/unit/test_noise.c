@@ -189,7 +189,7 @@ static int csv_expect(const char *proc, double m, double *want)
     return 0;
 }
 
-static void test_closed_forms_match_data(void **state)
+static void test_noise_closed_forms_match_data(void **state)
 {
     char path[256], line[512], proc[64], par[128];
     double m, tau0, exact, approx, want;
@@ -216,7 +216,7 @@ static void test_closed_forms_match_data(void **state)
 
 /* ---- (a) N: white rate noise --------------------------------------------------------- */
 
-static void test_white_variance_and_avar(void **state)
+static void test_noise_white_variance_and_avar(void **state)
 {
     const size_t n = (size_t)1 << 20;
     const double N = 0.5, tau0 = 0.01, var = N * N / tau0;
@@ -240,7 +240,7 @@ static void test_white_variance_and_avar(void **state)
 
 /* ---- (b) K: rate random walk ---------------------------------------------------------- */
 
-static void test_random_walk_avar(void **state)
+static void test_noise_random_walk_avar(void **state)
 {
     enum { SEEDS = 20 };
     const size_t n = (size_t)1 << 16, ms[] = {1, 2, 4, 8, 16};
@@ -262,7 +262,7 @@ static void test_random_walk_avar(void **state)
 
 /* ---- (c) Q: dithered angle quantization ---------------------------------------------- */
 
-static void test_quantization_avar(void **state)
+static void test_noise_quantization_avar(void **state)
 {
     const size_t n = (size_t)1 << 18, ms[] = {1, 2, 4, 16};
     const double Q = 0.002, tau0 = 0.01;
@@ -278,7 +278,7 @@ static void test_quantization_avar(void **state)
 
 /* ---- (d) R: rate ramp (deterministic) ------------------------------------------------- */
 
-static void test_ramp_exact(void **state)
+static void test_noise_ramp_exact(void **state)
 {
     const size_t n = 2000, ms[] = {1, 2, 10, 100, 500};
     const double R = 0.25, tau0 = 0.01;
@@ -310,7 +310,7 @@ static void test_ramp_exact(void **state)
  * 10 % from m = 2 to 0.68 T_J, T_J = 10^J >= record (checked here for J = 2..6, with
  * T_J equal to the record, the narrowest case).
  */
-static void test_bias_instability_exact_flat(void **state)
+static void test_noise_bias_instability_exact_flat(void **state)
 {
     const double B = 1.0, flat = B * B * 2.0 * log(2.0) / M_PI;
 
@@ -329,7 +329,7 @@ static void test_bias_instability_exact_flat(void **state)
 }
 
 /* Measured AVAR of the B generator, averaged over seeds, against its exact AVAR and (0.664 B)^2. */
-static void test_bias_instability_avar(void **state)
+static void test_noise_bias_instability_avar(void **state)
 {
     enum { SEEDS = 16 };
     const size_t n = (size_t)1 << 17, ms[] = {4, 16, 64, 256, 1024};
@@ -360,7 +360,7 @@ static void test_bias_instability_avar(void **state)
  * variance about 0 of G draws has relative sd sqrt(2/G) (Gaussian; for Q's triangular
  * difference of uniforms it is smaller).
  */
-static void test_first_sample_stationary(void **state)
+static void test_noise_first_sample_stationary(void **state)
 {
     enum { G = 4000 };
     const double tau0 = 0.01, c[3] = {0.02, 0.003, 0.002};
@@ -393,7 +393,7 @@ static void test_first_sample_stationary(void **state)
  * (exact +0.04 %) is flat within 3 % + the bound. Bounds: the flicker-FM EDF (SP 1065),
  * as for the GM sum. The default (b_generator = 0) is the GM sum, bit-identically.
  */
-static void test_bias_kasdin_selected(void **state)
+static void test_noise_bias_kasdin_selected(void **state)
 {
     enum { SEEDS = 16 };
     const size_t n = (size_t)1 << 17, ms[3] = {1, 4, 64};
@@ -442,7 +442,7 @@ static struct noise_params params_gm(double G, double tc, double tau0, uint64_t 
  * far above (white-like). The AR(1) estimate scatters between those two limits, so the
  * bound takes the larger of the random-walk-FM and white-FM 4-sigma bounds (SP 1065).
  */
-static void test_gauss_markov_avar(void **state)
+static void test_noise_gauss_markov_avar(void **state)
 {
     enum { SEEDS = 16 };
     const size_t n = (size_t)1 << 16, ms[] = {1, 4, 32, 128, 512, 2048};
@@ -465,7 +465,7 @@ static void test_gauss_markov_avar(void **state)
 
 /* G starts stationary: across generators the first sample has variance G^2 (sd sqrt(2/S)),
  * and the lag-1 correlation over a long record is phi (sd about 1/sqrt(n)). */
-static void test_gauss_markov_stationary(void **state)
+static void test_noise_gauss_markov_stationary(void **state)
 {
     enum { S = 4000 };
     const double G = 0.02, tau0 = 0.01, tc = 0.05, phi = exp(-tau0 / tc);
@@ -501,7 +501,7 @@ static void test_gauss_markov_stationary(void **state)
  * 2 phi0)) over C clusters, so it is within 1/(C |sin omega|) of the phase-averaged exact
  * basis (model.h), whatever the phase: that is the bound.
  */
-static void test_vibration_exact(void **state)
+static void test_noise_vibration_exact(void **state)
 {
     const size_t n = 25600; /* 100 s at 256 Hz: 1250 periods of 12.5 Hz */
     const double A = 0.2, f = 12.5, tau0 = 1.0 / 256.0, w = 2.0 * M_PI * f * tau0;
@@ -533,7 +533,7 @@ static void test_vibration_exact(void **state)
 
 /* ---- (f) bias, empty scene ------------------------------------------------------------ */
 
-static void test_bias_only_is_constant(void **state)
+static void test_noise_bias_only_is_constant(void **state)
 {
     struct noise_params p = params_one(TERM_N, 1.0, 0.01, 100);
     double *y;
@@ -573,7 +573,7 @@ static struct noise_params params_all(void)
     return p;
 }
 
-static void test_terms_independent(void **state)
+static void test_noise_terms_independent(void **state)
 {
     const size_t n = 5000;
     struct noise_params all = params_all(), one = all, nq = all;
@@ -634,7 +634,7 @@ static void split_invariance(enum noise_b_generator bgen)
     free(parts);
 }
 
-static void test_split_invariance(void **state)
+static void test_noise_split_invariance(void **state)
 {
     (void)state;
     split_invariance(NOISE_B_GM);
@@ -642,7 +642,7 @@ static void test_split_invariance(void **state)
 }
 
 /* Identical realizations for the same (seed, gyro); disjoint ones otherwise. */
-static void test_streams(void **state)
+static void test_noise_streams(void **state)
 {
     const size_t n = 1000;
     struct noise_params p = params_all();
@@ -680,7 +680,7 @@ static void expect_einval(const struct noise_params *p)
     assert_int_equal(errno, EINVAL);
 }
 
-static void test_create_rejects(void **state)
+static void test_noise_create_rejects(void **state)
 {
     const double bad[] = {0.0, -1.0, NAN, INFINITY};
     struct noise_params p;
@@ -728,7 +728,7 @@ static void test_create_rejects(void **state)
     noise_destroy(g);
 }
 
-static void test_empty_mask_zero(void **state)
+static void test_noise_empty_mask_zero(void **state)
 {
     struct noise_params p = params_one(TERM_N, 1.0, 0.01, 0);
     struct noise *g;
@@ -750,24 +750,24 @@ static void test_empty_mask_zero(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_closed_forms_match_data),
-        cmocka_unit_test(test_white_variance_and_avar),
-        cmocka_unit_test(test_random_walk_avar),
-        cmocka_unit_test(test_quantization_avar),
-        cmocka_unit_test(test_ramp_exact),
-        cmocka_unit_test(test_bias_instability_exact_flat),
-        cmocka_unit_test(test_bias_instability_avar),
-        cmocka_unit_test(test_first_sample_stationary),
-        cmocka_unit_test(test_bias_kasdin_selected),
-        cmocka_unit_test(test_gauss_markov_avar),
-        cmocka_unit_test(test_gauss_markov_stationary),
-        cmocka_unit_test(test_vibration_exact),
-        cmocka_unit_test(test_bias_only_is_constant),
-        cmocka_unit_test(test_terms_independent),
-        cmocka_unit_test(test_split_invariance),
-        cmocka_unit_test(test_streams),
-        cmocka_unit_test(test_create_rejects),
-        cmocka_unit_test(test_empty_mask_zero),
+        cmocka_unit_test(test_noise_closed_forms_match_data),
+        cmocka_unit_test(test_noise_white_variance_and_avar),
+        cmocka_unit_test(test_noise_random_walk_avar),
+        cmocka_unit_test(test_noise_quantization_avar),
+        cmocka_unit_test(test_noise_ramp_exact),
+        cmocka_unit_test(test_noise_bias_instability_exact_flat),
+        cmocka_unit_test(test_noise_bias_instability_avar),
+        cmocka_unit_test(test_noise_first_sample_stationary),
+        cmocka_unit_test(test_noise_bias_kasdin_selected),
+        cmocka_unit_test(test_noise_gauss_markov_avar),
+        cmocka_unit_test(test_noise_gauss_markov_stationary),
+        cmocka_unit_test(test_noise_vibration_exact),
+        cmocka_unit_test(test_noise_bias_only_is_constant),
+        cmocka_unit_test(test_noise_terms_independent),
+        cmocka_unit_test(test_noise_split_invariance),
+        cmocka_unit_test(test_noise_streams),
+        cmocka_unit_test(test_noise_create_rejects),
+        cmocka_unit_test(test_noise_empty_mask_zero),
     };
 
     gsl_set_error_handler_off();

@@ -278,14 +278,14 @@ static const struct key_case gyro_cases[] = {
     {1, "temperature_slope", "-3 degC/h", NULL, NULL, NULL, -3.0 / 3600.0},
 };
 
-static void test_scene_scene_rows_below_at_above_bounds(void **state)
+static void test_scene_keys_scene_scene_rows_below_at_above_bounds(void **state)
 {
     (void)state;
     for (size_t i = 0; i < sizeof scene_cases / sizeof scene_cases[0]; i++)
         run_case(i, &scene_cases[i]);
 }
 
-static void test_scene_gyro_rows_below_at_above_bounds(void **state)
+static void test_scene_keys_scene_gyro_rows_below_at_above_bounds(void **state)
 {
     (void)state;
     for (size_t i = 0; i < sizeof gyro_cases / sizeof gyro_cases[0]; i++)
@@ -317,7 +317,7 @@ static const struct key_case term_cases[] = {
      "V = '1 deg/s 0 Hz': both must be > 0 (leave the term out instead)", 0},
 };
 
-static void test_scene_term_rows_at_their_sane_limits(void **state)
+static void test_scene_keys_scene_term_rows_at_their_sane_limits(void **state)
 {
     static struct scene sc;
     char text[512], err[SCENE_ERR_MAX];
@@ -345,7 +345,7 @@ static void test_scene_term_rows_at_their_sane_limits(void **state)
 }
 
 /* The word rows: each word stores its value, a wrong word names the words. */
-static void test_scene_word_rows_store_each_word(void **state)
+static void test_scene_keys_scene_word_rows_store_each_word(void **state)
 {
     static struct scene sc;
     char err[SCENE_ERR_MAX];
@@ -386,7 +386,7 @@ static void test_scene_word_rows_store_each_word(void **state)
 }
 
 /* A key writes its own field and no other: every other field stays at its default. */
-static void test_scene_row_writes_only_its_field(void **state)
+static void test_scene_keys_scene_row_writes_only_its_field(void **state)
 {
     static struct scene base, sc;
     char err[SCENE_ERR_MAX];
@@ -417,11 +417,11 @@ static void test_scene_row_writes_only_its_field(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_scene_scene_rows_below_at_above_bounds),
-        cmocka_unit_test(test_scene_gyro_rows_below_at_above_bounds),
-        cmocka_unit_test(test_scene_term_rows_at_their_sane_limits),
-        cmocka_unit_test(test_scene_word_rows_store_each_word),
-        cmocka_unit_test(test_scene_row_writes_only_its_field),
+        cmocka_unit_test(test_scene_keys_scene_scene_rows_below_at_above_bounds),
+        cmocka_unit_test(test_scene_keys_scene_gyro_rows_below_at_above_bounds),
+        cmocka_unit_test(test_scene_keys_scene_term_rows_at_their_sane_limits),
+        cmocka_unit_test(test_scene_keys_scene_word_rows_store_each_word),
+        cmocka_unit_test(test_scene_keys_scene_row_writes_only_its_field),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

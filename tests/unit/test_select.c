@@ -80,7 +80,7 @@ static double share(const double *coef, enum term t, const struct avar_point *pt
 }
 
 /* Noiseless subsets: exactly the true terms, their coefficients recovered. */
-static void test_noiseless(void **state)
+static void test_select_noiseless(void **state)
 {
     (void)state;
     for (size_t k = 0; k < sizeof subsets / sizeof subsets[0]; k++) {
@@ -132,7 +132,7 @@ static void run_subset(gsl_rng *rng, size_t k, unsigned *hits, unsigned *bad)
  * P(X >= 9 | 80) = 0.005. A first version demanded "never" (it failed on seed 13 of
  * {Q,N,K,R}: B kept with dchi2 = 8.05, genuine 2-sigma scatter): that bound could not hold
  * at any honest false-keep rate. */
-static void test_noisy_rates(void **state)
+static void test_select_noisy_rates(void **state)
 {
     (void)state;
     enum { NSUB = sizeof subsets / sizeof subsets[0] };
@@ -154,7 +154,7 @@ static void test_noisy_rates(void **state)
 }
 
 /* Argument errors; @res may be NULL. */
-static void test_errors(void **state)
+static void test_select_errors(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
@@ -187,9 +187,9 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_noiseless),
-        cmocka_unit_test(test_noisy_rates),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_select_noiseless),
+        cmocka_unit_test(test_select_noisy_rates),
+        cmocka_unit_test(test_select_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

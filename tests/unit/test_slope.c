@@ -42,7 +42,7 @@ static size_t make_curve(const double *coef, unsigned mask, unsigned log2_max,
 
 /* N, B, R, Q alone: their discrete AVARs are exact power laws, so the line is exact and
  * no other term is found (every other target slope is >= 0.5 away). */
-static void test_single_exact(void **state)
+static void test_slope_single_exact(void **state)
 {
     (void)state;
     const enum term ts[] = {TERM_N, TERM_B, TERM_R, TERM_Q};
@@ -63,7 +63,7 @@ static void test_single_exact(void **state)
  * the line at 3 s reads K sqrt(1 + 1/(2 m^2)): 1 + 9.8e-4 for m = 16, 1 + 2.3e-13 for
  * m = 2^20. The tolerance is that correction, 1/(4 m^2) to first order, plus 1e-12 of
  * rounding. */
-static void test_k_discrete(void **state)
+static void test_slope_k_discrete(void **state)
 {
     (void)state;
     const unsigned log2_max[] = {4, 8, 20};
@@ -83,7 +83,7 @@ static void test_k_discrete(void **state)
 
 /* N + K far apart (crossover sqrt(3) N/K = 87 s, grid 3.9 ms..4096 s): N within 1 %
  * (in fact ~1e-9: the m = 1 point is white to 1e-9); K reads high, within a few %. */
-static void test_two_terms(void **state)
+static void test_slope_two_terms(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
@@ -102,7 +102,7 @@ static void test_two_terms(void **state)
 /* Overlapping terms: the line goes through the whole curve, so every estimate reads high
  * on a noiseless curve; B on the N/K crossover reads much higher (its floor is 7 % of the
  * AVAR there). */
-static void test_overlap_reads_high(void **state)
+static void test_slope_overlap_reads_high(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
@@ -121,7 +121,7 @@ static void test_overlap_reads_high(void **state)
 }
 
 /* A slope that does not occur: coefficient 0, not found, return 0. */
-static void test_not_found(void **state)
+static void test_slope_not_found(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
@@ -141,7 +141,7 @@ static void test_not_found(void **state)
 
 /* Unusable points are skipped, the order does not matter, duplicates of a tau are
  * collapsed. */
-static void test_skipped_and_order(void **state)
+static void test_slope_skipped_and_order(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS], odd[MAXPTS + 4];
@@ -161,7 +161,7 @@ static void test_skipped_and_order(void **state)
         assert_true(c[t] == c0[t]);
 }
 
-static void test_errors(void **state)
+static void test_slope_errors(void **state)
 {
     (void)state;
     struct avar_point pts[MAXPTS];
@@ -187,10 +187,10 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_single_exact), cmocka_unit_test(test_k_discrete),
-        cmocka_unit_test(test_two_terms),    cmocka_unit_test(test_overlap_reads_high),
-        cmocka_unit_test(test_not_found),    cmocka_unit_test(test_skipped_and_order),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_slope_single_exact), cmocka_unit_test(test_slope_k_discrete),
+        cmocka_unit_test(test_slope_two_terms),    cmocka_unit_test(test_slope_overlap_reads_high),
+        cmocka_unit_test(test_slope_not_found),    cmocka_unit_test(test_slope_skipped_and_order),
+        cmocka_unit_test(test_slope_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

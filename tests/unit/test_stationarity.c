@@ -115,7 +115,7 @@ static size_t check_curve(const int16_t *c, size_t n, size_t w, double lsb, doub
 }
 
 /* The period-8 pattern 0..7 (mean 3.5 counts), exact mean, segment means and defaults. */
-static void test_mean_exact(void **state)
+static void test_stationarity_mean_exact(void **state)
 {
     (void)state;
     const size_t n = 8000;
@@ -145,7 +145,7 @@ static void test_mean_exact(void **state)
 }
 
 /* AVAR_MISSING is excluded everywhere: a huge value in the same places would change all. */
-static void test_missing_excluded(void **state)
+static void test_stationarity_missing_excluded(void **state)
 {
     (void)state;
     const size_t n = 6000;
@@ -180,7 +180,7 @@ static void test_missing_excluded(void **state)
 }
 
 /* A noise-free ramp of counts, with lost samples: the slope and intercept are exact. */
-static void test_ramp_exact_slope(void **state)
+static void test_stationarity_ramp_exact_slope(void **state)
 {
     (void)state;
     const size_t n = 3000;
@@ -205,7 +205,7 @@ static void test_ramp_exact_slope(void **state)
 }
 
 /* The moving average: every window at n - w + 1 <= 1000, decimated beyond; centre times. */
-static void test_moving_average(void **state)
+static void test_stationarity_moving_average(void **state)
 {
     (void)state;
     const int16_t small[10] = {0, 2, 4, 6, 8, 10, 12, 14, 16, 18};
@@ -235,7 +235,7 @@ static void test_moving_average(void **state)
 }
 
 /* Q_KS against 2 sum (-1)^(k-1) exp(-2 k^2 lambda^2) summed to 200 terms (double). */
-static void test_ks_q_known(void **state)
+static void test_stationarity_ks_q_known(void **state)
 {
     (void)state;
     assert_rel(stationarity_ks_q(0.5), 0.9639452436648751, 1e-12);
@@ -264,7 +264,7 @@ static void test_ks_q_known(void **state)
 }
 
 /* Ties: D is taken after each distinct value ({0,0,1,1} vs {1,1,2,2}: D = 1/2, not 1). */
-static void test_ks_ties(void **state)
+static void test_stationarity_ks_ties(void **state)
 {
     (void)state;
     const int16_t c[8] = {0, 1, 0, 1, 2, 1, 2, 1};
@@ -278,7 +278,7 @@ static void test_ks_ties(void **state)
 }
 
 /* Constant input: exact mean, slope 0, zero-width intervals, no NaN, stationary, D = 0. */
-static void test_constant(void **state)
+static void test_stationarity_constant(void **state)
 {
     (void)state;
     const size_t n = 5000;
@@ -305,7 +305,7 @@ static void test_constant(void **state)
     free(c);
 }
 
-static void test_errors(void **state)
+static void test_stationarity_errors(void **state)
 {
     (void)state;
     int16_t c[64];
@@ -354,7 +354,7 @@ static void test_errors(void **state)
  * number of flagged records of 200 is Binomial(200, 0.01), P(X >= 8) = 1.0e-3, so at most
  * 7 (3.5 %); measured over seeds 1000..1999: 0.5 %.
  */
-static void test_white_false_alarm(void **state)
+static void test_stationarity_white_false_alarm(void **state)
 {
     (void)state;
     const struct gyro g = {.bias = 1.1, .n = N_ARW};
@@ -364,7 +364,7 @@ static void test_white_false_alarm(void **state)
 }
 
 /* A step of half a sigma (0.4 deg/s) at the middle: segment 2 vs 3 flagged, every seed. */
-static void test_step_flagged(void **state)
+static void test_stationarity_step_flagged(void **state)
 {
     (void)state;
     int16_t *c = malloc(NREC * sizeof *c);
@@ -392,7 +392,7 @@ static void test_step_flagged(void **state)
  * the slope interval still covers R (the intervals do not depend on the trend) and
  * excludes 0.
  */
-static void test_ramp_flagged(void **state)
+static void test_stationarity_ramp_flagged(void **state)
 {
     (void)state;
     const struct gyro g = {.bias = 1.1, .ramp = 0.1, .n = N_ARW};
@@ -428,7 +428,7 @@ static void make_filtered(gsl_rng *rng, int16_t *c, size_t n)
  * (15 of these 50 records); with ks_stride = 2^(M+1) = 8 the thinned samples are independent and
  * the rate is nominal again: Binomial(50, 0.01), P(X >= 4) = 1.6e-3, so at most 3.
  */
-static void test_filtered_stride(void **state)
+static void test_stationarity_filtered_stride(void **state)
 {
     (void)state;
     int16_t *c = malloc(NREC * sizeof *c);
@@ -457,7 +457,7 @@ static void test_filtered_stride(void **state)
 }
 
 /* A random walk IS non-stationary in the mean: K = 1 deg/s/sqrt(s) flagged every seed. */
-static void test_walk_flagged(void **state)
+static void test_stationarity_walk_flagged(void **state)
 {
     (void)state;
     const struct gyro g = {.bias = 1.1, .k = 1.0, .n = N_ARW};
@@ -470,7 +470,7 @@ static void test_walk_flagged(void **state)
  * 5.8e-3, so >= 182 / 200. Measured over 1000 seeds: 97.2 % (mean), 97.6 % (slope): the
  * fitted K is never negative, so the method leans conservative on white noise.
  */
-static void test_coverage_white(void **state)
+static void test_stationarity_coverage_white(void **state)
 {
     (void)state;
     const struct gyro g = {.bias = 1.1, .n = N_ARW};
@@ -490,7 +490,7 @@ static void test_coverage_white(void **state)
  * 0.1 % quantile at the measured p = 0.938, P(X <= 175) = 7.0e-4, so >= 176 / 200; the
  * slope is held to the nominal >= 182.
  */
-static void test_coverage_walk(void **state)
+static void test_stationarity_coverage_walk(void **state)
 {
     (void)state;
     const struct gyro g = {.bias = 1.1, .k = 0.1, .n = N_ARW};
@@ -505,14 +505,21 @@ int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_mean_exact),        cmocka_unit_test(test_missing_excluded),
-        cmocka_unit_test(test_ramp_exact_slope),  cmocka_unit_test(test_moving_average),
-        cmocka_unit_test(test_ks_q_known),        cmocka_unit_test(test_ks_ties),
-        cmocka_unit_test(test_constant),          cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_white_false_alarm), cmocka_unit_test(test_step_flagged),
-        cmocka_unit_test(test_ramp_flagged),      cmocka_unit_test(test_filtered_stride),
-        cmocka_unit_test(test_walk_flagged),      cmocka_unit_test(test_coverage_white),
-        cmocka_unit_test(test_coverage_walk),
+        cmocka_unit_test(test_stationarity_mean_exact),
+        cmocka_unit_test(test_stationarity_missing_excluded),
+        cmocka_unit_test(test_stationarity_ramp_exact_slope),
+        cmocka_unit_test(test_stationarity_moving_average),
+        cmocka_unit_test(test_stationarity_ks_q_known),
+        cmocka_unit_test(test_stationarity_ks_ties),
+        cmocka_unit_test(test_stationarity_constant),
+        cmocka_unit_test(test_stationarity_errors),
+        cmocka_unit_test(test_stationarity_white_false_alarm),
+        cmocka_unit_test(test_stationarity_step_flagged),
+        cmocka_unit_test(test_stationarity_ramp_flagged),
+        cmocka_unit_test(test_stationarity_filtered_stride),
+        cmocka_unit_test(test_stationarity_walk_flagged),
+        cmocka_unit_test(test_stationarity_coverage_white),
+        cmocka_unit_test(test_stationarity_coverage_walk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
