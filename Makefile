@@ -3,6 +3,8 @@
 #   make          build bin/gyro-sim, bin/gyro-analyze, bin/gyro-bench (strict warnings)
 #   make demo     install what is missing, build, bring up vcan (native or sandbox), run the quick scene
 #   make test     the same set-up, then unit tests (ASan+UBSan) and the vcan integration tests
+#   make test-build  the set-up and build half of make test: packages, programs, tests, fuzzers
+#   make check-fresh  make demo and make test-build as root in a fresh minimal Debian 12 chroot
 #   make soak     three gyros over vcan for >= 10 min (SOAK_S), nothing lost, peak RSS reported
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
 #   make bench    speed, side by side with references and bounds (docs/benchmarks.md; ~11 min)
@@ -68,7 +70,7 @@ SAN_LIBS  := $(patsubst %,build/san/lib%.a,$(below_bench))
 REL_ALL   := $(call REL_LIBS,bench)
 
 .PHONY: all demo test unit deps format clean check-extremes check-stats fuzz man install \
-        uninstall bench bench-large soak
+        uninstall bench bench-large soak test-build check-fresh
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -124,9 +126,18 @@ demo:
 	./vcan-setup --auto vcan0 -- bin/gyro-bench run config/quick.ini --iface vcan0 --speed 4 \
 		--report build/demo-report.json
 
-test: deps
-	@$(MAKE) --no-print-directory WERROR=1 all $(TESTS)
+# make test = make test-build (every package, program, unit test and fuzz target), then
+# the suite; check-fresh runs the build half on a fresh machine.
+test-build: deps
+	@$(MAKE) --no-print-directory WERROR=1 all $(TESTS) $(FUZZ_BINS)
+
+test: test-build
 	@scripts/run-tests.sh $(TESTS)
+
+# A fresh minimal Debian 12 root (debootstrap minbase + make + git, as root in a chroot)
+# gets HEAD's committed tree and runs make demo and make test-build in it (~N min).
+check-fresh:
+	@scripts/check-fresh.sh
 
 unit: $(TESTS)
 	@scripts/run-tests.sh --unit-only $(TESTS)
@@ -208,6 +219,7 @@ FUZZ_FLAGS := -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined \
               -fno-sanitize-recover=undefined -std=c11 -D_GNU_SOURCE -DGB_VERSION='"$(VERSION)"' \
               $(PKG_CFLAGS)
 FUZZ_OBJ := $(patsubst %.c,build/fuzz/obj/%.o,$(LIB_SRC))
+FUZZ_BINS := $(patsubst %,build/fuzz/fuzz_%,$(FUZZ_TARGETS))
 .SECONDARY: $(FUZZ_OBJ) $(TESTS:=.o) $(TEST_HELP_OBJ)
 
 build/fuzz/obj/%.o: %.c | $(VIEWS)
@@ -217,7 +229,7 @@ build/fuzz/obj/%.o: %.c | $(VIEWS)
 build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ) | $(VIEWS)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ibuild/inc/tests -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) $(LDLIBS_ALL)
 
-fuzz: $(patsubst %,build/fuzz/fuzz_%,$(FUZZ_TARGETS))
+fuzz: $(FUZZ_BINS)
 	@scripts/fuzz.sh $(FUZZ_TIME) $(FUZZ_TARGETS)
 # Benchmarks (docs/benchmarks.md): release flags, no sanitizers; the vcan part runs in vcan-setup.
 build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c $(REL_ALL) | $(VIEWS)

@@ -6,6 +6,7 @@
 #   scripts/deps.sh test    demo + cmocka, can-utils, python3 (with python3-can and
 #                           python3-canmatrix: the DBC tests), xmllint, gnuplot, clang
 #                           (integration tests, JUnit validation, plots, libFuzzer)
+#   scripts/deps.sh fresh   debootstrap (make check-fresh: a fresh Debian 12 root)
 #
 # As root, missing packages are installed with apt-get (after one 'apt-get update').
 # Otherwise the exact apt-get line is printed and the script exits 1.
@@ -19,7 +20,8 @@ case "${1:-test}" in
 build) want=$build_pkgs ;;
 demo) want=$demo_pkgs ;;
 test) want=$test_pkgs ;;
-*) echo "usage: $0 build|demo|test" >&2; exit 2 ;;
+fresh) want=debootstrap ;;
+*) echo "usage: $0 build|demo|test|fresh" >&2; exit 2 ;;
 esac
 
 missing=""
