@@ -4,8 +4,10 @@
 #   scripts/deps.sh build   compiler, pkg-config and the libraries
 #   scripts/deps.sh demo    build + what vcan-setup needs (iproute2, kmod, user-mode-linux)
 #   scripts/deps.sh test    demo + cmocka, can-utils, python3 (with python3-can and
-#                           python3-canmatrix: the DBC tests), xmllint, gnuplot, clang
-#                           (integration tests, JUnit validation, plots, libFuzzer)
+#                           python3-canmatrix: the DBC tests), xmllint, gnuplot, clang and
+#                           libclang-rt-dev (libFuzzer's and ASan's runtimes, which clang
+#                           pulls in only as a Recommends), help2man (integration tests,
+#                           JUnit validation, plots, fuzzing, man pages)
 #   scripts/deps.sh fresh   debootstrap (make check-fresh: a fresh Debian 12 root)
 #
 # As root, missing packages are installed with apt-get (after one 'apt-get update').
@@ -14,7 +16,7 @@ set -eu
 
 build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
-test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 python3-can python3-canmatrix libxml2-utils gnuplot-nox clang help2man"
+test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 python3-can python3-canmatrix libxml2-utils gnuplot-nox clang libclang-rt-dev help2man"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;
