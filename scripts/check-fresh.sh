@@ -121,9 +121,12 @@ bootstrap() {
   cp /etc/resolv.conf "$root/etc/resolv.conf"
 }
 
-in_root() { # the command as root on a fresh machine: a login's environment, nothing else
+# The command as root on a fresh machine: a login's environment, nothing else, but make
+# on every core (MAKEFLAGS=-jN, FRESH_JOBS; what gets installed and built is the same).
+in_root() {
   chroot "$root" /usr/bin/env -i HOME=/root USER=root LOGNAME=root TERM=dumb \
-    PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin "$@"
+    PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+    MAKEFLAGS="-j${FRESH_JOBS:-$(nproc)}" "$@"
 }
 
 add_make_git() {
