@@ -57,6 +57,7 @@ tarball=$cache/minbase-$suite-$arch.tgz
 
 # Mount points under $root, in mount order; cleanup unmounts them in reverse.
 mounted=()
+step_pid=
 mnt() { # mnt TARGET MOUNT-ARGS...
   local t=$1
   shift
@@ -72,10 +73,16 @@ cleanup() {
   local st=$? p i left
   set +e
   trap - EXIT INT TERM
-  for p in /proc/[0-9]*; do
-    if [ "$(readlink "$p/root" 2>/dev/null)" = "$root" ]; then
-      kill -KILL "${p#/proc/}" 2>/dev/null
-    fi
+  [ -n "$step_pid" ] && kill -KILL -- "-$step_pid" 2>/dev/null
+  for i in 1 2 3 4 5 6 7 8 9 10; do # until nothing runs in the root (at most ~5 s)
+    left=
+    for p in /proc/[0-9]*; do
+      if [ "$(readlink "$p/root" 2>/dev/null)" = "$root" ]; then
+        kill -KILL "${p#/proc/}" 2>/dev/null && left=1
+      fi
+    done
+    [ -z "$left" ] && break
+    sleep 0.5
   done
   for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do
     umount "${mounted[$i]}" 2>/dev/null || umount -l "${mounted[$i]}" || st=1
@@ -94,11 +101,18 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 
 # step NAME LOG COMMAND...: run COMMAND with its output in LOG; one line with the time.
+# COMMAND runs as a background job in its own process group (set -m) that the script waits
+# for: a signal interrupts the wait at once and cleanup kills the group.
+set -m
+step_pid=
 step() {
   local name=$1 log=$2 t0 st=0
   shift 2
   t0=$(date +%s)
-  "$@" >"$log" 2>&1 || st=$?
+  "$@" >"$log" 2>&1 </dev/null &
+  step_pid=$!
+  wait "$step_pid" || st=$?
+  step_pid=
   if [ "$st" -ne 0 ]; then
     say "$name: FAILED (exit $st) after $(($(date +%s) - t0)) s; the end of $log:"
     tail -n 40 "$log" | sed 's/^/  | /'
