@@ -135,7 +135,8 @@ test: test-build
 	@scripts/run-tests.sh $(TESTS)
 
 # A fresh minimal Debian 12 root (debootstrap minbase + make + git, as root in a chroot)
-# gets HEAD's committed tree and runs make demo and make test-build in it (~N min).
+# gets HEAD's committed tree and runs make demo and make test-build in it (about 3 min;
+# 6 min the first time, when the minbase tarball and the .debs get cached).
 check-fresh:
 	@scripts/check-fresh.sh
 
