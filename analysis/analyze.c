@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
 #include "analysis/model.h"
@@ -59,19 +61,25 @@ static double record_mean(const struct analyze_record *r, uint64_t *used)
     return r->counts ? (double)sum / (double)*used * r->lsb : (double)(fsum / (long double)*used);
 }
 
+/* Pinned down by its own interval: lo > 0 and hi / lo within the ratio. */
+static bool narrow(const struct analyze_term *t)
+{
+    return t->lo > 0.0 && t->hi / t->lo <= ANALYZE_UNIDENTIFIABLE_RATIO;
+}
+
 static enum verdict term_verdict(const struct analyze_term *t)
 {
     if (!t->has_injected)
         return VERDICT_NONE;
-    if (!(t->lo > 0.0) || !(t->hi / t->lo <= ANALYZE_UNIDENTIFIABLE_RATIO))
+    if (!narrow(t) || t->tradeoff)
         return VERDICT_UNIDENTIFIABLE;
-    return t->effective >= t->lo && t->effective <= t->hi ? VERDICT_PASS : VERDICT_FAIL;
+    return t->effective >= t->vlo && t->effective <= t->vhi ? VERDICT_PASS : VERDICT_FAIL;
 }
 
 /* The record length (s) at which ln(hi/lo) would shrink to ln(ratio), as 1/sqrt(T). */
 static double record_needed(const struct analyze_term *t, const struct analyze_record *r)
 {
-    if (t->verdict != VERDICT_UNIDENTIFIABLE || !(t->lo > 0.0) || !isfinite(t->hi))
+    if (t->verdict != VERDICT_UNIDENTIFIABLE || t->tradeoff || !(t->lo > 0.0) || !isfinite(t->hi))
         return NAN;
     double w = log(t->hi / t->lo) / log(ANALYZE_UNIDENTIFIABLE_RATIO);
     return (double)r->n * r->tau0 * w * w;
@@ -244,9 +252,15 @@ static void curve_bars(const struct analyze_record *r, const struct analyze_opti
     }
 }
 
+/* The verdict's level: confidence^(1/m) (Sidak), m the terms the run judges. */
+static double verdict_level(const struct analyze_options *opt)
+{
+    return opt->family_m > 1 ? pow(opt->confidence, 1.0 / (double)opt->family_m) : opt->confidence;
+}
+
 static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
                      const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     double lo[TERM_COUNT], double hi[TERM_COUNT], double tc_ci[2])
+                     struct bootstrap_out *bo)
 {
     struct bootstrap_setup bs = {
         .pattern = r->counts,
@@ -263,10 +277,81 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .method = opt->fit == ANALYZE_FIT_SLOPE ? BOOTSTRAP_SLOPE : BOOTSTRAP_NNLS,
         .reps = opt->bootstrap,
         .confidence = opt->confidence,
+        .verdict_confidence = res->verdict_level,
         .seed = opt->seed,
         .gm_tc_s = res->fit.gm_tc_s,
     };
-    return bootstrap_intervals_tc(&bs, res->fit.coef, lo, hi, &tc_ci[0], &tc_ci[1]);
+    return bootstrap_run(&bs, res->fit.coef, bo);
+}
+
+/* The terms' estimates and intervals from the bootstrap. */
+static void fill_terms(struct analyze_result *res, const struct bootstrap_out *bo)
+{
+    for (int t = 0; t < TERM_COUNT; t++) {
+        if (!(res->mask & TERM_BIT(t)))
+            continue;
+        res->term[t] = (struct analyze_term){.present = true,
+                                             .estimate = res->fit.coef[t],
+                                             .lo = bo->lo[t],
+                                             .hi = bo->hi[t],
+                                             .vlo = bo->vlo[t],
+                                             .vhi = bo->vhi[t],
+                                             .corr_with = -1};
+    }
+    if (res->mask & TERM_BIT(TERM_G))
+        res->gm_tc = (struct analyze_term){.present = true,
+                                           .estimate = res->fit.gm_tc_s,
+                                           .lo = bo->tc_lo,
+                                           .hi = bo->tc_hi,
+                                           .vlo = bo->tc_vlo,
+                                           .vhi = bo->tc_vhi,
+                                           .corr_with = -1};
+}
+
+/* Not pinned down: its own interval is not narrow(), or it trades off itself. */
+static bool unpinned(const struct analyze_term *t)
+{
+    return !narrow(t) || t->tradeoff;
+}
+
+/*
+ * The K/B/R trade-off (analyze.h). K, B and R share the long-tau end of the curve, its
+ * fewest and noisiest points. A partner the record cannot pin down (unpinned()) was
+ * simulated by the bootstrap at its point estimate only, a value the record does not
+ * fix; a term whose replicas move with that partner has an interval conditional on
+ * it. "Move with": |r| >= ANALYZE_TRADEOFF_CORR = 0.3 (Cohen's medium effect: about a
+ * tenth of the term's replica variance goes with the partner), and r significant at
+ * ANALYZE_AUTO_ALPHA among the replicas (Fisher z: |r| >= tanh(z_{1-a/2} / sqrt(B - 3)),
+ * 0.18 for 200 replicas, the binding limit below ~77). A term found trading off no
+ * longer pins its own partners down: repeated until nothing changes (at most 3 terms).
+ * Measured on seed-imu: docs/analysis.md.
+ */
+static void find_tradeoffs(struct analyze_result *res, const struct bootstrap_out *bo)
+{
+    const unsigned trading = res->mask & (TERM_BIT(TERM_K) | TERM_BIT(TERM_B) | TERM_BIT(TERM_R));
+    double n3 = bo->replicas > 4 ? (double)bo->replicas - 3.0 : 1.0;
+    double limit = tanh(gsl_cdf_ugaussian_Pinv(1.0 - ANALYZE_AUTO_ALPHA / 2.0) / sqrt(n3));
+    bool changed = true;
+
+    limit = limit > ANALYZE_TRADEOFF_CORR ? limit : ANALYZE_TRADEOFF_CORR;
+    while (changed) {
+        changed = false;
+        for (int t = 0; t < TERM_COUNT; t++) {
+            struct analyze_term *at = &res->term[t];
+            if (!(trading & TERM_BIT(t)) || unpinned(at))
+                continue; /* not pinned down itself: unidentifiable already */
+            for (int u = 0; u < TERM_COUNT; u++) {
+                double r = bo->corr[t][u];
+                if (u == t || !(trading & TERM_BIT(u)) || !unpinned(&res->term[u]))
+                    continue;
+                if (fabs(r) >= limit && fabs(r) > fabs(at->corr)) {
+                    at->corr = r;
+                    at->corr_with = u;
+                    at->tradeoff = changed = true;
+                }
+            }
+        }
+    }
 }
 
 /* The stationarity findings of a counts record (the KS test thinned past the filter). */
@@ -292,7 +377,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
                    const double *injected, struct analyze_result *res)
 {
     uint64_t m[ANALYZE_MAX_POINTS];
-    double lo[TERM_COUNT] = {0}, hi[TERM_COUNT] = {0}, tc_ci[2] = {0};
+    struct bootstrap_out bo;
     struct fit_options fo;
     uint64_t used;
     int err;
@@ -301,6 +386,8 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         return -EINVAL;
     memset(res, 0, sizeof *res);
     res->samples = r->n;
+    res->family_m = opt->family_m > 1 ? opt->family_m : 1;
+    res->verdict_level = verdict_level(opt);
     res->mean_dps = record_mean(r, &used);
     res->missing = r->n - used;
     if (used < 16)
@@ -315,18 +402,11 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     if (err)
         return err;
     curve_bars(r, opt, res);
-    err = intervals(r, opt, &fo, m, res, lo, hi, tc_ci);
+    err = intervals(r, opt, &fo, m, res, &bo);
     if (err)
         return err;
-    for (int t = 0; t < TERM_COUNT; t++) {
-        if (!(res->mask & TERM_BIT(t)))
-            continue;
-        res->term[t] = (struct analyze_term){
-            .present = true, .estimate = res->fit.coef[t], .lo = lo[t], .hi = hi[t]};
-    }
-    if (res->mask & TERM_BIT(TERM_G))
-        res->gm_tc = (struct analyze_term){
-            .present = true, .estimate = res->fit.gm_tc_s, .lo = tc_ci[0], .hi = tc_ci[1]};
+    fill_terms(res, &bo);
+    find_tradeoffs(res, &bo);
     res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
     judge(res, injected, r, res->mask);
     judge_tc(res, opt, injected, r);

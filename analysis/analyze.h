@@ -20,19 +20,29 @@
  * left out with a filter. K, B, R keep their injected values (model.h says why); Q
  * aliases into white at the read rate and is not separable from N there.
  *
- * Verdict per term (an interval at the chosen confidence, default 95 %):
+ * Verdict per term. The interval [lo, hi] at the chosen confidence (default 95 %) is the
+ * estimate's; the verdict is family-wise (Sidak): each of the m terms the run judges
+ * (analyze_options.family_m, every gyro's) is judged on its interval [vlo, vhi] at
+ * confidence^(1/m), from the same bootstrap replicas, so that a correct record fails
+ * with probability at most 1 - confidence when the terms are independent.
  *   unidentifiable  hi / lo > ANALYZE_UNIDENTIFIABLE_RATIO (the record cannot pin the
  *                   term down to within a factor of 10); record_needed_s says how long
- *                   a record would
- *   pass            the effective truth lies in [lo, hi]
+ *                   a record would; or the term trades off with another (below)
+ *   pass            the effective truth lies in [vlo, vhi]
  *   fail            otherwise
- * G has two verdicts, one for sigma and one for its correlation time Tc (analyze_result.
- * gm_tc, in s, interval from the same bootstrap with Tc re-estimated in every replica);
- * both are unidentifiable when the fitted Tc lies outside the tau range of the fitted
- * points (fit.h: only G^2/Tc or G^2 Tc shows there). V's verdict is on its peak amplitude;
- * its frequency is known, not estimated.
- * The gyro's verdict is pass when every term (and Tc) passes, fail when any fails, else
- * unidentifiable. Without injected values (a real sensor) there is no verdict.
+ * K/B/R trade-off: K, B and R share the long-tau end of the curve. When one of them is
+ * not pinned down by its own interval (lo = 0, hi = inf or hi / lo over the ratio) and
+ * another's bootstrap replicas correlate with it (|r| >= ANALYZE_TRADEOFF_CORR and
+ * significant at ANALYZE_AUTO_ALPHA; analyze_term.corr, .corr_with), the other's
+ * interval holds only at the partner's point estimate, which the record does not fix:
+ * that term (when narrow itself) is unidentifiable too (analyze_term.tradeoff), [vlo, vhi] its
+ * bound, and its record_needed_s NaN (the rule of thumb does not hold for a trade-off). G has two
+ * verdicts, one for sigma and one for its correlation time Tc (analyze_result. gm_tc, in s,
+ * interval from the same bootstrap with Tc re-estimated in every replica); both are unidentifiable
+ * when the fitted Tc lies outside the tau range of the fitted points (fit.h: only G^2/Tc or G^2 Tc
+ * shows there). V's verdict is on its peak amplitude; its frequency is known, not estimated. The
+ * gyro's verdict is pass when every term (and Tc) passes, fail when any fails, else unidentifiable.
+ * Without injected values (a real sensor) there is no verdict.
  */
 #ifndef GB_ANALYZE_H
 #define GB_ANALYZE_H
@@ -48,8 +58,10 @@
 
 #define ANALYZE_MAX_POINTS           128
 #define ANALYZE_UNIDENTIFIABLE_RATIO 10.0
-#define ANALYZE_CURVE_CONFIDENCE     0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
-#define ANALYZE_AUTO_ALPHA           0.01     /* significance level of --fit auto's term test */
+/* |replica correlation| from which a term trades off with a partner (analyze.c: why 0.3) */
+#define ANALYZE_TRADEOFF_CORR    0.3
+#define ANALYZE_CURVE_CONFIDENCE 0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
+#define ANALYZE_AUTO_ALPHA       0.01     /* significance level of --fit auto's term test */
 
 enum verdict {
     VERDICT_NONE = 0, /* nothing to compare with */
@@ -89,6 +101,8 @@ struct analyze_options {
     size_t ntaus;
     enum avar_estimator est;
     double confidence;       /* of the coefficient intervals, e.g. 0.95 */
+    unsigned family_m;       /* terms the run judges (every gyro's): the verdict's level is
+                                confidence^(1/family_m); 0 or 1: confidence */
     unsigned bootstrap;      /* replicas, >= 20 */
     uint64_t seed;           /* of the bootstrap */
     unsigned filter_m;       /* device SENS_AVG M of the record */
@@ -107,7 +121,12 @@ struct analyze_term {
     bool present;
     bool has_injected;
     double injected, effective; /* terms.h units */
-    double estimate, lo, hi;
+    double estimate, lo, hi;    /* the estimate's interval, at analyze_options.confidence */
+    double vlo, vhi;            /* the verdict's (family-wise) interval, analyze_result.
+                                   verdict_level */
+    bool tradeoff;              /* K/B/R trading with an unpinned partner (above) */
+    double corr;                /* then the replicas' correlation with it, else 0 */
+    int corr_with;              /* and the partner (enum term), else -1 */
     enum verdict verdict;
     double record_needed_s; /* unidentifiable terms: the record length that would bring
                                hi/lo to the ratio, assuming the log-width of the interval
@@ -132,6 +151,8 @@ struct analyze_result {
     uint64_t samples, missing;
     double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
+    unsigned family_m;     /* as analyze_options.family_m, at least 1 */
+    double verdict_level;  /* confidence^(1 / family_m): the level of vlo, vhi */
     double n_gain;         /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
     bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;

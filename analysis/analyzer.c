@@ -59,6 +59,28 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
     };
 }
 
+/* The terms a scene gyro's verdict judges: its terms (injected values; under --fit auto
+ * the candidates, of which the selection may judge fewer) and G's Tc when given. */
+static unsigned gyro_family(const struct scene_gyro *g)
+{
+    unsigned m = 0;
+    for (int t = 0; g && t < TERM_COUNT; t++)
+        m += (g->terms & TERM_BIT(t)) != 0;
+    return m + (g && (g->terms & TERM_BIT(TERM_G)) && g->shape.gm_tc_s > 0.0);
+}
+
+/* The run's family (analyze.h): every scene gyro's judged terms (an upper bound under
+ * --fit auto: the rule is then conservative), and the level each is judged at. */
+static void family_of(const struct scene *sc, const struct scene_gyro *only, double confidence,
+                      struct report *rep)
+{
+    unsigned m = only ? gyro_family(only) : 0;
+    for (size_t i = 0; !only && sc && i < sc->ngyros; i++)
+        m += gyro_family(&sc->gyro[i]);
+    rep->family_m = m;
+    rep->family_level = m > 1 ? pow(confidence, 1.0 / (double)m) : confidence;
+}
+
 /* The internal sample of record entry @k: K(k) for a record of host reads, else k. */
 static uint64_t record_sample(const struct scene *sc, uint64_t k)
 {
@@ -117,10 +139,13 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
 
 static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
                      const struct analyzer_options *opt, struct analyzer_results *res,
-                     struct report_gyro *rg)
+                     struct report *rep)
 {
     const struct scene_gyro *g = &sc->gyro[i];
+    struct report_gyro *rg = &rep->g[i];
     struct analyze_options ao = options_for(opt, sc, g, (unsigned)i);
+
+    ao.family_m = rep->family_m;
 
     rg->name = g->name;
     rg->sg = sg;
@@ -185,6 +210,8 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
     struct report_gyro *rg = &rep->g[0];
 
     report_head(rep, sc && g ? sc->name : "(none)", opt);
+    family_of(sc, g, opt->confidence, rep);
+    ao.family_m = rep->family_m;
     rep->fit = fit_name(ao.fit);
     rep->ngyros = 1;
     rg->name = g ? g->name : name;
@@ -209,8 +236,9 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     report_head(rep, sc->name, opt);
     rep->st = st;
     rep->ngyros = sc->ngyros;
+    family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {
-        run_gyro(sc, i, &st->g[i], opt, res, &rep->g[i]);
+        run_gyro(sc, i, &st->g[i], opt, res, rep);
         if (!rep->g[i].ar)
             rep->failed = 1;
     }

@@ -4,10 +4,12 @@
 #include "analysis/bootstrap.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_sort.h>
 
 #include "sim/adis.h"
@@ -204,21 +206,103 @@ static double quantile(double *v, size_t n, double p)
     return v[i - 1] + (h - (double)i) * (v[i] - v[i - 1]);
 }
 
-static void term_interval(double c_hat, double *samples, size_t n, double conf, double *lo,
-                          double *hi)
+/*
+ * The p quantile of @n replica values (sorted) where the replicas are too few for it:
+ * (n + 1) p < 1 below the smallest or (n + 1) p > n above the largest (a family-wise
+ * verdict level, analyze.h: 99.66 % two-sided needs 585 replicas). The extreme order
+ * statistic is extended by a normal tail on the log scale (the interval's own scale):
+ * ln q_p = ln v_(1) + s (z_p - z_{1/(n+1)}), and mirrored at the top, s the standard
+ * deviation of ln v over the positive values. Continuous with quantile() at the edge;
+ * 0 when the edge value is not positive (the interval stays open).
+ */
+static double quantile_tail(const double *v, size_t n, double p)
+{
+    bool low = (double)(n + 1) * p < 1.0;
+    double edge = low ? v[0] : v[n - 1], sum = 0.0, sum2 = 0.0;
+    size_t k = 0;
+
+    if (!(edge > 0.0))
+        return edge;
+    for (size_t i = 0; i < n; i++) {
+        if (v[i] > 0.0) {
+            double l = log(v[i]);
+            sum += l;
+            sum2 += l * l;
+            k++;
+        }
+    }
+    double var = k > 1 ? (sum2 - sum * sum / (double)k) / (double)(k - 1) : 0.0;
+    double z_edge =
+        gsl_cdf_ugaussian_Pinv(low ? 1.0 / (double)(n + 1) : (double)n / (double)(n + 1));
+    return exp(log(edge) + sqrt(var > 0.0 ? var : 0.0) * (gsl_cdf_ugaussian_Pinv(p) - z_edge));
+}
+
+/* quantile(), extended beyond the replicas by quantile_tail() (@v sorted on return). */
+static double quantile_ext(double *v, size_t n, double p)
+{
+    double q = quantile(v, n, p), h = (double)(n + 1) * p;
+    return h < 1.0 || h > (double)n ? quantile_tail(v, n, p) : q;
+}
+
+/* @extend: quantiles beyond the replicas' reach by quantile_tail() (the verdict
+ * interval), else the extreme replica (the estimate's interval, as it always was). */
+static void term_interval(double c_hat, double *samples, size_t n, double conf, bool extend,
+                          double *lo, double *hi)
 {
     double a = (1.0 - conf) / 2.0;
+    double (*q)(double *, size_t, double) = extend ? quantile_ext : quantile;
 
     if (!(c_hat > 0.0)) {
         *lo = 0.0;
-        *hi = quantile(samples, n, 1.0 - a);
+        *hi = q(samples, n, 1.0 - a);
         return;
     }
     for (size_t i = 0; i < n; i++)
         samples[i] /= c_hat;
-    double q_hi = quantile(samples, n, 1.0 - a), q_lo = quantile(samples, n, a);
+    double q_hi = q(samples, n, 1.0 - a), q_lo = q(samples, n, a);
     *lo = q_hi > 0.0 ? c_hat / q_hi : 0.0;
     *hi = q_lo > 0.0 ? c_hat / q_lo : INFINITY;
+}
+
+/* Pearson correlation of @n pairs; 0 when either is constant. */
+static double correlation(const double *x, const double *y, size_t n)
+{
+    double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0, syy = 0.0;
+
+    for (size_t i = 0; i < n; i++) {
+        mx += x[i];
+        my += y[i];
+    }
+    mx /= (double)n;
+    my /= (double)n;
+    for (size_t i = 0; i < n; i++) {
+        sxy += (x[i] - mx) * (y[i] - my);
+        sxx += (x[i] - mx) * (x[i] - mx);
+        syy += (y[i] - my) * (y[i] - my);
+    }
+    return sxx > 0.0 && syy > 0.0 ? sxy / sqrt(sxx * syy) : 0.0;
+}
+
+/* The replicas' correlation matrix of the fitted terms (the others 0, the diagonal 1). */
+static void tradeoffs(unsigned mask, double *const est[TERM_COUNT + 1], size_t n,
+                      struct bootstrap_out *out)
+{
+    for (int t = 0; t < TERM_COUNT; t++)
+        for (int u = 0; u < TERM_COUNT; u++)
+            out->corr[t][u] = !(mask & TERM_BIT(t)) || !(mask & TERM_BIT(u)) ? 0.0
+                              : t == u                                       ? 1.0
+                                       : correlation(est[t], est[u], n);
+}
+
+/* Both intervals of one coefficient from its @n replicas (reordered). */
+static void both_intervals(const struct bootstrap_setup *s, double c_hat, double *samples, size_t n,
+                           double *copy, double *lo, double *hi, double *vlo, double *vhi)
+{
+    double vconf = s->verdict_confidence > 0.0 ? s->verdict_confidence : s->confidence;
+
+    memcpy(copy, samples, n * sizeof *copy);
+    term_interval(c_hat, samples, n, s->confidence, false, lo, hi);
+    term_interval(c_hat, copy, n, vconf, true, vlo, vhi);
 }
 
 /*
@@ -313,20 +397,69 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *s, const double coef[TE
                            double lo[TERM_COUNT], double hi[TERM_COUNT], double *tc_lo,
                            double *tc_hi)
 {
-    double *est[TERM_COUNT + 1] = {0}, dummy[2] = {0};
+    struct bootstrap_out out;
+    int err;
+
+    if (tc_lo)
+        *tc_lo = 0.0;
+    if (tc_hi)
+        *tc_hi = 0.0;
+    if (!lo || !hi)
+        return -EINVAL;
+    err = bootstrap_run(s, coef, &out);
+    if (err)
+        return err;
+    for (int t = 0; t < TERM_COUNT; t++) {
+        if (s->fit.mask & TERM_BIT(t)) {
+            lo[t] = out.lo[t];
+            hi[t] = out.hi[t];
+        }
+    }
+    if (tc_lo)
+        *tc_lo = out.tc_lo;
+    if (tc_hi)
+        *tc_hi = out.tc_hi;
+    return 0;
+}
+
+static bool setup_valid(const struct bootstrap_setup *s)
+{
+    return s && (!s->pattern != !s->rate_pattern) && s->n > 0 && s->m && s->nm > 0 &&
+           s->reps >= 20 && s->confidence > 0.0 && s->confidence < 1.0 &&
+           (s->verdict_confidence == 0.0 ||
+            (s->verdict_confidence >= s->confidence && s->verdict_confidence < 1.0)) &&
+           (!(s->fit.mask & TERM_BIT(TERM_G)) || (s->gm_tc_s > 0.0 && isfinite(s->gm_tc_s)));
+}
+
+/* The intervals and trade-offs of the @good replicas in est (reordered); @copy: scratch. */
+static void summarize(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
+                      double *est[TERM_COUNT + 1], size_t good, double *copy,
+                      struct bootstrap_out *out)
+{
+    out->replicas = good;
+    tradeoffs(s->fit.mask, est, good, out); /* before the intervals reorder the replicas */
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (s->fit.mask & TERM_BIT(t))
+            both_intervals(s, coef[t], est[t], good, copy, &out->lo[t], &out->hi[t], &out->vlo[t],
+                           &out->vhi[t]);
+    if (s->fit.mask & TERM_BIT(TERM_G))
+        both_intervals(s, s->gm_tc_s, est[TERM_COUNT], good, copy, &out->tc_lo, &out->tc_hi,
+                       &out->tc_vlo, &out->tc_vhi);
+}
+
+int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
+                  struct bootstrap_out *out)
+{
+    double *est[TERM_COUNT + 2] = {0}; /* the terms, Tc, and a scratch copy */
     struct noise_params np;
     size_t good = 0;
     int err = 0;
 
-    tc_lo = tc_lo ? tc_lo : &dummy[0];
-    tc_hi = tc_hi ? tc_hi : &dummy[1];
-    *tc_lo = *tc_hi = 0.0;
-    if (!s || !coef || !lo || !hi || (!s->pattern == !s->rate_pattern) || s->n == 0 || !s->m ||
-        s->nm == 0 || s->reps < 20 || !(s->confidence > 0.0 && s->confidence < 1.0))
+    if (out)
+        memset(out, 0, sizeof *out);
+    if (!setup_valid(s) || !coef || !out)
         return -EINVAL;
-    if ((s->fit.mask & TERM_BIT(TERM_G)) && !(s->gm_tc_s > 0.0 && isfinite(s->gm_tc_s)))
-        return -EINVAL;
-    for (int t = 0; t <= TERM_COUNT; t++) {
+    for (int t = 0; t <= TERM_COUNT + 1; t++) {
         est[t] = malloc(s->reps * sizeof *est[t]);
         if (!est[t]) {
             err = -ENOMEM;
@@ -341,13 +474,9 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *s, const double coef[TE
         err = -EDOM;
         goto out;
     }
-    for (int t = 0; t < TERM_COUNT; t++)
-        if (s->fit.mask & TERM_BIT(t))
-            term_interval(coef[t], est[t], good, s->confidence, &lo[t], &hi[t]);
-    if (s->fit.mask & TERM_BIT(TERM_G))
-        term_interval(s->gm_tc_s, est[TERM_COUNT], good, s->confidence, tc_lo, tc_hi);
+    summarize(s, coef, est, good, est[TERM_COUNT + 1], out);
 out:
-    for (int t = 0; t <= TERM_COUNT; t++)
+    for (int t = 0; t <= TERM_COUNT + 1; t++)
         free(est[t]);
     return err;
 }

@@ -60,12 +60,25 @@ struct bootstrap_setup {
     size_t nm;
     struct fit_options fit; /* the original fit's options */
     enum bootstrap_method method;
-    unsigned reps;     /* replicas (>= 20) */
-    double confidence; /* (0, 1), e.g. 0.95 */
+    unsigned reps;             /* replicas (>= 20) */
+    double confidence;         /* (0, 1), e.g. 0.95 */
+    double verdict_confidence; /* of the second, verdict interval (bootstrap_out.vlo, vhi):
+                                  [confidence, 1); 0: confidence */
     uint64_t seed;
     double gm_tc_s; /* G in fit.mask: the fitted Tc the replicas simulate (each
                        replica re-estimates it when fit.shape.gm_tc_s is 0);
                        V's frequency is fit.shape.vib_hz */
+};
+
+/** Everything one bootstrap gives (bootstrap_run()); entries of terms not fitted are 0. */
+struct bootstrap_out {
+    double lo[TERM_COUNT], hi[TERM_COUNT];   /* at setup->confidence */
+    double vlo[TERM_COUNT], vhi[TERM_COUNT]; /* at setup->verdict_confidence */
+    double tc_lo, tc_hi, tc_vlo, tc_vhi;     /* G's Tc, s (G fitted) */
+    double corr[TERM_COUNT][TERM_COUNT];     /* the replicas' Pearson correlation of two
+                                                fitted terms' estimates (1 on the diagonal, 0
+                                                where a term is not fitted) */
+    size_t replicas;                         /* the replicas that fitted (the correlations' n) */
 };
 
 /**
@@ -85,5 +98,19 @@ int bootstrap_intervals(const struct bootstrap_setup *setup, const double coef[T
 int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coef[TERM_COUNT],
                            double lo[TERM_COUNT], double hi[TERM_COUNT], double *tc_lo,
                            double *tc_hi);
+
+/**
+ * bootstrap_run() - the replicas of bootstrap_intervals_tc() once, into @out: the
+ * intervals at setup->confidence (exactly those of bootstrap_intervals_tc()) and at
+ * setup->verdict_confidence (the same basic bootstrap, except that a quantile beyond the
+ * replicas' reach, (B + 1) p < 1, extends the extreme replica by a normal tail on the
+ * log scale, where the estimate's interval stops at the extreme replica), and the
+ * correlations of the terms' estimates
+ * over the replicas (the fit's trade-off between coefficients).
+ * Return: as bootstrap_intervals_tc(); -EINVAL also for verdict_confidence outside
+ * {0} and [confidence, 1), or @out NULL.
+ */
+int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
+                  struct bootstrap_out *out);
 
 #endif

@@ -70,6 +70,13 @@ static int properties(xmlTextWriterPtr w, const struct report *r)
     snprintf(buf, sizeof buf, "%u", r->bootstrap);
     e = e || property(w, "bootstrap_replicas", buf) < 0;
     e = e || property(w, "verdict", report_overall(r)) < 0;
+    if (r->family_m > 0) {
+        e = e || property(w, "verdict_rule", "sidak") < 0;
+        snprintf(buf, sizeof buf, "%u", r->family_m);
+        e = e || property(w, "verdict_family_m", buf) < 0;
+        snprintf(buf, sizeof buf, "%g", r->family_level);
+        e = e || property(w, "verdict_level", buf) < 0;
+    }
     return e || xmlTextWriterEndElement(w) < 0 ? -1 : 0;
 }
 
@@ -79,9 +86,36 @@ struct subject {
     const char *name, *describe, *unit;
 };
 
-static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const struct analyze_term *at,
-                        double confidence)
+/* A fail's or an unidentifiable term's message, the verdict interval's level @r's. */
+static void failure_message(char *msg, size_t sz, const struct subject *sj,
+                            const struct analyze_term *at, const struct report *r)
 {
+    const char *unit = sj->unit, *name = sj->name;
+    double conf = 100 * r->confidence, level = 100 * r->family_level;
+
+    if (at->verdict == VERDICT_FAIL)
+        snprintf(msg, sz,
+                 "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] %s, verdict interval (%.4g %%, "
+                 "Sidak m = %u) [%.4g, %.4g]: effective truth %.4g %s (injected %.4g) outside it",
+                 name, at->estimate, unit, conf, at->lo, at->hi, unit, level, r->family_m, at->vlo,
+                 at->vhi, at->effective, unit, at->injected);
+    else if (at->tradeoff)
+        snprintf(msg, sz,
+                 "%s unidentifiable: trades off with %s (replica correlation %.2f, %s not "
+                 "pinned down); bound [%.4g, %.4g] %s (%.4g %%, effective truth %.4g)",
+                 name, term_name((enum term)at->corr_with), at->corr,
+                 term_name((enum term)at->corr_with), at->vlo, at->vhi, unit, level, at->effective);
+    else
+        snprintf(msg, sz,
+                 "%s unidentifiable: %.0f %% interval [%.4g, %.4g] %s is wider than a factor 10 "
+                 "(effective truth %.4g); record needed about %.3g s",
+                 name, conf, at->lo, at->hi, unit, at->effective, at->record_needed_s);
+}
+
+static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const struct analyze_term *at,
+                        const struct report *r)
+{
+    double confidence = r->confidence;
     const char *unit = sj->unit, *name = sj->name;
     char msg[512];
 
@@ -96,17 +130,7 @@ static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const stru
                    ? -1
                    : 0;
     }
-    if (at->verdict == VERDICT_FAIL)
-        snprintf(msg, sizeof msg,
-                 "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] %s: effective truth %.4g %s "
-                 "(injected %.4g) outside it",
-                 name, at->estimate, unit, 100 * confidence, at->lo, at->hi, unit, at->effective,
-                 unit, at->injected);
-    else
-        snprintf(msg, sizeof msg,
-                 "%s unidentifiable: %.0f %% interval [%.4g, %.4g] %s is wider than a factor 10 "
-                 "(effective truth %.4g); record needed about %.3g s",
-                 name, 100 * confidence, at->lo, at->hi, unit, at->effective, at->record_needed_s);
+    failure_message(msg, sizeof msg, sj, at, r);
     const char *type = at->verdict == VERDICT_FAIL ? "fail" : "unidentifiable";
     return xmlTextWriterStartElement(w, BAD_CAST "failure") < 0 ||
                    xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST type) < 0 ||
@@ -164,7 +188,7 @@ static int gyro_cases(xmlTextWriterPtr w, const struct report *r, const struct r
                            : (struct subject){"Tc", "G's correlation time", "s"};
         if (!at->present)
             continue;
-        if (testcase_start(w, cls, sj.name) < 0 || term_outcome(w, &sj, at, r->confidence) < 0 ||
+        if (testcase_start(w, cls, sj.name) < 0 || term_outcome(w, &sj, at, r) < 0 ||
             term_numbers(w, &sj, at, r->confidence) < 0 || xmlTextWriterEndElement(w) < 0)
             return -1;
     }

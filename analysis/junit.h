@@ -9,7 +9,8 @@
  *       <testcase classname="quick.X" name="N" time="0">            (pass)
  *       <testcase classname="quick.X" name="K" time="0">
  *         <failure type="fail" message="K = 0.131 deg/s/sqrt(s), 95 % interval
- *           [0.104, 0.164], effective truth 0.1 outside it">...</failure>
+ *           [0.104, 0.164] deg/s/sqrt(s), verdict interval (98.31 %, Sidak m = 3)
+ *           [0.101, 0.171]: effective truth 0.1 outside it">...</failure>
  *       </testcase>
  *       <testcase classname="quick.Y" name="analysis">             (a gyro not analyzed)
  *         <error type="error" message="why"/></testcase>
@@ -19,7 +20,9 @@
  * A fail and an unidentifiable term are failures (type "fail" / "unidentifiable"), as
  * they are exit 1; a term without an injected value (characterization) is skipped; a gyro
  * whose analysis failed is one testcase "analysis" with an error; G's correlation time is a
- * testcase "Tc" of its own. Every number carries
+ * testcase "Tc" of its own. A fail is judged on the verdict interval (family-wise, analyze.h);
+ * the properties then carry verdict_rule "sidak", verdict_family_m and verdict_level; an
+ * unidentifiable term's message names a K/B/R trade-off partner. Every number carries
  * its unit. Written with libxml2's text writer (escaping is the library's job), to
  * PATH.tmp and renamed. tests/data/junit.xsd is the schema the tests validate against.
  */

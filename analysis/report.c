@@ -8,6 +8,7 @@
 #include <jansson.h>
 #include <linux/can.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -29,33 +30,45 @@ static void text_typical(FILE *f, enum term t, const struct analyze_term *at,
             at->lo / typ->coef[t], at->hi / typ->coef[t]);
 }
 static void text_term_row(FILE *f, const char *name, const char *unit,
-                          const struct analyze_term *at);
+                          const struct analyze_term *at, bool vcol);
 
-static void text_term(FILE *f, enum term t, const struct analyze_term *at)
+/* Why an unidentifiable term is: a trade-off, a wide or an open interval. */
+static void text_unidentifiable(FILE *f, const char *name, const struct analyze_term *at)
 {
-    text_term_row(f, term_name(t), term_unit(t), at);
+    if (at->tradeoff)
+        fprintf(f,
+                "       %s: trades off with %s (replica correlation %.2f, %s not pinned down); "
+                "bound [%.4g, %.4g]\n",
+                name, term_name((enum term)at->corr_with), at->corr,
+                term_name((enum term)at->corr_with), at->vlo, at->vhi);
+    else if (isfinite(at->record_needed_s))
+        fprintf(f,
+                "       %s: about %.3g s of record would identify it (interval within "
+                "a factor %.0f)\n",
+                name, at->record_needed_s, ANALYZE_UNIDENTIFIABLE_RATIO);
+    else
+        fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n", name);
 }
 
+/* @vcol: the verdict-interval column (a gyro with verdicts). */
 static void text_term_row(FILE *f, const char *name, const char *unit,
-                          const struct analyze_term *at)
+                          const struct analyze_term *at, bool vcol)
 {
-    char inj[32] = "-", eff[32] = "-", ci[64];
+    char inj[32] = "-", eff[32] = "-", ci[64], vci[64] = "-";
     if (at->has_injected) {
         snprintf(inj, sizeof inj, "%.4g", at->injected);
         snprintf(eff, sizeof eff, "%.4g", at->effective);
+        snprintf(vci, sizeof vci, "[%.4g, %.4g]", at->vlo, at->vhi);
     }
     snprintf(ci, sizeof ci, "[%.4g, %.4g]", at->lo, at->hi);
-    fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-15s %s\n", name, inj, eff, at->estimate, ci,
-            verdict_name(at->verdict), unit);
-    if (at->verdict == VERDICT_UNIDENTIFIABLE) {
-        if (isfinite(at->record_needed_s))
-            fprintf(f,
-                    "       %s: about %.3g s of record would identify it (interval within "
-                    "a factor %.0f)\n",
-                    name, at->record_needed_s, ANALYZE_UNIDENTIFIABLE_RATIO);
-        else
-            fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n", name);
-    }
+    if (vcol)
+        fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-24s %-15s %s\n", name, inj, eff,
+                at->estimate, ci, vci, verdict_name(at->verdict), unit);
+    else
+        fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-15s %s\n", name, inj, eff, at->estimate,
+                ci, verdict_name(at->verdict), unit);
+    if (at->verdict == VERDICT_UNIDENTIFIABLE)
+        text_unidentifiable(f, name, at);
 }
 
 static void text_stationarity(FILE *f, const struct analyze_result *ar)
@@ -118,6 +131,17 @@ static void text_hk(FILE *f, const struct report_gyro *g)
                 adv, integ, d);
 }
 
+/* The term table's head; @vcol: with the verdict-interval column. */
+static void text_table_head(FILE *f, bool vcol)
+{
+    if (vcol)
+        fprintf(f, "    %-2s %-11s %-11s %-11s %-24s %-24s %-15s %s\n", "", "injected", "effective",
+                "estimate", "interval", "verdict interval", "verdict", "unit");
+    else
+        fprintf(f, "    %-2s %-11s %-11s %-11s %-24s %-15s %s\n", "", "injected", "effective",
+                "estimate", "interval", "verdict", "unit");
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -154,15 +178,16 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                 "    host reads: N at the read rate, effective N^2 = N^2 x %.5g + LSB^2 tau0/12 "
                 "(aliasing and filter overlap, analysis/model.h)\n",
                 g->ar->n_gain);
-    fprintf(f, "    %-2s %-11s %-11s %-11s %-24s %-15s %s\n", "", "injected", "effective",
-            "estimate", "interval", "verdict", "unit");
+    bool vcol = g->ar->verdict != VERDICT_NONE;
+    text_table_head(f, vcol);
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
-            text_term(f, (enum term)t, &g->ar->term[t]);
+            text_term_row(f, term_name((enum term)t), term_unit((enum term)t), &g->ar->term[t],
+                          vcol);
             text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
         }
     if (g->ar->gm_tc.present) {
-        text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc);
+        text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
         if (!g->ar->fit.gm_tc_inside)
             fprintf(f, "       Tc: outside the tau range of the curve: G and Tc unidentifiable\n");
     }
@@ -209,6 +234,12 @@ int report_text(FILE *f, const struct report *r)
             r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
             r->fit ? r->fit : "scene", 100.0 * r->confidence, r->bootstrap);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
+    if (r->family_m > 0)
+        fprintf(f,
+                "verdicts: family-wise (Sidak), m = %u term%s, each judged on its %.4g %% "
+                "interval (the verdict interval): a correct run fails at most %.0f %%\n",
+                r->family_m, r->family_m == 1 ? "" : "s", 100.0 * r->family_level,
+                100.0 * (1.0 - r->confidence));
     if (r->partial)
         fprintf(f, "partial: the capture was cut short (%s): the record ends early\n", r->partial);
     if (r->st)
@@ -241,6 +272,15 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
     json_object_set_new(o, "estimate", real_or_null(at->estimate));
     json_object_set_new(o, "ci", json_pack("[o,o]", real_or_null(at->lo), real_or_null(at->hi)));
     json_object_set_new(o, "verdict", json_string(verdict_name(at->verdict)));
+    json_object_set_new(o, "verdict_interval",
+                        at->has_injected
+                            ? json_pack("[o,o]", real_or_null(at->vlo), real_or_null(at->vhi))
+                            : json_null());
+    json_object_set_new(
+        o, "tradeoff",
+        at->tradeoff
+            ? json_pack("{s:s,s:f}", "with", term_name((enum term)at->corr_with), "corr", at->corr)
+            : json_null());
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
     return o;
 }
@@ -413,6 +453,10 @@ static json_t *json_report(const struct report *r)
                              (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
                              "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
                              "bootstrap_replicas", (int)r->bootstrap);
+    json_object_set_new(root, "family",
+                        r->family_m > 0 ? json_pack("{s:s,s:i,s:f}", "rule", "sidak", "m",
+                                                    (int)r->family_m, "level", r->family_level)
+                                        : json_null());
     json_object_set_new(root, "partial", json_boolean(r->partial != NULL));
     json_object_set_new(root, "partial_reason", r->partial ? json_string(r->partial) : json_null());
     json_object_set_new(root, "resources", json_resources(r));

@@ -7,6 +7,8 @@
  *   "scene": "quick", "seed": 1, "source": "vcan0" | "log:FILE",
  *   "verdict": "pass" | "fail" | "unidentifiable" | "none" | "error",
  *   "confidence": 0.95, "bootstrap_replicas": 200,
+ *   "family": null (no verdicts) | {"rule": "sidak", "m": 15, "level": 0.99658}: the
+ *             verdict's family-wise rule, the m terms it judges, each at this level,
  *   "partial": false | true (a live capture cut short: SIGINT/SIGTERM or --save failed),
  *   "partial_reason": null | "SIGINT" | "SIGTERM" | "save failed",
  *   "resources": null | {"peak_rss_kib": 10240 (getrusage ru_maxrss, the whole process),
@@ -21,6 +23,10 @@
  *     "verdict": "pass", "error": null | "message",
  *     "terms": {"N": {"unit": "deg/sqrt(s)", "injected": 0.05, "effective": 0.05001,
  *                     "estimate": 0.0499, "ci": [0.0493, 0.0505], "verdict": "pass",
+ *                     "verdict_interval": null (no verdict) | [0.0491, 0.0507] (at the
+ *                     family's level: what the verdict judged),
+ *                     "tradeoff": null | {"with": "B", "corr": -0.61} (K/B/R: why the term
+ *                     is unidentifiable, analyze.h),
  *                     "record_needed_s": null | 3600,
  *                     "typical": null | {"value": 0.056, "source": "..."}}, ...,
  *               "G": {... as N, "tc": {"unit": "s", "injected", "effective", "estimate",
@@ -83,6 +89,8 @@ struct report {
     size_t ngyros;
     struct report_gyro g[STREAM_MAX_GYROS];
     enum verdict verdict;
+    unsigned family_m;   /* the terms the run judges (Sidak, analyze.h); 0: no verdicts */
+    double family_level; /* the level each is judged at: confidence^(1 / family_m) */
     int failed;          /* some gyro could not be analyzed */
     const char *partial; /* the capture was cut short: why ("SIGINT", "SIGTERM", "save
                             failed"), or NULL (complete) */

@@ -2,7 +2,9 @@
  * test_bootstrap.c - parametric-bootstrap intervals (analysis/bootstrap.c): argument
  * validation, determinism, an interval around the coefficient of a clean N-only model,
  * nesting of the 68 % interval in the 95 % one, a coefficient fitted as 0, and the
- * lost-sample pattern (half the record lost widens the N interval).
+ * lost-sample pattern (half the record lost widens the N interval), and bootstrap_run()'s
+ * verdict interval (the same replicas at a family-wise level beyond their reach: it
+ * contains the estimate's interval) and replica correlations.
  */
 #include "testutil.h"
 
@@ -191,6 +193,38 @@ static void test_bootstrap_lost_pattern_widens(void **state)
     assert_true(loh[TERM_N] < n_coef[TERM_N] && n_coef[TERM_N] < hih[TERM_N]);
 }
 
+static void test_bootstrap_verdict_interval_nests(void **state)
+{
+    (void)state;
+    double lo[TERM_COUNT] = {0}, hi[TERM_COUNT] = {0};
+    const double coef[TERM_COUNT] = {[TERM_N] = 0.05, [TERM_K] = 0.1};
+    struct bootstrap_setup s = make_setup(BIT(N) | BIT(K), 40, 0.95, 9);
+    struct bootstrap_out o;
+
+    assert_int_equal(bootstrap_intervals(&s, coef, lo, hi), 0);
+    assert_int_equal(bootstrap_run(&s, coef, &o), 0); /* verdict_confidence 0: the same */
+    for (int t = TERM_N; t <= TERM_K; t++)
+        assert_true(o.vlo[t] == lo[t] && o.vhi[t] == hi[t] && o.lo[t] == lo[t]);
+    s.verdict_confidence = 0.9966; /* 40 replicas reach 95.1 % at most: the normal tail */
+    assert_int_equal(bootstrap_run(&s, coef, &o), 0);
+    assert_int_equal(o.replicas, 40);
+    for (int t = TERM_N; t <= TERM_K; t++) {
+        print_message("%s: 95 %% [%.5g, %.5g], 99.66 %% [%.5g, %.5g]\n", term_name((enum term)t),
+                      o.lo[t], o.hi[t], o.vlo[t], o.vhi[t]);
+        assert_true(o.lo[t] == lo[t] && o.hi[t] == hi[t]);
+        assert_true(o.vlo[t] > 0.0 && o.vlo[t] < lo[t] && hi[t] < o.vhi[t] && isfinite(o.vhi[t]));
+        assert_true(o.corr[t][t] == 1.0);
+    }
+    assert_true(o.corr[TERM_N][TERM_K] == o.corr[TERM_K][TERM_N]);
+    assert_true(fabs(o.corr[TERM_N][TERM_K]) < 1.0 && o.corr[TERM_N][TERM_K] != 0.0);
+    assert_true(o.corr[TERM_N][TERM_B] == 0.0); /* B not fitted */
+    s.verdict_confidence = 0.9;                 /* below the estimate's own level */
+    assert_int_equal(bootstrap_run(&s, coef, &o), -EINVAL);
+    s.verdict_confidence = 1.0;
+    assert_int_equal(bootstrap_run(&s, coef, &o), -EINVAL);
+    assert_int_equal(bootstrap_run(&s, coef, NULL), -EINVAL);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -201,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_bootstrap_confidence_widens),
         cmocka_unit_test(test_bootstrap_zero_coefficient),
         cmocka_unit_test(test_bootstrap_lost_pattern_widens),
+        cmocka_unit_test(test_bootstrap_verdict_interval_nests),
     };
     return cmocka_run_group_tests_name("bootstrap", tests, setup, NULL);
 }

@@ -3,7 +3,8 @@
  * status mapping (analyzer_exit_code): a hand-built report written to a temporary file,
  * read back with jansson and checked field by field against the schema of report.h;
  * null bounds and drops, present terms only, a failed gyro, an unwritable path, no
- * PATH.tmp left behind, the text table's term lines and verdict.
+ * PATH.tmp left behind, the text table's term lines and verdict, the family-wise rule
+ * (JSON "family", "verdict_interval", "tradeoff"; the text header and notes).
  */
 #include "testutil.h"
 
@@ -428,6 +429,48 @@ static void test_report_text(void **state)
     free(buf);
 }
 
+/* The verdict's family (Sidak, m, level), a verdict interval and a K/B/R trade-off. */
+static void test_report_family_and_tradeoff(void **state)
+{
+    (void)state;
+    fill();
+    json_t *root = write_and_load();
+    check_null(root, "family"); /* family_m 0: none */
+    json_decref(root);
+    rep.family_m = 2;
+    rep.family_level = 0.974679434;
+    ar.term[TERM_N].vlo = 0.04931;
+    ar.term[TERM_N].vhi = 0.05031;
+    ar.term[TERM_K].tradeoff = true;
+    ar.term[TERM_K].corr = -0.61;
+    ar.term[TERM_K].corr_with = TERM_B;
+    ar.term[TERM_K].vlo = 0.07;
+    ar.term[TERM_K].vhi = 0.13;
+    ar.term[TERM_K].verdict = VERDICT_UNIDENTIFIABLE;
+    root = write_and_load();
+    json_t *fam = get(root, "family");
+    check_str(fam, "rule", "sidak");
+    check_int(fam, "m", 2);
+    check_real(fam, "level", 0.974679434);
+    json_t *terms = get(json_array_get(get(root, "gyros"), 0), "terms");
+    json_t *vi = get(get(terms, "N"), "verdict_interval");
+    assert_int_equal(json_array_size(vi), 2);
+    assert_rel(json_number_value(json_array_get(vi, 0)), 0.04931, 1e-9);
+    assert_rel(json_number_value(json_array_get(vi, 1)), 0.05031, 1e-9);
+    check_null(get(terms, "N"), "tradeoff");
+    json_t *tr = get(get(terms, "K"), "tradeoff");
+    check_str(tr, "with", "B");
+    check_real(tr, "corr", -0.61);
+    json_decref(root);
+    char *buf = text_of();
+    print_message("%s", buf);
+    assert_true(has_line(buf, "verdicts: family-wise (Sidak), m = 2 terms", "97.47 %", "5 %"));
+    assert_true(has_line(buf, "    N ", "[0.04946, 0.05017]", "[0.04931, 0.05031]"));
+    assert_true(has_line(buf, "       K: trades off with B (replica correlation -0.61",
+                         "bound [0.07, 0.13]", NULL));
+    free(buf);
+}
+
 /* A capture cut short and the resources: JSON "partial", "partial_reason",
    "resources" {peak_rss_kib, bytes_per_sample = KiB * 1024 / timeline samples}; the
    text says partial and prints them; a complete run without resources has false/null. */
@@ -488,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_report_json_failed_gyro),
         cmocka_unit_test(test_report_json_unwritable),
         cmocka_unit_test(test_report_text),
+        cmocka_unit_test(test_report_family_and_tradeoff),
         cmocka_unit_test(test_report_partial_and_resources),
         cmocka_unit_test(test_report_exit_code),
     };
