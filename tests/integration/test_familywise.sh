@@ -9,9 +9,10 @@
 # fail. The rule (analysis/analyze.h: Sidak at confidence^(1/m), K/B/R trade-offs
 # unidentifiable) promises P(fail) <= 0.05 per run; X, the failing runs of 20, is then
 # at most Bin(20, 0.05): P(X >= 4) = 0.016. The test fails at X >= 4. Before the rule
-# (per-term 95 % verdicts) 33 of 40 seeds failed: X ~ 16 here.
-# Not all unidentifiable: N and Q (pinned down in every run) must still be judged and
-# pass; every trade-off names a partner that is itself not pinned down; and the verdict
+# (per-term 95 % verdicts, main at e33fe31) 18 of these 20 runs failed.
+# Not all unidentifiable: N and Q (pinned down in every run) must still be judged (pass
+# or fail), at least 6 terms per run pass on average; every trade-off names a partner that is itself not pinned down (an interval open
+# or wider than a factor 10, or trading off itself); and the verdict
 # interval contains the estimate's interval.
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -31,8 +32,9 @@ python3 - "$T_DIR" >"$T_DIR/tally.txt" <<'PY'
 import glob, json, sys
 runs = [json.load(open(p)) for p in sorted(glob.glob(sys.argv[1] + "/r*.json"))]
 fails = sum(r["verdict"] == "fail" for r in runs)
-fam_ok = all(r["family"] == {"rule": "sidak", "m": 15, "level": r["family"]["level"]}
-             and abs(r["family"]["level"] - 0.95 ** (1 / 15)) < 1e-9 for r in runs)
+fam = [r.get("family") or {} for r in runs]  # a report without the rule: {} (fails)
+fam_ok = all(f.get("rule") == "sidak" and f.get("m") == 15
+             and abs(f.get("level", 0) - 0.95 ** (1 / 15)) < 1e-9 for f in fam)
 nq_pass = partner_ok = nested = True
 counts = {}
 for r in runs:
@@ -41,15 +43,16 @@ for r in runs:
         for name, term in t.items():
             counts[term["verdict"]] = counts.get(term["verdict"], 0) + 1
             lo, hi = term["ci"]
-            vlo, vhi = term["verdict_interval"]
+            vlo, vhi = term.get("verdict_interval") or [None, None]
+            vlo = float("inf") if vlo is None else vlo
             hi = float("inf") if hi is None else hi
             vhi = float("inf") if vhi is None else vhi
             nested = nested and vlo <= lo and hi <= vhi
-            tr = term["tradeoff"]
+            tr = term.get("tradeoff")
             if tr:
                 p = t[tr["with"]]
                 plo, phi = p["ci"]
-                pinned = plo > 0 and phi is not None and phi / plo <= 10
+                pinned = plo > 0 and phi is not None and phi / plo <= 10 and not p.get("tradeoff")
                 partner_ok = partner_ok and name in "KBR" and tr["with"] in "KBR" and not pinned \
                     and term["verdict"] == "unidentifiable"
         nq_pass = nq_pass and all(t[k]["verdict"] in ("pass", "fail") for k in "NQ")
@@ -62,7 +65,7 @@ check "20 reports written ($n)" [ "$n" -eq 20 ]
 check "false fails $fails of 20 runs < 4 (honest rule: P(X >= 4) = 0.016)" [ "$fails" -lt 4 ]
 check "every report says the rule: family {sidak, m = 15, level 0.95^(1/15)}" [ "$fam" -eq 1 ]
 check "N and Q of every gyro are judged (pass or fail), never unidentifiable" [ "$nq" -eq 1 ]
-check "a trade-off names a K/B/R partner that is not pinned down" [ "$partner" -eq 1 ]
+check "a trade-off names a K/B/R partner not pinned down (wide, open or trading off)" [ "$partner" -eq 1 ]
 check "each verdict interval contains the estimate's interval" [ "$nested" -eq 1 ]
 check "at least 6 terms per run pass on average ($npass of 300)" [ "$npass" -ge 120 ]
 summary familywise
