@@ -23,6 +23,8 @@ const char *verdict_name(enum verdict v)
         return "fail";
     case VERDICT_UNIDENTIFIABLE:
         return "unidentifiable";
+    case VERDICT_INCONCLUSIVE:
+        return "inconclusive";
     default:
         return "none";
     }
@@ -31,6 +33,16 @@ const char *verdict_name(enum verdict v)
 double analyze_effective_n(double n_injected, double lsb, double tau0)
 {
     return analyze_effective_n_reads(n_injected, 1.0, lsb, tau0);
+}
+
+double analyze_effective_n_rounded(double n_injected, double lsb, double tau0, double offset_dps)
+{
+    double mean, var;
+
+    if (!(lsb > 0.0) || !(tau0 > 0.0) || !(n_injected >= 0.0) ||
+        model_rounded_moments(offset_dps / lsb, n_injected / sqrt(tau0) / lsb, &mean, &var) != 0)
+        return NAN;
+    return sqrt(var * tau0) * lsb;
 }
 
 double analyze_effective_n_reads(double n_injected, double n_gain, double lsb, double tau0)
@@ -77,12 +89,46 @@ static double record_needed(const struct analyze_term *t, const struct analyze_r
     return (double)r->n * r->tau0 * w * w;
 }
 
-static void judge(struct analyze_result *res, const double *injected,
-                  const struct analyze_record *r, unsigned mask)
+/*
+ * The input at the rounding is white Gaussian N plus a known constant offset: a counts
+ * record (no profile taken out) of N alone, at the device's own rate and LSB, no filter.
+ * Only then is the rounded output iid and its variance exact (analyze.h); with other
+ * terms (K, B, R, G, V move the offset over the record; Q is white in angle, not in
+ * rate), the SENS_AVG filter (correlated input), host reads or a second rounding the
+ * Sheppard floor is what is known.
+ */
+static bool rounding_exact(const struct analyze_record *r, const struct analyze_options *opt,
+                           unsigned mask)
 {
-    bool any_fail = false, all_pass = true, any = false;
+    return opt->offset_known && isfinite(opt->offset_dps) && r->counts && r->device_lsb == 0.0 &&
+           mask == TERM_BIT(TERM_N) && opt->filter_m == 0 && !(opt->int_rate_hz > 1.0 / r->tau0);
+}
+
+/* N's effective truth: exact rounding where it applies, else Sheppard (analyze.h). */
+static double effective_n(const struct analyze_result *res, const struct analyze_record *r,
+                          const struct analyze_options *opt, double n)
+{
     /* counts, or a rate record with a known resolution; both roundings when re-quantized */
     double lsb = hypot(r->lsb, r->device_lsb);
+
+    if (rounding_exact(r, opt, res->mask))
+        return analyze_effective_n_rounded(n, r->lsb, r->tau0, opt->offset_dps);
+    return analyze_effective_n_reads(n, res->n_gain, lsb, r->tau0);
+}
+
+/* A verdicted estimate outside its own interval (a little slack for rounding): the
+ * model does not describe the record, whatever the truth. */
+static bool outside_interval(const struct analyze_term *t)
+{
+    double slack = 1e-9 * fabs(t->estimate);
+    return t->has_injected && !(t->estimate >= t->lo - slack && t->estimate <= t->hi + slack);
+}
+
+static void judge(struct analyze_result *res, const double *injected,
+                  const struct analyze_record *r, const struct analyze_options *opt)
+{
+    bool any_fail = false, all_pass = true, any = false, any_inc = false;
+    unsigned mask = res->mask & ~res->floor_mask;
 
     for (int t = 0; t < TERM_COUNT; t++) {
         struct analyze_term *at = &res->term[t];
@@ -91,19 +137,19 @@ static void judge(struct analyze_result *res, const double *injected,
         at->has_injected = injected != NULL;
         if (injected) {
             at->injected = injected[t];
-            at->effective = t == TERM_N
-                                ? analyze_effective_n_reads(injected[t], res->n_gain, lsb, r->tau0)
-                                : injected[t];
+            at->effective = t == TERM_N ? effective_n(res, r, opt, injected[t]) : injected[t];
         }
-        at->verdict = term_verdict(at);
+        at->verdict = outside_interval(at) ? VERDICT_INCONCLUSIVE : term_verdict(at);
         at->record_needed_s = record_needed(at, r);
         any = any || at->has_injected;
         any_fail = any_fail || at->verdict == VERDICT_FAIL;
         all_pass = all_pass && at->verdict == VERDICT_PASS;
+        any_inc = any_inc || at->verdict == VERDICT_INCONCLUSIVE;
     }
     res->verdict = !any       ? VERDICT_NONE
                    : any_fail ? VERDICT_FAIL
                    : all_pass ? VERDICT_PASS
+                   : any_inc  ? VERDICT_INCONCLUSIVE
                               : VERDICT_UNIDENTIFIABLE;
 }
 
@@ -117,7 +163,7 @@ static void judge_tc(struct analyze_result *res, const struct analyze_options *o
         return;
     tc->has_injected = injected != NULL && opt->shape.gm_tc_s > 0.0;
     tc->injected = tc->effective = tc->has_injected ? opt->shape.gm_tc_s : 0.0;
-    tc->verdict = term_verdict(tc);
+    tc->verdict = outside_interval(tc) ? VERDICT_INCONCLUSIVE : term_verdict(tc);
     if (!res->fit.gm_tc_inside) {
         tc->verdict = tc->has_injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
         g->verdict = g->has_injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
@@ -128,7 +174,10 @@ static void judge_tc(struct analyze_result *res, const struct analyze_options *o
         return;
     if (tc->verdict == VERDICT_FAIL || g->verdict == VERDICT_FAIL)
         res->verdict = VERDICT_FAIL;
-    else if (tc->verdict == VERDICT_UNIDENTIFIABLE || g->verdict == VERDICT_UNIDENTIFIABLE)
+    else if (tc->verdict == VERDICT_INCONCLUSIVE || g->verdict == VERDICT_INCONCLUSIVE)
+        res->verdict = VERDICT_INCONCLUSIVE;
+    else if ((tc->verdict == VERDICT_UNIDENTIFIABLE || g->verdict == VERDICT_UNIDENTIFIABLE) &&
+             res->verdict != VERDICT_INCONCLUSIVE)
         res->verdict = VERDICT_UNIDENTIFIABLE;
 }
 
@@ -193,6 +242,16 @@ static uint64_t filter_m_min(const struct analyze_options *opt, const struct mod
     return (uint64_t)ceil((double)(4u << opt->filter_m) * dm->read_hz / dm->int_hz);
 }
 
+/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a scene fit
+ * without N of a record with a resolution. */
+static unsigned floor_terms(const struct analyze_record *r, const struct analyze_options *opt)
+{
+    bool resolved = r->counts || r->lsb > 0.0;
+    if (opt->fit != ANALYZE_FIT_SCENE || !resolved || (opt->mask & TERM_BIT(TERM_N)))
+        return 0;
+    return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
+}
+
 static int estimate(const struct analyze_record *r, const struct analyze_options *opt,
                     const struct model_decim *dm, struct analyze_result *res,
                     struct fit_options *fo, uint64_t *m)
@@ -210,8 +269,9 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
     if (err)
         return err;
     res->npts = nm;
+    res->floor_mask = floor_terms(r, opt);
     *fo = (struct fit_options){
-        .mask = opt->mask,
+        .mask = opt->mask | res->floor_mask,
         .n_samples = r->n,
         .est = opt->est,
         .m_min = filter_m_min(opt, dm),
@@ -265,6 +325,7 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .confidence = opt->confidence,
         .seed = opt->seed,
         .gm_tc_s = res->fit.gm_tc_s,
+        .floor_mask = res->floor_mask,
     };
     return bootstrap_intervals_tc(&bs, res->fit.coef, lo, hi, &tc_ci[0], &tc_ci[1]);
 }
@@ -321,14 +382,19 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     for (int t = 0; t < TERM_COUNT; t++) {
         if (!(res->mask & TERM_BIT(t)))
             continue;
-        res->term[t] = (struct analyze_term){
+        struct analyze_term at = {
             .present = true, .estimate = res->fit.coef[t], .lo = lo[t], .hi = hi[t]};
+        at.record_needed_s = NAN;
+        if (res->floor_mask & TERM_BIT(t))
+            res->floor[t] = at;
+        else
+            res->term[t] = at;
     }
     if (res->mask & TERM_BIT(TERM_G))
         res->gm_tc = (struct analyze_term){
             .present = true, .estimate = res->fit.gm_tc_s, .lo = tc_ci[0], .hi = tc_ci[1]};
     res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
-    judge(res, injected, r, res->mask);
+    judge(res, injected, r, opt);
     judge_tc(res, opt, injected, r);
     stationarity_of(r, opt, res);
     return 0;

@@ -5,10 +5,39 @@
  *
  * Effective truth. The device does not output the injected process exactly: rounding the
  * rate to counts adds white rate noise of variance lsb^2/12 per sample, so the N the
- * record can show is N_eff = sqrt(N^2 + lsb^2 tau0 / 12) (valid when the signal is
- * dithered by >= ~0.5 LSB of noise). The other terms' effective values are the injected
- * ones. A record re-quantized once more (J1939 ARI: the device's 14-bit counts to deg/s,
- * then to 1/128 deg/s, analyze_record.device_lsb) carries both rounding noises, of
+ * record can show is N_eff = sqrt(N^2 + lsb^2 tau0 / 12) (Sheppard; valid when the signal
+ * is dithered by >= ~0.5 LSB of noise). Where the input at the rounding is exactly white
+ * Gaussian plus a known constant offset (a counts record of a scene with N alone, no
+ * filter, no host reads, no re-quantization, the device's offset known:
+ * analyze_options.offset_known) the rounded output is iid and its variance is known
+ * exactly (model_rounded_moments(), model.h): N_eff = sqrt(Var_exact tau0), right also
+ * below 0.5 LSB where Sheppard overstates it (N = 0.001 deg/sqrt(s) at 256 Hz and 320
+ * deg/s, offset 0: 0.000680 against Sheppard's 0.001657). Where the scene's other terms,
+ * the filter or the read-out make the input non-white at the sample scale, Sheppard's
+ * floor is what is known and is used. The other terms' effective values are the injected
+ * ones.
+ *
+ * The device floor. The rounding adds its noise whatever the scene says. A scene fit
+ * (ANALYZE_FIT_SCENE) of a record with a resolution (rec->lsb > 0) whose terms lack N
+ * fits N as well, as a nuisance: the device floor N_q (analyze_result.floor), fitted and
+ * given its interval, never verdicted; its replicas simulate only the white noise beyond
+ * the rounding (bootstrap.h), the rounding itself comes from the device. The floor is
+ * white only when the input is dithered (>= ~0.5 LSB of noise per sample); an input that
+ * moves less than an LSB per sample is rounded to a random staircase whose AVAR excess is
+ * flat over the taus at which the input crosses LSBs (K = 0.1 deg/s/sqrt(s) at 256 Hz,
+ * 320 deg/s: 0.085 LSB per sample; excess 1.7, 1.4, 1.3, 1.4, 1.4, 1.2e-4 (deg/s)^2 at
+ * m = 1 .. 32), a flicker shape. So B enters the floor too when the scene lacks it (B_q,
+ * simulated as 0 in the replicas: the device's rounding makes it). Measured (k.ini,
+ * seeds 1-10, 100 replicas): N_q alone K 0.145-0.152 (all 10 inconclusive), N_q and
+ * B_q 0.093-0.103 (9 of 10 pass). A deterministic input (R alone) rounded to a
+ * staircase fits neither shape: its intervals have no width and its verdict is
+ * inconclusive (below).
+ *
+ * Consistency. After the intervals are formed every verdicted term (and Tc) is checked:
+ * an estimate outside its own interval means the model does not describe the record (a
+ * parametric bootstrap that cannot reproduce the estimator); the term's verdict is then
+ * inconclusive, never pass or fail. A record re-quantized once more (J1939 ARI: the device's 14-bit
+ * counts to deg/s, then to 1/128 deg/s, analyze_record.device_lsb) carries both rounding noises, of
  * independent errors when dithered: N_eff = sqrt(N^2 + (lsb_dev^2 + lsb^2) tau0 / 12),
  * and its bootstrap replicas go through the device and the J1939 quantizer (bootstrap.h).
  * With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
@@ -26,13 +55,15 @@
  *                   a record would
  *   pass            the effective truth lies in [lo, hi]
  *   fail            otherwise
+ *   inconclusive    the estimate lies outside its own interval (above)
  * G has two verdicts, one for sigma and one for its correlation time Tc (analyze_result.
  * gm_tc, in s, interval from the same bootstrap with Tc re-estimated in every replica);
  * both are unidentifiable when the fitted Tc lies outside the tau range of the fitted
  * points (fit.h: only G^2/Tc or G^2 Tc shows there). V's verdict is on its peak amplitude;
  * its frequency is known, not estimated.
  * The gyro's verdict is pass when every term (and Tc) passes, fail when any fails, else
- * unidentifiable. Without injected values (a real sensor) there is no verdict.
+ * inconclusive when any term is, else unidentifiable. Without injected values (a real sensor) there
+ * is no verdict.
  */
 #ifndef GB_ANALYZE_H
 #define GB_ANALYZE_H
@@ -56,6 +87,7 @@ enum verdict {
     VERDICT_PASS,
     VERDICT_FAIL,
     VERDICT_UNIDENTIFIABLE,
+    VERDICT_INCONCLUSIVE, /* an estimate outside its own interval: the model misfits */
 };
 
 /** How the coefficients are estimated. */
@@ -100,6 +132,10 @@ struct analyze_options {
                                 rate, Hz; 0: the record is at the internal rate */
     double read_rate_hz;     /* its read rate exactly as the scene gives it (the K(j) of
                                 readout.h must match the sender's); 0: 1 / tau0 */
+    bool offset_known;       /* the device's input at the rounding has the constant offset
+                                offset_dps besides the scene's noise (no gain, no drift):
+                                N_eff may be the exact rounded value (above) */
+    double offset_dps;       /* deg/s, with offset_known */
 };
 
 /** One term's outcome. */
@@ -132,16 +168,27 @@ struct analyze_result {
     uint64_t samples, missing;
     double mean_dps; /* mean rate of the samples used, deg/s */
     enum verdict verdict;
-    double n_gain;         /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
-    bool has_stationarity; /* counts records: the paper's stationarity analysis */
+    double n_gain;       /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
+    unsigned floor_mask; /* nuisance terms fitted for the device floor (N, B) */
+    struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
+                                              floor_mask): estimate and interval in
+                                              terms.h units; never verdicted */
+    bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 
-/** verdict_name() - "pass", "fail", "unidentifiable" or "none". */
+/** verdict_name() - "pass", "fail", "unidentifiable", "inconclusive" or "none". */
 const char *verdict_name(enum verdict v);
 
 /** analyze_effective_n() - N_eff as above, deg/sqrt(s). */
 double analyze_effective_n(double n_injected, double lsb, double tau0);
+
+/**
+ * analyze_effective_n_rounded() - N_eff of white input N (deg/sqrt(s)) plus the constant
+ * offset @offset_dps rounded to @lsb: sqrt(Var_exact tau0) (model_rounded_moments());
+ * NaN for bad arguments.
+ */
+double analyze_effective_n_rounded(double n_injected, double lsb, double tau0, double offset_dps);
 
 /**
  * analyze_effective_n_reads() - N_eff of a read record: sqrt(N^2 n_gain + lsb^2 tau0 / 12),

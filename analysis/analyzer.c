@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "core/adis_limits.h"
+#include "core/frame.h"
 #include "core/j1939.h"
 #include "sim/noise.h"
 #include "sim/profile.h"
@@ -29,6 +30,24 @@ static const char *analyze_error(int err)
     }
 }
 
+/*
+ * The device's constant offset at the rounding (sim/adis.h steps 1-5): the bias, the
+ * tempco at the constant temperature and GYRO_OFF; known only for a raw-format gyro whose
+ * chain has no gain (no scale error, asymmetry, nonlinearity or GYRO_SCALE), no
+ * temperature ramp and no rate profile. analyze.h decides where it is used.
+ */
+static bool device_offset(const struct scene_gyro *g, double *off)
+{
+    if (!g || g->format == SCENE_FMT_J1939 || g->profile[0] || g->scale_error != 0.0 ||
+        g->asymmetry != 0.0 || g->nonlinearity != 0.0 || g->temp_slope_c_per_s != 0.0 ||
+        g->gyro_scale != ADIS_GYRO_SCALE_ONE)
+        return false;
+    *off = (g->has_bias ? g->bias_dps : 0.0) +
+           g->tempco_dps_per_c * (g->temp_c - FRAME_TEMP_ZERO_C) +
+           (double)g->gyro_off * ADIS_GYRO_OFF_LSB_DPS;
+    return isfinite(*off);
+}
+
 /* The per-record options: the shared ones, the terms and device of scene gyro @g (index
  * @i), or for a record without a scene gyro, or a scene gyro without terms (a real sensor
  * behind a bridge: characterized, its device settings kept), opt->terms with --fit auto
@@ -38,7 +57,11 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
                                           unsigned i)
 {
     bool reads = g && sc && scene_decimates(sc); /* a record of host reads (readout.h) */
+    double off = 0.0;
+    bool off_known = device_offset(g, &off);
     return (struct analyze_options){
+        .offset_known = off_known,
+        .offset_dps = off,
         .int_rate_hz = reads ? sc->rate_hz : 0.0,
         .read_rate_hz = reads ? sc->read_rate_hz : 0.0,
         .mask = g && g->terms ? g->terms
@@ -147,16 +170,18 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
 
 static enum verdict combine(const struct report *rep)
 {
-    bool any_fail = false, all_pass = true, all_none = true;
+    bool any_fail = false, all_pass = true, all_none = true, any_inc = false;
     for (size_t i = 0; i < rep->ngyros; i++) {
         enum verdict v = rep->g[i].ar ? rep->g[i].ar->verdict : VERDICT_FAIL;
         any_fail = any_fail || v == VERDICT_FAIL;
+        any_inc = any_inc || v == VERDICT_INCONCLUSIVE;
         all_pass = all_pass && v == VERDICT_PASS;
         all_none = all_none && v == VERDICT_NONE;
     }
     return all_none   ? VERDICT_NONE
            : any_fail ? VERDICT_FAIL
            : all_pass ? VERDICT_PASS
+           : any_inc  ? VERDICT_INCONCLUSIVE
                       : VERDICT_UNIDENTIFIABLE;
 }
 

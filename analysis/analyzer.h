@@ -61,7 +61,8 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
 int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_period_s);
 
 /**
- * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails or is unidentifiable,
+ * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails, is unidentifiable or
+ * inconclusive,
  * 3 a gyro could not be analyzed (no data).
  */
 int analyzer_exit_code(const struct report *rep);

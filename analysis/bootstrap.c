@@ -247,6 +247,36 @@ static double simulated_n(const struct bootstrap_setup *s, double n_hat)
     return sqrt((n2 - q2 > 0.75 * n2 ? n2 - q2 : 0.75 * n2) / gain);
 }
 
+/* The replica is white Gaussian rounded once (bootstrap.h): exact rounding applies. */
+static bool white_rounded(const struct bootstrap_setup *s, const double coef[TERM_COUNT])
+{
+    double s2 = coef[TERM_N] * coef[TERM_N] / s->tau0 / (s->lsb * s->lsb) - 1.0 / 12.0;
+    return s->pattern && s->fit.mask == TERM_BIT(TERM_N) && !s->floor_mask && !s->fit.filter_m &&
+           !s->fit.decim && s->device_lsb == 0.0 && s->lsb > 0.0 && s2 < 1.5 * 1.5;
+}
+
+/* The replica's bias and N from the record's mean and N_hat by exact rounding. */
+static void white_rounded_input(const struct bootstrap_setup *s, double n_hat,
+                                struct noise_params *np)
+{
+    double var = n_hat * n_hat / s->tau0 / (s->lsb * s->lsb), mu, sd;
+    if (model_rounded_input(s->mean_dps / s->lsb, var, &mu, &sd) != 0)
+        return; /* non-finite numbers: the plain mean and N_hat stay */
+    np->bias_dps = mu * s->lsb;
+    np->coef[TERM_N] = sd * s->lsb * sqrt(s->tau0);
+    if (!(np->coef[TERM_N] > 0.0))
+        np->terms &= ~TERM_BIT(TERM_N);
+}
+
+/* The device floor's nuisance N: only the white noise beyond the rounding. */
+static double floor_n(const struct bootstrap_setup *s, double n_hat)
+{
+    double q2 = (s->lsb * s->lsb + s->device_lsb * s->device_lsb) * s->tau0 / 12.0;
+    double gain = s->fit.decim ? model_decim_n_gain(s->fit.decim) : 1.0;
+    double w2 = s->pattern ? n_hat * n_hat - q2 : n_hat * n_hat;
+    return w2 > 0.0 ? sqrt(w2 / gain) : 0.0;
+}
+
 static void model_params(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
                          struct noise_params *np)
 {
@@ -265,9 +295,16 @@ static void model_params(const struct bootstrap_setup *s, const double coef[TERM
     for (int t = 0; t < TERM_COUNT; t++) {
         if ((s->fit.mask & TERM_BIT(t)) && coef[t] > 0.0) {
             np->terms |= TERM_BIT(t);
-            np->coef[t] = t == TERM_N ? simulated_n(s, coef[t]) : coef[t];
+            np->coef[t] = t == TERM_B && (s->floor_mask & TERM_BIT(t)) ? 0.0
+                          : t != TERM_N                                ? coef[t]
+                          : s->floor_mask & TERM_BIT(t)                ? floor_n(s, coef[t])
+                                                                       : simulated_n(s, coef[t]);
+            if (!(np->coef[t] > 0.0))
+                np->terms &= ~TERM_BIT(t);
         }
     }
+    if (coef[TERM_N] > 0.0 && white_rounded(s, coef))
+        white_rounded_input(s, coef[TERM_N], np);
 }
 
 /* est[TERM_COUNT]: each replica's Tc (G only). */

@@ -16,6 +16,11 @@
  * replicas reach 95 %), and a counts record's N is simulated without the rounding noise
  * it already contains (N_sim^2 = N_hat^2 - lsb^2 tau0 / 12; a re-quantized record, with
  * device_lsb: - (lsb^2 + device_lsb^2) tau0 / 12). Measured coverage: README.
+ * Below the dithered limit that subtraction is wrong; where the replica is white
+ * Gaussian rounded once (a counts record fitted with N alone, no filter, no reads, no
+ * re-quantization) and its Sheppard level is under 1.5 LSB per sample, the replica's
+ * input is instead the (mu, s) whose exactly rounded output has the record's mean and
+ * the fitted N (model_rounded_input(), model.h): bias mu, N = s sqrt(tau0).
  * A record of host reads (fit.decim, model.h) is re-simulated as gyro-sim makes it: at the
  * internal rate (tau_int, K(n - 1) + 1 samples), through the device, read at K(j)
  * (readout.h); its fitted N, at the read rate, becomes N_int = N_sim / sqrt(r s) (after
@@ -63,9 +68,13 @@ struct bootstrap_setup {
     unsigned reps;     /* replicas (>= 20) */
     double confidence; /* (0, 1), e.g. 0.95 */
     uint64_t seed;
-    double gm_tc_s; /* G in fit.mask: the fitted Tc the replicas simulate (each
-                       replica re-estimates it when fit.shape.gm_tc_s is 0);
-                       V's frequency is fit.shape.vib_hz */
+    double gm_tc_s;      /* G in fit.mask: the fitted Tc the replicas simulate (each
+                            replica re-estimates it when fit.shape.gm_tc_s is 0);
+                            V's frequency is fit.shape.vib_hz */
+    unsigned floor_mask; /* terms of fit.mask that are the device floor's nuisance (N, B;
+                            analyze.h): N simulated as the white noise beyond the rounding
+                            only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
+                            replica's own rounding makes the staircase) */
 };
 
 /**

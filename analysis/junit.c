@@ -28,7 +28,8 @@ static void count(const struct report *r, struct tally *t)
             if (!at->present)
                 continue;
             t->tests++;
-            t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE;
+            t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE ||
+                           at->verdict == VERDICT_INCONCLUSIVE;
             t->skipped += at->verdict == VERDICT_NONE;
         }
     }
@@ -102,12 +103,19 @@ static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const stru
                  "(injected %.4g) outside it",
                  name, at->estimate, unit, 100 * confidence, at->lo, at->hi, unit, at->effective,
                  unit, at->injected);
+    else if (at->verdict == VERDICT_INCONCLUSIVE)
+        snprintf(msg, sizeof msg,
+                 "%s inconclusive: estimate %.4g %s outside its own %.0f %% interval [%.4g, %.4g] "
+                 "%s: the model does not describe the record (effective truth %.4g)",
+                 name, at->estimate, unit, 100 * confidence, at->lo, at->hi, unit, at->effective);
     else
         snprintf(msg, sizeof msg,
                  "%s unidentifiable: %.0f %% interval [%.4g, %.4g] %s is wider than a factor 10 "
                  "(effective truth %.4g); record needed about %.3g s",
                  name, 100 * confidence, at->lo, at->hi, unit, at->effective, at->record_needed_s);
-    const char *type = at->verdict == VERDICT_FAIL ? "fail" : "unidentifiable";
+    const char *type = at->verdict == VERDICT_FAIL           ? "fail"
+                       : at->verdict == VERDICT_INCONCLUSIVE ? "inconclusive"
+                                                             : "unidentifiable";
     return xmlTextWriterStartElement(w, BAD_CAST "failure") < 0 ||
                    xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST type) < 0 ||
                    xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST msg) < 0 ||

@@ -331,3 +331,78 @@ double model_basis_decim(enum term t, uint64_t m, double tau0, const struct mode
         return NAN;
     }
 }
+
+/* ---- rounding to counts ------------------------------------------------------------- */
+
+/* P(round(X) = k) for X ~ N(mu, s^2), s > 0: the Gaussian mass of [k - 1/2, k + 1/2), each
+ * side by erfc on its own tail so that far tails keep their digits. */
+static double round_mass(double k, double mu, double s)
+{
+    double a = (k - 0.5 - mu) / (s * M_SQRT2), b = (k + 0.5 - mu) / (s * M_SQRT2);
+    if (a >= 0.0)
+        return 0.5 * (erfc(a) - erfc(b));
+    if (b <= 0.0)
+        return 0.5 * (erfc(-b) - erfc(-a));
+    return 1.0 - 0.5 * (erfc(-a) + erfc(b));
+}
+
+int model_rounded_moments(double mu, double s, double *mean, double *var)
+{
+    if (!isfinite(mu) || !isfinite(s) || s < 0.0 || !mean || !var)
+        return -EINVAL;
+    if (s == 0.0) {
+        *mean = nearbyint(mu);
+        *var = 0.0;
+        return 0;
+    }
+    if (s > MODEL_ROUND_SHEPPARD_S) {
+        *mean = mu;
+        *var = s * s + 1.0 / 12.0;
+        return 0;
+    }
+    /* moments about c = round(mu): no cancellation for a large offset */
+    double c = nearbyint(mu), span = ceil(40.0 * s) + 1.0;
+    long double m1 = 0.0L, m2 = 0.0L;
+    for (double j = -span; j <= span; j += 1.0) {
+        double p = round_mass(c + j, mu, s);
+        m1 += (long double)p * j;
+        m2 += (long double)p * j * j;
+    }
+    *mean = c + (double)m1;
+    *var = (double)(m2 - m1 * m1);
+    return 0;
+}
+
+/* The mu whose rounded output at @s has mean @mean (|E round(X) - mu| <= 1/2). */
+static double rounded_mu(double mean, double s)
+{
+    double lo = mean - 1.0, hi = mean + 1.0, m, v;
+    for (int it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi);
+        model_rounded_moments(mid, s, &m, &v);
+        if (m < mean)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+int model_rounded_input(double mean, double var, double *mu, double *s)
+{
+    double m, v, lo = 0.0, hi = sqrt(var > 0.0 ? var : 0.0) + 1.0;
+
+    if (!isfinite(mean) || !isfinite(var) || var < 0.0 || !mu || !s)
+        return -EINVAL;
+    for (int it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi);
+        model_rounded_moments(rounded_mu(mean, mid), mid, &m, &v);
+        if (v < var)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *s = 0.5 * (lo + hi);
+    *mu = rounded_mu(mean, *s);
+    return 0;
+}

@@ -223,4 +223,31 @@ double model_decim_n_gain(const struct model_decim *d);
  */
 double model_basis_decim(enum term t, uint64_t m, double tau0, const struct model_decim *d);
 
+/*
+ * Rounding to counts (the device's last step, sim/adis.c adis_quantize), in LSB units.
+ * For X ~ Normal(mu, s^2) the output round(X) takes the value k with probability
+ *   P(k) = Phi((k + 1/2 - mu) / s) - Phi((k - 1/2 - mu) / s)
+ * and for iid input it is iid: its variance is exactly sum P(k) k^2 - (sum P(k) k)^2. The
+ * offset's fractional LSB matters: at s = 0.1, mu = 0 gives 1.5e-7, mu = 0.5 gives 0.25.
+ * Sheppard's s^2 + 1/12 is the large-s limit (the difference is below
+ * 2 exp(-2 pi^2 s^2) / pi^2: 1e-5 at s = 0.5, far below a double's epsilon beyond s = 1.5).
+ */
+
+/**
+ * model_rounded_moments() - the exact mean and variance of round(X), X ~ N(@mu, @s^2), in
+ * LSB (@s >= 0; s = 0: the constant round(mu)). Summed over k within mu +- 40 s (+ 1);
+ * for s > MODEL_ROUND_SHEPPARD_S the limit mu, s^2 + 1/12 (exact to double precision).
+ * Return: 0, or -EINVAL (a non-finite @mu or @s, or @s < 0).
+ */
+#define MODEL_ROUND_SHEPPARD_S 8.0
+int model_rounded_moments(double mu, double s, double *mean, double *var);
+
+/**
+ * model_rounded_input() - the input (mu, s) whose rounded output has mean @mean and
+ * variance @var (LSB, LSB^2): the inverse of model_rounded_moments() (bisection on s,
+ * mu for each s by bisection on the mean; both monotone). @var below what s -> 0 gives
+ * for the nearest mu (a constant output): s = 0. Return: 0 or -EINVAL.
+ */
+int model_rounded_input(double mean, double var, double *mu, double *s);
+
 #endif

@@ -56,6 +56,11 @@ static void text_term_row(FILE *f, const char *name, const char *unit,
         else
             fprintf(f, "       %s: the interval is open; a (much) longer record is needed\n", name);
     }
+    if (at->verdict == VERDICT_INCONCLUSIVE)
+        fprintf(f,
+                "       %s: the estimate lies outside its own interval: the model does not "
+                "describe the record (inconclusive)\n",
+                name);
 }
 
 static void text_stationarity(FILE *f, const struct analyze_result *ar)
@@ -161,6 +166,13 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
             text_term(f, (enum term)t, &g->ar->term[t]);
             text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
         }
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (g->ar->floor[t].present)
+            fprintf(f,
+                    "    %s_q device floor (rounding, fitted as a nuisance, not verdicted): %.4g "
+                    "[%.4g, %.4g] %s\n",
+                    term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
+                    g->ar->floor[t].hi, term_unit((enum term)t));
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc);
         if (!g->ar->fit.gm_tc_inside)
@@ -242,6 +254,8 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
     json_object_set_new(o, "ci", json_pack("[o,o]", real_or_null(at->lo), real_or_null(at->hi)));
     json_object_set_new(o, "verdict", json_string(verdict_name(at->verdict)));
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
+    if (at->verdict == VERDICT_INCONCLUSIVE)
+        json_object_set_new(o, "reason", json_string("estimate outside its own interval"));
     return o;
 }
 
@@ -326,6 +340,21 @@ static json_t *json_typical(enum term t, const struct analyze_term *at, const st
     return json_pack("{s:f,s:s}", "value", typ->coef[t], "source", typ->source);
 }
 
+/* "device_floor": {"N": {"unit", "estimate", "ci"}, "B": ...} of the nuisance terms. */
+static json_t *json_floor(const struct analyze_result *ar)
+{
+    json_t *o = json_object();
+    for (int t = 0; t < TERM_COUNT; t++) {
+        const struct analyze_term *at = &ar->floor[t];
+        if (at->present)
+            json_object_set_new(o, term_name((enum term)t),
+                                json_pack("{s:s,s:o,s:[o,o]}", "unit", term_unit((enum term)t),
+                                          "estimate", real_or_null(at->estimate), "ci",
+                                          real_or_null(at->lo), real_or_null(at->hi)));
+    }
+    return o;
+}
+
 static json_t *json_gyro(const struct report_gyro *g)
 {
     json_t *o = json_counters(g);
@@ -373,6 +402,8 @@ static json_t *json_gyro(const struct report_gyro *g)
             json_object_set_new(terms, term_name((enum term)t), jt);
         }
     json_object_set_new(o, "terms", terms);
+    if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
+        json_object_set_new(o, "device_floor", json_floor(g->ar));
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
     return o;

@@ -5,7 +5,7 @@
  * {
  *   "schema": "gyrobench-report", "schema_version": 1,
  *   "scene": "quick", "seed": 1, "source": "vcan0" | "log:FILE",
- *   "verdict": "pass" | "fail" | "unidentifiable" | "none" | "error",
+ *   "verdict": "pass" | "fail" | "unidentifiable" | "inconclusive" | "none" | "error",
  *   "confidence": 0.95, "bootstrap_replicas": 200,
  *   "partial": false | true (a live capture cut short: SIGINT/SIGTERM or --save failed),
  *   "partial_reason": null | "SIGINT" | "SIGTERM" | "save failed",
@@ -22,10 +22,13 @@
  *     "terms": {"N": {"unit": "deg/sqrt(s)", "injected": 0.05, "effective": 0.05001,
  *                     "estimate": 0.0499, "ci": [0.0493, 0.0505], "verdict": "pass",
  *                     "record_needed_s": null | 3600,
+ *                     "reason": "estimate outside its own interval" (inconclusive only),
  *                     "typical": null | {"value": 0.056, "source": "..."}}, ...,
  *               "G": {... as N, "tc": {"unit": "s", "injected", "effective", "estimate",
  *                     "ci", "verdict", "record_needed_s", "inside": true}},
  *               "V": {... as N, "frequency_hz": 12.5, "amplitude": "peak"}},
+ *     "device_floor": {"N": {"unit": "deg/sqrt(s)", "estimate", "ci": [lo, hi]}, "B": ...}
+ *                     (only when the scene lacks N: the rounding floor's nuisance terms),
  *     "avar": [{"tau_s": 0.0039, "m": 1, "clusters": 30719, "avar": 0.64, "adev": 0.8,
  *               "edf": 20479.6, "ci": [0.79, 0.81]}, ...],
  *     "stationarity": null | {"mean_dps", "mean_ci": [lo, hi], "trend_dps2",

@@ -262,7 +262,7 @@ int tradeoff_write_rows(FILE *f, const struct tradeoff_row *rows, size_t n)
 static int verdict_from(const char *s, struct tradeoff_row *r)
 {
     static const enum verdict all[] = {VERDICT_NONE, VERDICT_PASS, VERDICT_FAIL,
-                                       VERDICT_UNIDENTIFIABLE};
+                                       VERDICT_UNIDENTIFIABLE, VERDICT_INCONCLUSIVE};
     r->failed = strcmp(s, "error") == 0;
     r->verdict = VERDICT_NONE;
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)

@@ -508,6 +508,79 @@ static void test_model_decim_white_vs_simulation_m3(void **state)
     decim_vs_simulation(3);
 }
 
+/* ---- rounding to counts ---- */
+
+/* A seeded normal generator of the test's own (splitmix64, Box-Muller). */
+static double test_uniform(uint64_t *st)
+{
+    uint64_t z = (*st += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double test_normal(uint64_t *st)
+{
+    double u = test_uniform(st), v = test_uniform(st);
+    return sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * v);
+}
+
+/* The exact rounded variance against 400000 rounded Gaussians at several s and offsets:
+ * within 5 standard errors of the sample variance (sqrt((m4 - var^2) / n), at least
+ * sqrt(var / n) for rare jumps); 25 cases: P(any beyond 5 SE) < 25 x 6e-7. */
+static void test_model_rounded_var_matches_simulation(void **state)
+{
+    static const double sd[] = {0.05, 0.15, 0.3, 0.5, 1.0};
+    static const double mu[] = {0.0, 0.25, 0.5, 3.37, -1.8};
+    const size_t n = 400000;
+    uint64_t st = 12;
+    (void)state;
+    for (size_t i = 0; i < sizeof sd / sizeof sd[0]; i++)
+        for (size_t j = 0; j < sizeof mu / sizeof mu[0]; j++) {
+            double mean, var, s1 = 0.0, s2 = 0.0, s4 = 0.0;
+            assert_int_equal(model_rounded_moments(mu[j], sd[i], &mean, &var), 0);
+            for (size_t k = 0; k < n; k++)
+                s1 += nearbyint(mu[j] + sd[i] * test_normal(&st));
+            double c = s1 / (double)n;
+            st = 12 + 1000 * i + j; /* a second pass for the central moments */
+            for (size_t k = 0; k < n; k++) {
+                double d = nearbyint(mu[j] + sd[i] * test_normal(&st)) - c;
+                s2 += d * d;
+                s4 += d * d * d * d;
+            }
+            double v = s2 / (double)n, se = sqrt((s4 / (double)n - v * v) / (double)n);
+            /* a rare jump (s = 0.05): the binomial's sd of the count, sqrt(var / n) */
+            se = fmax(se, sqrt(var / (double)n));
+            assert_true(fabs(v - var) <= 5.0 * se + 1e-12);
+            assert_true(fabs(mean - mu[j]) <= 0.5);
+        }
+}
+
+/* The limits: Sheppard for large s, the offset's fraction for small s; and the inverse. */
+static void test_model_rounded_limits_and_inverse(void **state)
+{
+    double mean, var, m, s;
+    (void)state;
+    assert_int_equal(model_rounded_moments(0.3, 2.0, &mean, &var), 0);
+    assert_true(fabs(var - (4.0 + 1.0 / 12.0)) < 1e-12);
+    assert_true(fabs(mean - 0.3) < 1e-12);
+    assert_int_equal(model_rounded_moments(0.3, 9.0, &mean, &var), 0);
+    assert_true(fabs(var - (81.0 + 1.0 / 12.0)) < 1e-12);
+    assert_int_equal(model_rounded_moments(0.0, 0.1, &mean, &var), 0);
+    assert_true(var < 1e-6); /* P(|X| > 1/2) at 5 sigma */
+    assert_int_equal(model_rounded_moments(0.5, 0.1, &mean, &var), 0);
+    assert_true(fabs(var - 0.25) < 1e-3); /* a fair coin between 0 and 1 */
+    assert_int_equal(model_rounded_moments(0.0, -1.0, &mean, &var), -EINVAL);
+    assert_int_equal(model_rounded_moments(NAN, 1.0, &mean, &var), -EINVAL);
+    assert_int_equal(model_rounded_moments(1.0, 0.2, &mean, &var), 0);
+    assert_int_equal(model_rounded_input(mean, var, &m, &s), 0);
+    assert_true(fabs(s - 0.2) < 1e-6 && fabs(m - 1.0) < 1e-6);
+    assert_int_equal(model_rounded_moments(-2.3, 0.35, &mean, &var), 0);
+    assert_int_equal(model_rounded_input(mean, var, &m, &s), 0);
+    assert_true(fabs(s - 0.35) < 1e-6 && fabs(m + 2.3) < 1e-6);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -528,6 +601,8 @@ int main(void)
         cmocka_unit_test(test_model_decim_consistent_limits),
         cmocka_unit_test(test_model_decim_white_vs_simulation_m0),
         cmocka_unit_test(test_model_decim_white_vs_simulation_m3),
+        cmocka_unit_test(test_model_rounded_var_matches_simulation),
+        cmocka_unit_test(test_model_rounded_limits_and_inverse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
