@@ -19,7 +19,8 @@
 # `debootstrap --make-tarball` tarball (rebuilt after 30 days) and apt's downloaded .debs,
 # both in FRESH_CACHE (default /var/cache/gyrobench-fresh). FRESH_MIRROR overrides the
 # mirror (default: the first Debian URI of /etc/apt/sources.list*); FRESH_KEEP=1 keeps
-# the root (unmounted) for inspection.
+# the root (unmounted) for inspection. FRESH_FULL=1 runs the whole `make test` there instead
+# of `make test-build` (the suite a second time: about as long as make test itself).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
@@ -176,5 +177,9 @@ mnt "$root/var/cache/apt/archives" --bind "$cache/archives"
 step "apt-get install make git" "$work/make-git.log" add_make_git
 step "copy HEAD's tree" "$work/copy.log" copy_tree
 step "make demo" "$work/demo.log" in_root sh -c 'cd /root/gyrobench && make demo'
-step "make test-build" "$work/test-build.log" in_root sh -c 'cd /root/gyrobench && make test-build'
+if [ "${FRESH_FULL:-0}" = 1 ]; then
+  step "make test" "$work/test.log" in_root sh -c 'cd /root/gyrobench && make test'
+else
+  step "make test-build" "$work/test-build.log" in_root sh -c 'cd /root/gyrobench && make test-build'
+fi
 say "passed in $(($(date +%s) - t_start)) s"
