@@ -28,7 +28,8 @@ static void count(const struct report *r, struct tally *t)
             if (!at->present)
                 continue;
             t->tests++;
-            t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE;
+            t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE ||
+                           at->verdict == VERDICT_INCONCLUSIVE;
             t->skipped += at->verdict == VERDICT_NONE;
         }
     }
@@ -99,6 +100,11 @@ static void failure_message(char *msg, size_t sz, const struct subject *sj,
                  "Sidak m = %u) [%.4g, %.4g]: effective truth %.4g %s (injected %.4g) outside it",
                  name, at->estimate, unit, conf, at->lo, at->hi, unit, level, r->family_m, at->vlo,
                  at->vhi, at->effective, unit, at->injected);
+    else if (at->verdict == VERDICT_INCONCLUSIVE)
+        snprintf(msg, sz,
+                 "%s inconclusive: estimate %.4g %s outside its own %.0f %% interval [%.4g, %.4g] "
+                 "%s: the model does not describe the record (effective truth %.4g)",
+                 name, at->estimate, unit, conf, at->lo, at->hi, unit, at->effective);
     else if (at->tradeoff)
         snprintf(msg, sz,
                  "%s unidentifiable: trades off with %s (replica correlation %.2f, %s not "
@@ -131,7 +137,9 @@ static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const stru
                    : 0;
     }
     failure_message(msg, sizeof msg, sj, at, r);
-    const char *type = at->verdict == VERDICT_FAIL ? "fail" : "unidentifiable";
+    const char *type = at->verdict == VERDICT_FAIL           ? "fail"
+                       : at->verdict == VERDICT_INCONCLUSIVE ? "inconclusive"
+                                                             : "unidentifiable";
     return xmlTextWriterStartElement(w, BAD_CAST "failure") < 0 ||
                    xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST type) < 0 ||
                    xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST msg) < 0 ||
