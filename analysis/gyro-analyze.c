@@ -31,6 +31,7 @@
 #include "analysis/logread.h"
 #include "core/scene.h"
 #include "analysis/stream.h"
+#include "core/outfile.h"
 #include "core/terms.h"
 
 static volatile sig_atomic_t stop_flag; /* the signal that stopped the capture, or 0 */
@@ -84,27 +85,50 @@ static int write_outputs(const struct anaopts *cf, const struct report *rep)
         return -1;
     }
     if (cf->plot && (err = plot_write(cf->plot, rep, getenv("GB_GNUPLOT"))) != 0) {
+        int gp = err == -ENOENT && access(cf->plot, F_OK) == 0; /* else: the directory */
         fprintf(stderr, "gyro-analyze: %s: cannot draw the figures: %s%s\n", cf->plot,
-                strerror(-err),
-                err == -ENOENT ? " (gnuplot not found: apt-get install gnuplot-nox)" : "");
+                gp ? "gnuplot not found" : outfile_strerror(err),
+                gp ? " (apt-get install gnuplot-nox)" : "");
         return -1;
     }
     if (cf->junit && (err = junit_write(cf->junit, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the JUnit report: %s\n", cf->junit,
-                strerror(-err));
+                outfile_strerror(err));
         return -1;
     }
     if (cf->report && (err = report_json_write(cf->report, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the report: %s\n", cf->report,
-                strerror(-err));
+                outfile_strerror(err));
         return -1;
     }
     if (cf->avar_out && (err = report_avar_csv(cf->avar_out, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the curves: %s\n", cf->avar_out,
-                strerror(-err));
+                outfile_strerror(err));
         return -1;
     }
     return 0;
+}
+
+/* One output option's path, checked before the work. Return: 0, or -1 after a message. */
+static int check_output(const char *opt, const char *path, int is_dir)
+{
+    int err = !path ? 0 : is_dir ? outfile_check_dir(path) : outfile_check(path);
+    if (err)
+        fprintf(stderr, "gyro-analyze: %s %s: cannot write there: %s%s\n", opt, path,
+                err == -ENOENT ? "the directory does not exist" : outfile_strerror(err),
+                " (checked before the analysis: nothing was done)");
+    return err ? -1 : 0;
+}
+
+/* Every output path, before reading or capturing anything. Return: 0, or 3 (a message). */
+static int check_outputs(const struct anaopts *cf)
+{
+    return check_output("--report", cf->report, 0) || check_output("--junit", cf->junit, 0) ||
+                   check_output("--avar-out", cf->avar_out, 0) ||
+                   check_output("--decode-out", cf->decode_out, 0) ||
+                   check_output("--save", cf->save, 0) || check_output("--plot", cf->plot, 1)
+               ? 3
+               : 0;
 }
 
 /*
@@ -236,15 +260,24 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
 static int write_decode(const struct anaopts *cf, const struct scene *sc)
 {
     char err[512] = "";
-    FILE *in = fopen(cf->log, "r"), *out = in ? fopen(cf->decode_out, "w") : NULL;
-    int rc = in && out ? decode_log(sc, in, cf->log, out, err, sizeof err) : -errno;
+    struct outfile of;
+    FILE *in = fopen(cf->log, "r");
+    int rc = in ? outfile_open(&of, cf->decode_out) : -errno;
+    const char *where = in ? cf->decode_out : cf->log;
 
-    if (out && fclose(out) && !rc)
-        rc = -EIO;
+    if (!rc) {
+        rc = decode_log(sc, in, cf->log, of.f, err, sizeof err);
+        if (rc)
+            outfile_abort(&of);
+        else
+            rc = outfile_commit(&of);
+    }
     if (in)
         fclose(in);
-    if (rc)
-        fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-rc));
+    if (rc && err[0])
+        fprintf(stderr, "gyro-analyze: %s\n", err);
+    else if (rc)
+        fprintf(stderr, "gyro-analyze: %s: %s\n", where, outfile_strerror(rc));
     return rc ? -1 : 0;
 }
 
@@ -306,6 +339,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "gyro-analyze: %s\n", err);
         return 2;
     }
+    if ((rc = check_outputs(&cf)) != 0)
+        return rc;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     if (cf.file)

@@ -9,6 +9,8 @@
 
 #include <libxml/xmlwriter.h>
 
+#include "core/outfile.h"
+
 /* Outcome counts of the whole report. */
 struct tally {
     unsigned tests, failures, errors, skipped;
@@ -225,11 +227,7 @@ static int write_doc(xmlTextWriterPtr w, const struct report *r)
 
 int junit_write(const char *path, const struct report *r)
 {
-    char tmp[4096];
-    int to_stdout = strcmp(path, "-") == 0;
-
-    if (!to_stdout && snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
-        return -ENAMETOOLONG;
+    struct outfile of;
     xmlBufferPtr buf = xmlBufferCreate();
     xmlTextWriterPtr w = buf ? xmlNewTextWriterMemory(buf, 0) : NULL;
     if (!w) {
@@ -237,22 +235,14 @@ int junit_write(const char *path, const struct report *r)
         return -ENOMEM;
     }
     int bad = write_doc(w, r);
-    xmlFreeTextWriter(w); /* flushes into buf */
-    if (bad) {
-        xmlBufferFree(buf);
-        return -ENOMEM;
+    xmlFreeTextWriter(w);                              /* flushes into buf */
+    int err = bad ? -ENOMEM : outfile_open(&of, path); /* "-": stdout */
+    if (!err) {
+        size_t len = (size_t)xmlBufferLength(buf);
+        if (fwrite(xmlBufferContent(buf), 1, len, of.f) != len)
+            of.err = of.err ? of.err : -EIO;
+        err = outfile_commit(&of); /* a short write above is of.err: the file is removed */
     }
-    FILE *f = to_stdout ? stdout : fopen(tmp, "w");
-    int err = f ? 0 : -errno;
-    if (f && fwrite(xmlBufferContent(buf), 1, (size_t)xmlBufferLength(buf), f) !=
-                 (size_t)xmlBufferLength(buf))
-        err = -EIO;
-    if (f && (to_stdout ? fflush(f) : fclose(f)) != 0 && !err)
-        err = -EIO;
-    if (!err && !to_stdout && rename(tmp, path) != 0)
-        err = -errno;
-    if (err && !to_stdout && f)
-        remove(tmp);
     xmlBufferFree(buf);
     return err;
 }

@@ -32,8 +32,9 @@
 #include "analysis/report.h"
 
 /**
- * junit_write() - the report @r as JUnit XML to @path ("-" = stdout).
- * Return: 0, -ENOMEM, or -errno of the failed file operation (-EIO for a write error).
+ * junit_write() - the report @r as JUnit XML to @path ("-" = stdout), through outfile.h
+ * (a regular file atomically, a device or FIFO in place, a link refused).
+ * Return: 0, -ENOMEM, or -errno of the failed file operation (a full device: -ENOSPC).
  */
 int junit_write(const char *path, const struct report *r);
 

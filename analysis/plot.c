@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "analysis/model.h"
+#include "core/outfile.h"
 #include "core/terms.h"
 
 #define PLOT_MODEL_POINTS 200 /* model curve points across the estimated tau range */
@@ -23,22 +24,18 @@ static int join(char *path, size_t size, const char *dir, const char *name, cons
     return n < 0 || (size_t)n >= size ? -ENAMETOOLONG : 0;
 }
 
-static int close_checked(FILE *f)
-{
-    int bad = ferror(f);
-    return fclose(f) != 0 || bad ? -EIO : 0;
-}
-
 static int write_adev(const char *path, const struct analyze_result *ar)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return -errno;
+    struct outfile of;
+    int err = outfile_open(&of, path);
+    if (err)
+        return err;
+    FILE *f = of.f;
     fprintf(f, "# tau_s adev_dps ci_lo_dps ci_hi_dps (68.3 %% bounds of the deviation)\n");
     for (size_t i = 0; i < ar->npts; i++)
         fprintf(f, "%.10g %.10g %.10g %.10g\n", ar->pts[i].tau_s, sqrt(ar->pts[i].avar),
                 ar->dev_lo[i], ar->dev_hi[i]);
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 /* tau, the fitted total, each term (columns in terms.h order), the truth total. */
@@ -50,10 +47,12 @@ static int write_model(const char *path, const struct analyze_result *ar, double
     const struct term_shape truth_sh = {.gm_tc_s = ar->gm_tc.has_injected ? ar->gm_tc.effective
                                                                           : ar->fit.gm_tc_s,
                                         .vib_hz = ar->vib_hz};
-    FILE *f = fopen(path, "w");
+    struct outfile of;
+    int err = outfile_open(&of, path);
 
-    if (!f)
-        return -errno;
+    if (err)
+        return err;
+    FILE *f = of.f;
     for (int t = 0; t < TERM_COUNT; t++)
         if (ar->term[t].present && ar->term[t].has_injected) {
             truth[t] = ar->term[t].effective;
@@ -80,18 +79,20 @@ static int write_model(const char *path, const struct analyze_result *ar, double
         }
         fprintf(f, " %.10g\n", tmask ? sqrt(model_avar_sh(truth, tmask, m, tau0, &truth_sh)) : NAN);
     }
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 static int write_ma(const char *path, const struct stationarity_result *s)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return -errno;
+    struct outfile of;
+    int err = outfile_open(&of, path);
+    if (err)
+        return err;
+    FILE *f = of.f;
     fprintf(f, "# t_s mean_dps (moving average, window %zu samples)\n", s->window);
     for (size_t i = 0; i < s->curve_len; i++)
         fprintf(f, "%.10g %.10g\n", s->curve_t_s[i], s->curve_dps[i]);
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 /* The gnuplot script: both terminals, paths relative to the directory. */
@@ -102,9 +103,11 @@ static int write_script(const char *path, const char *name, const struct analyze
                                              "dt 2 lc rgb '#636363'", "dt 4 lc rgb '#e7298a'",
                                              "dt 5 lc rgb '#1b9e77'"};
     _Static_assert(sizeof term_style / sizeof term_style[0] == TERM_COUNT, "a style per term");
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return -errno;
+    struct outfile of;
+    int err = outfile_open(&of, path);
+    if (err)
+        return err;
+    FILE *f = of.f;
     fprintf(f, "# gyrobench: figures of gyro %s; run `gnuplot %s.gp` in this directory\n", name,
             name);
     fprintf(f,
@@ -153,7 +156,7 @@ static int write_script(const char *path, const char *name, const struct analyze
                 "set terminal svg size 1000,500 dynamic\nset output '%s-ma.svg'\nreplot\n",
                 name, name, name);
     }
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 int plot_run_gnuplot(const char *gnuplot, const char *dir, const char *script)

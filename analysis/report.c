@@ -12,6 +12,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "core/outfile.h"
+
 const char *report_overall(const struct report *r)
 {
     return r->failed ? "error" : verdict_name(r->verdict);
@@ -510,36 +512,21 @@ static int json_put(json_t *root, FILE *f)
 
 int report_json_write(const char *path, const struct report *r)
 {
-    char tmp[4096];
-    json_t *root;
-    FILE *f;
+    struct outfile of;
+    json_t *root = json_report(r);
     int err;
 
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
-        return -ENAMETOOLONG;
-    root = json_report(r);
     if (!root)
         return -ENOMEM;
-    if (strcmp(path, "-") == 0) { /* stdout, for scripts */
-        err = json_put(root, stdout);
-        if (fflush(stdout) != 0)
-            err = -EIO;
+    if ((err = outfile_open(&of, path)) != 0) { /* "-": stdout, for scripts */
         json_decref(root);
         return err;
     }
-    f = fopen(tmp, "w");
-    if (!f) {
-        err = -errno;
-        json_decref(root);
-        return err;
-    }
-    err = json_put(root, f);
-    if (fclose(f) != 0 && !err)
-        err = -EIO;
-    if (!err && rename(tmp, path) != 0)
-        err = -errno;
+    err = json_put(root, of.f);
     if (err)
-        remove(tmp); /* never leave a half-written report behind */
+        outfile_abort(&of); /* never leave a half-written report behind */
+    else
+        err = outfile_commit(&of);
     json_decref(root);
     return err;
 }
@@ -559,17 +546,13 @@ static void csv_gyro(FILE *f, const struct report_gyro *g)
 
 int report_avar_csv(const char *path, const struct report *r)
 {
-    FILE *f = fopen(path, "w");
-    int err = 0;
+    struct outfile of;
+    int err = outfile_open(&of, path);
 
-    if (!f)
-        return -errno;
-    fprintf(f, "gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi\n");
+    if (err)
+        return err;
+    fprintf(of.f, "gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi\n");
     for (size_t i = 0; i < r->ngyros; i++)
-        csv_gyro(f, &r->g[i]);
-    if (ferror(f))
-        err = -EIO;
-    if (fclose(f) != 0 && !err)
-        err = -errno;
-    return err;
+        csv_gyro(of.f, &r->g[i]);
+    return outfile_commit(&of);
 }

@@ -108,15 +108,15 @@ const char *report_overall(const struct report *r);
 int report_text(FILE *f, const struct report *r);
 
 /**
- * report_json_write() - the JSON report to @path (written to PATH.tmp, then renamed;
- * "-": to stdout).
- * Return: 0, -ENOMEM, or -errno of the failed file operation.
+ * report_json_write() - the JSON report to @path through outfile.h (a regular file:
+ * PATH.tmp renamed over it; a device or FIFO: in place; a link: refused; "-": stdout).
+ * Return: 0, -ENOMEM, or -errno of the failed file operation (outfile_strerror()).
  */
 int report_json_write(const char *path, const struct report *r);
 
 /**
- * report_avar_csv() - every gyro's Allan-variance curve to @path as CSV (format above).
- * Return: 0 or -errno.
+ * report_avar_csv() - every gyro's Allan-variance curve to @path as CSV (format above),
+ * through outfile.h. Return: 0 or -errno.
  */
 int report_avar_csv(const char *path, const struct report *r);
 

@@ -64,7 +64,7 @@ int savelog_open(struct savelog *sl, const char *path, const char *iface)
     if (canlog_format(&probe, line, sizeof line) < 0)
         return -EINVAL; /* a name candump -L could not carry */
     snprintf(sl->iface, sizeof sl->iface, "%s", iface);
-    sl->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    sl->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
     return sl->fd < 0 ? -errno : 0;
 }
 

@@ -16,6 +16,7 @@
 #include "bench/calib.h"
 #include "core/cli.h"
 #include "bench/plan.h"
+#include "core/outfile.h"
 #include "core/scene.h"
 #include "bench/tradeoff.h"
 
@@ -60,13 +61,19 @@ static int write_summary(const char *dir, const char *gnuplot)
     if (!nset)
         snprintf(label, sizeof label, "? (no settings.csv)");
     int rc = 0;
-    FILE *f;
+    struct outfile of;
     snprintf(path, sizeof path, "%s/summary.csv", dir);
-    if (!(f = fopen(path, "w")) || tradeoff_write_csv(f, st, (size_t)n) || fclose(f))
+    if (outfile_open(&of, path))
+        rc = 3;
+    else if (tradeoff_write_csv(of.f, st, (size_t)n) ? (outfile_abort(&of), 1)
+                                                     : outfile_commit(&of))
         rc = 3;
     snprintf(path, sizeof path, "%s/summary.md", dir);
-    if (!(f = fopen(path, "w")) || tradeoff_write_markdown(f, label, st, (size_t)n, set, nset) ||
-        fclose(f))
+    if (outfile_open(&of, path))
+        rc = 3;
+    else if (tradeoff_write_markdown(of.f, label, st, (size_t)n, set, nset)
+                 ? (outfile_abort(&of), 1)
+                 : outfile_commit(&of))
         rc = 3;
     tradeoff_write_markdown(stdout, label, st, (size_t)n, set, nset);
     int perr = tradeoff_plot(dir, st, (size_t)n, gnuplot);

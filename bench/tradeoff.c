@@ -20,6 +20,7 @@
 #include "core/readout.h"
 #include "sim/simrun.h"
 #include "analysis/stream.h"
+#include "core/outfile.h"
 
 #define MIN_RECORD 16 /* samples or reads, as scene.c asks */
 
@@ -499,31 +500,27 @@ static int join_path(char *path, size_t size, const char *dir, const char *name)
     return n < 0 || (size_t)n >= size ? -ENAMETOOLONG : 0;
 }
 
-static int close_checked(FILE *f)
-{
-    int bad = ferror(f);
-    return fclose(f) != 0 || bad ? -EIO : 0;
-}
-
 static int write_plot_files(const char *dir, const struct tradeoff_stat *st, size_t n)
 {
     char path[4096];
+    struct outfile of;
     FILE *f;
     int err;
 
-    if ((err = join_path(path, sizeof path, dir, "tradeoff.dat")) != 0)
+    if ((err = join_path(path, sizeof path, dir, "tradeoff.dat")) != 0 ||
+        (err = outfile_open(&of, path)) != 0)
         return err;
-    if (!(f = fopen(path, "w")))
-        return -errno;
+    f = of.f;
     fputs("# median_wall_s median_rel_err label (setting gyro:term)\n", f);
     for (size_t i = 0; i < n; i++)
         if (isfinite(st[i].median_rel_err) && st[i].median_rel_err > 0.0)
             fprintf(f, "%.6g %.6g \"%s %s:%s\"\n", st[i].median_wall_s, st[i].median_rel_err,
                     st[i].name, st[i].gyro, term_name((enum term)st[i].term));
-    if ((err = close_checked(f)) != 0 || (err = join_path(path, sizeof path, dir, "tradeoff.gp")))
+    if ((err = outfile_commit(&of)) != 0 ||
+        (err = join_path(path, sizeof path, dir, "tradeoff.gp")) != 0 ||
+        (err = outfile_open(&of, path)) != 0)
         return err;
-    if (!(f = fopen(path, "w")))
-        return -errno;
+    f = of.f;
     fputs("set terminal pngcairo size 1200,800 enhanced\nset output 'tradeoff.png'\n"
           "set logscale xy\nset grid\nset key off\n"
           "set xlabel 'median wall time per run, s (simulation + analysis)'\n"
@@ -531,7 +528,7 @@ static int write_plot_files(const char *dir, const struct tradeoff_stat *st, siz
           "plot 'tradeoff.dat' using 1:2 with points pt 7, '' using 1:2:3 with labels "
           "offset 0.5,0.5 left font ',8'\n",
           f);
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 int tradeoff_plot(const char *dir, const struct tradeoff_stat *st, size_t n, const char *gnuplot)
@@ -545,18 +542,20 @@ int tradeoff_write_settings(const char *dir, const char *scene, unsigned runs, u
 {
     char path[4096];
     int err = join_path(path, sizeof path, dir, "settings.csv");
+    struct outfile of;
     FILE *f;
 
     if (err)
         return err;
     if (mkdir(dir, 0755) != 0 && errno != EEXIST)
         return -errno;
-    if (!(f = fopen(path, "w")))
-        return -errno;
+    if ((err = outfile_open(&of, path)) != 0)
+        return err;
+    f = of.f;
     fprintf(f, "# scene %s runs %u bootstrap %u\nindex,name,skipped,why\n", scene, runs, bootstrap);
     for (size_t i = 0; i < nset; i++)
         fprintf(f, "%zu,%s,%d,%s\n", i, set[i].name, set[i].skipped, set[i].why);
-    return close_checked(f);
+    return outfile_commit(&of);
 }
 
 int tradeoff_read_settings(const char *dir, char *scene, unsigned *runs, unsigned *bootstrap,
@@ -590,29 +589,28 @@ int tradeoff_read_settings(const char *dir, char *scene, unsigned *runs, unsigne
     return 0;
 }
 
-/* One job into DIR/job-S-R.csv (via .tmp and rename). */
+/* One job into DIR/job-S-R.csv (outfile.h: via .tmp and rename). */
 static int job_to_file(const struct scene *sc, const struct tradeoff_setting *s, unsigned si,
                        unsigned run, unsigned bootstrap, const char *dir)
 {
     struct tradeoff_row rows[SCENE_MAX_GYROS * TERM_COUNT];
-    char path[4096], tmp[4112], name[64];
+    char path[4096], name[64];
+    struct outfile of;
     size_t n;
-    FILE *f;
 
     int err = tradeoff_job(sc, s, si, run, bootstrap, rows, &n);
     snprintf(name, sizeof name, "job-%u-%u.csv", si, run);
     if (!err)
         err = join_path(path, sizeof path, dir, name);
+    if (!err)
+        err = outfile_open(&of, path);
     if (err)
         return err;
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    if (!(f = fopen(tmp, "w")))
-        return -errno;
-    err = tradeoff_write_rows(f, rows, n);
-    int cerr = close_checked(f);
-    if (err || cerr)
-        return err ? err : cerr;
-    return rename(tmp, path) ? -errno : 0;
+    if ((err = tradeoff_write_rows(of.f, rows, n)) != 0) {
+        outfile_abort(&of);
+        return err;
+    }
+    return outfile_commit(&of);
 }
 
 /* Worker @w of @workers: every job j = w, w + workers, ... of the list. */

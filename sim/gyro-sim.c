@@ -40,6 +40,7 @@
 #include "sim/pacing.h"
 #include "sim/simrun.h"
 #include "sim/simopts.h"
+#include "core/outfile.h"
 #include "sim/sink.h"
 #include "core/units.h"
 
@@ -70,19 +71,16 @@ static int truth_put(FILE *f, const struct scene *sc, const struct simrun *r, ui
     return f && ferror(f) ? -EIO : 0;
 }
 
-/* The --truth file with its header, or NULL (a message is printed when it fails). */
-static FILE *open_truth(const char *path)
+/* The --truth file with its header into @of. Return: 0, or -1 after a message. */
+static int open_truth(const char *path, struct outfile *of)
 {
-    FILE *f;
-    if (!path)
-        return NULL;
-    f = fopen(path, "w");
-    if (!f) {
-        fprintf(stderr, "gyro-sim: %s: %s\n", path, strerror(errno));
-        return NULL;
+    int err = outfile_open(of, path);
+    if (err) {
+        fprintf(stderr, "gyro-sim: %s: %s\n", path, outfile_strerror(err));
+        return -1;
     }
-    fputs(TRUTH_HEADER, f);
-    return f;
+    fputs(TRUTH_HEADER, of->f);
+    return 0;
 }
 
 /*
@@ -292,26 +290,27 @@ static int simulate(const struct simopts *cf, const struct scene *sc, struct sim
 {
     struct pacing pc;
     struct sink s;
-    FILE *truth;
-    int err, cerr;
+    struct outfile tf;
+    int err, cerr, terr = 0;
 
     if (sink_open(&s, cf, sc->read_tau_s))
         return 3;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    truth = open_truth(cf->truth);
-    if (cf->truth && !truth)
+    if (cf->truth && open_truth(cf->truth, &tf))
         goto out_close_sink;
-    err = run(cf, sc, r, &s, &pc, truth, fi);
+    err = run(cf, sc, r, &s, &pc, cf->truth ? tf.f : NULL, fi);
     cerr = sink_close(&s);
-    if (truth && fclose(truth) != 0 && !cerr)
-        cerr = -EIO;
+    if (cf->truth && (terr = outfile_commit(&tf)) != 0)
+        fprintf(stderr, "gyro-sim: %s: %s\n", cf->truth, outfile_strerror(terr));
     summarize(cf, r, &s, &pc, fi);
     if (err || cerr) {
         fprintf(stderr, "gyro-sim: %s: %s\n", cf->iface ? cf->iface : cf->out,
-                strerror(err ? -err : -cerr));
+                outfile_strerror(err ? err : cerr));
         return 3;
     }
+    if (terr)
+        return 3;
     return stop_flag ? 3 : 0;
 
 out_close_sink:

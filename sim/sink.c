@@ -68,21 +68,21 @@ int sink_open(struct sink *s, const struct simopts *cf, double tau0)
     }
     clock_gettime(CLOCK_REALTIME, &now);
     s->t0 = cf->has_t0 ? cf->t0 : (double)now.tv_sec + (double)(now.tv_nsec / 1000) * 1e-6;
-    s->log = strcmp(cf->out, "-") == 0 ? stdout : fopen(cf->out, "w");
-    if (!s->log) {
-        fprintf(stderr, "gyro-sim: %s: %s\n", cf->out, strerror(errno));
+    int err = outfile_open(&s->out, cf->out); /* "-": stdout */
+    if (err) {
+        fprintf(stderr, "gyro-sim: %s: %s\n", cf->out, outfile_strerror(err));
         return -1;
     }
+    s->log = s->out.f;
     return 0;
 }
 
 int sink_close(struct sink *s)
 {
     int err = 0;
-    if (s->log && (fflush(s->log) != 0 || ferror(s->log)))
-        err = -EIO;
-    if (s->log && s->log != stdout && fclose(s->log) != 0)
-        err = -EIO;
+    if (s->log)
+        err = outfile_commit(&s->out);
+    s->log = NULL;
     cansock_close(s->fd);
     return err;
 }

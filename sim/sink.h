@@ -9,13 +9,15 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "core/outfile.h"
 #include "sim/simopts.h"
 #include "sim/simrun.h"
 
 /** Where frames go: a socket (@fd >= 0) or a log file (@log). */
 struct sink {
     int fd;
-    FILE *log;
+    FILE *log;          /* out.f, or NULL for a socket */
+    struct outfile out; /* the log file (outfile.h: a regular file is renamed into place) */
     const char *log_iface;
     double t0, tau0;
     uint64_t frames, retries;
@@ -34,7 +36,10 @@ int sink_open(struct sink *s, const struct simopts *cf, double tau0);
  */
 int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k);
 
-/** sink_close() - flush and close the sink. Return: 0, or -EIO (the log's write failed). */
+/**
+ * sink_close() - flush and close the sink (the log: outfile_commit()).
+ * Return: 0, or the log's -errno (a write, flush, close or rename failed).
+ */
 int sink_close(struct sink *s);
 
 #endif
