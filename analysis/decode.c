@@ -11,7 +11,9 @@
 #include <stdlib.h>
 #include <sys/types.h>
 
+#include "analysis/logread.h"
 #include "core/canlog.h"
+#include "core/infile.h"
 #include "core/frame.h"
 #include "core/j1939.h"
 
@@ -215,12 +217,12 @@ int decode_frame(const struct scene *sc, uint32_t can_id, const uint8_t *data, u
 int decode_log(const struct scene *sc, FILE *in, const char *name, FILE *out, char *err,
                size_t errsz)
 {
-    char *line = NULL, buf[DECODE_LINE_MAX];
-    size_t cap = 0;
+    char line[LOGREAD_LINE_MAX + 2], buf[DECODE_LINE_MAX];
+    size_t len;
     unsigned long long no = 0;
-    int rc = 0;
+    int rc = 0, got;
 
-    while (getline(&line, &cap, in) >= 0) {
+    while ((got = infile_line(in, line, sizeof line, &len)) == 1) {
         struct canlog_frame f;
         const char *why = "malformed line";
         no++;
@@ -239,6 +241,13 @@ int decode_log(const struct scene *sc, FILE *in, const char *name, FILE *out, ch
             break;
         }
     }
-    free(line);
+    if (!rc && got == -E2BIG) {
+        snprintf(err, errsz, "%s:%llu: line longer than %d characters", name, no + 1,
+                 LOGREAD_LINE_MAX);
+        rc = -EINVAL;
+    } else if (!rc && got == -EIO) {
+        snprintf(err, errsz, "%s: read error", name);
+        rc = -EIO;
+    }
     return rc;
 }

@@ -31,6 +31,7 @@
 #include "analysis/logread.h"
 #include "core/scene.h"
 #include "analysis/stream.h"
+#include "core/infile.h"
 #include "core/outfile.h"
 #include "core/terms.h"
 
@@ -45,12 +46,12 @@ static int read_log(struct anaopts *cf, struct stream *st)
 {
     char err[512] = "";
     struct logread_stats ls;
-    FILE *f = fopen(cf->log, "r");
-    int r;
+    FILE *f;
+    int r = infile_open(cf->log, &f); /* a regular file: a FIFO or /dev/zero is refused */
 
     capture_ready(cf->ready_fd);
-    if (!f) {
-        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->log, strerror(errno));
+    if (r) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->log, infile_strerror(cf->log, r));
         return CAPTURE_UNREADABLE;
     }
     r = logread_stream(f, cf->log, st, &ls, err, sizeof err);
@@ -222,9 +223,9 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: no gyro '%s' in the scene\n", cf->scene_path, cf->gyro);
         return 2;
     }
-    FILE *f = fopen(cf->file, "rb");
-    if (!f) {
-        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, strerror(errno));
+    FILE *f;
+    if ((r = infile_open(cf->file, &f)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, infile_strerror(cf->file, r));
         return 3;
     }
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
@@ -261,23 +262,25 @@ static int write_decode(const struct anaopts *cf, const struct scene *sc)
 {
     char err[512] = "";
     struct outfile of;
-    FILE *in = fopen(cf->log, "r");
-    int rc = in ? outfile_open(&of, cf->decode_out) : -errno;
-    const char *where = in ? cf->decode_out : cf->log;
+    FILE *in;
+    int rc = infile_open(cf->log, &in);
 
-    if (!rc) {
+    if (rc) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->log, infile_strerror(cf->log, rc));
+        return -1;
+    }
+    if ((rc = outfile_open(&of, cf->decode_out)) == 0) {
         rc = decode_log(sc, in, cf->log, of.f, err, sizeof err);
         if (rc)
             outfile_abort(&of);
         else
             rc = outfile_commit(&of);
     }
-    if (in)
-        fclose(in);
+    fclose(in);
     if (rc && err[0])
         fprintf(stderr, "gyro-analyze: %s\n", err);
     else if (rc)
-        fprintf(stderr, "gyro-analyze: %s: %s\n", where, outfile_strerror(rc));
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->decode_out, outfile_strerror(rc));
     return rc ? -1 : 0;
 }
 

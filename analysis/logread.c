@@ -10,6 +10,7 @@
 #include <sys/types.h>
 
 #include "core/canlog.h"
+#include "core/infile.h"
 
 static uint32_t socket_id(const struct canlog_frame *f)
 {
@@ -47,13 +48,6 @@ static int feed_line(const char *line, struct stream *st, struct logread_stats *
 static int check_line(const char *line, size_t len, const char *name, uint64_t no, char *err,
                       size_t errsz)
 {
-    if (len && line[len - 1] == '\n')
-        len--;
-    if (len > LOGREAD_LINE_MAX) {
-        snprintf(err, errsz, "%s:%llu: line longer than %d characters", name,
-                 (unsigned long long)no, LOGREAD_LINE_MAX);
-        return -EINVAL;
-    }
     if (strlen(line) < len) {
         snprintf(err, errsz, "%s:%llu: NUL byte in line", name, (unsigned long long)no);
         return -EINVAL;
@@ -64,16 +58,15 @@ static int check_line(const char *line, size_t len, const char *name, uint64_t n
 int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
                    char *err, size_t errsz)
 {
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    int r = 0;
+    char line[LOGREAD_LINE_MAX + 2]; /* a line, its '\n', a NUL */
+    size_t len;
+    int r = 0, got;
 
     memset(ls, 0, sizeof *ls);
-    while ((len = getline(&line, &cap, f)) >= 0) {
+    while ((got = infile_line(f, line, sizeof line, &len)) == 1) {
         const char *why = "malformed line";
         ls->lines++;
-        r = check_line(line, (size_t)len, name, ls->lines, err, errsz);
+        r = check_line(line, len, name, ls->lines, err, errsz);
         if (r)
             break;
         r = feed_line(line, st, ls, &why);
@@ -87,8 +80,12 @@ int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_
         if (r)
             break;
     }
-    free(line);
-    if (!r && ferror(f)) {
+    if (!r && got == -E2BIG) { /* found at LOGREAD_LINE_MAX + 1 bytes: the rest is not read */
+        snprintf(err, errsz, "%s:%llu: line longer than %d characters", name,
+                 (unsigned long long)ls->lines + 1, LOGREAD_LINE_MAX);
+        r = -EINVAL;
+    }
+    if (!r && got == -EIO) {
         snprintf(err, errsz, "%s: read error", name);
         r = -EIO;
     }

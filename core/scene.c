@@ -20,6 +20,7 @@
 
 #include "core/adis_limits.h"
 #include "core/frame.h"
+#include "core/infile.h"
 #include "core/j1939.h"
 #include "core/scene_int.h"
 
@@ -368,14 +369,13 @@ int scene_parse(const char *text, const char *origin, struct scene *sc, char *er
 /* Read at most SCENE_FILE_MAX bytes of @path into a NUL-terminated malloc'ed buffer. */
 static int read_file(const char *path, char **out, char *err, size_t errsz)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f;
     char *buf;
     size_t n;
-    int rc = 0;
+    int rc = infile_open(path, &f); /* a regular file: never a FIFO's blocking open */
 
-    if (!f) {
-        rc = errno ? -errno : -EIO;
-        snprintf(err, errsz, "%s: cannot open: %s", path, strerror(-rc));
+    if (rc) {
+        snprintf(err, errsz, "%s: cannot open: %s", path, infile_strerror(path, rc));
         return rc;
     }
     buf = malloc((size_t)SCENE_FILE_MAX + 2);

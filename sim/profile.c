@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/infile.h"
 #include "core/units.h"
 
 #define QTY_MAX   96 /* longest "NUMBER UNIT" quoted and handed to unit_parse */
@@ -287,14 +288,12 @@ static int csv_line(const char *line, const char *path, size_t lineno, struct pr
 
 static int load_csv(FILE *f, const char *path, struct profile *pr, char *err, size_t errsz)
 {
-    char *line = NULL;
-    size_t linecap = 0, lineno = 0, cap = 0;
-    int header_ok = 1, rc = 0;
-    ssize_t len;
+    char line[PROFILE_LINE_MAX + 2]; /* a line, its '\n', a NUL */
+    size_t lineno = 0, cap = 0, n;
+    int header_ok = 1, rc = 0, got;
 
-    while ((len = getline(&line, &linecap, f)) >= 0) {
+    while ((got = infile_line(f, line, sizeof line, &n)) == 1) {
         char *c;
-        size_t n = (size_t)len;
 
         lineno++;
         if (strlen(line) != n) {
@@ -314,13 +313,15 @@ static int load_csv(FILE *f, const char *path, struct profile *pr, char *err, si
             break;
         rc = 0;
     }
-    if (rc == 0 && ferror(f)) {
+    if (rc == 0 && got == -E2BIG)
+        rc = fail(err, errsz, -EINVAL, "%s:%zu: line longer than %d bytes; not a profile", path,
+                  lineno + 1, PROFILE_LINE_MAX);
+    if (rc == 0 && got == -EIO) {
         int e = errno ? errno : EIO;
         rc = fail(err, errsz, -e, "%s: cannot read: %s", path, strerror(e));
     }
     if (rc == 0 && pr->n == 0)
         rc = fail(err, errsz, -EINVAL, "%s: no points (want time_s,rate_dps lines)", path);
-    free(line);
     return rc;
 }
 
@@ -358,11 +359,9 @@ static int parse_file(const char *p, const char *base_dir, struct profile *pr, c
     memcpy(pr->path + blen, p, len);
     pr->path[blen + len] = '\0';
 
-    f = fopen(pr->path, "r");
-    if (!f) {
-        int e = errno;
-        return fail(err, errsz, -e, "file: cannot open '%s': %s", pr->path, strerror(e));
-    }
+    if ((rc = infile_open(pr->path, &f)) != 0)
+        return fail(err, errsz, rc, "file: cannot open '%s': %s", pr->path,
+                    infile_strerror(pr->path, rc));
     errno = 0;
     rc = load_csv(f, pr->path, pr, err, errsz);
     fclose(f);

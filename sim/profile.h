@@ -36,7 +36,9 @@
  * blanks around the fields allowed, CR LF accepted). Blank lines and lines starting with
  * '#' are skipped, and '#' starts a comment on a data line too; one header line (any
  * line whose first field is not a number) is allowed before the first point. Times must
- * be finite and strictly increasing, rates finite; at least one point. Between points the
+ * be finite and strictly increasing, rates finite; at least one point. A line is at most
+ * PROFILE_LINE_MAX bytes (longer: an error at that line); the file must be a regular file
+ * (a FIFO or a device such as /dev/zero is refused: core/infile.h). Between points the
  * rate is interpolated linearly, exactly the point's rate at a point's time; before the
  * first point the first rate holds, after the last point the last rate holds. Errors
  * name the file and line: "dir/tt.csv:7: time 1.5 s is not after the previous point's 2 s".
@@ -52,7 +54,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define PROFILE_ERR_MAX 256 /* a comfortable size for profile_parse()'s @err */
+#define PROFILE_LINE_MAX 4096 /* bytes of a profile CSV line, its '\n' excluded */
+#define PROFILE_ERR_MAX  256  /* a comfortable size for profile_parse()'s @err */
 
 struct profile;
 

@@ -401,7 +401,8 @@ static void test_profile_file_errors_name_file_and_line(void **state)
         snprintf(want, sizeof want, "cannot open '%s/missing.csv'", d.path);
         expect_bad("file missing.csv", d.path, -ENOENT, want, "No such file");
         expect_bad("file tt.csv", "/nonexistent/dir", -ENOENT, "'/nonexistent/dir/tt.csv'", NULL);
-        expect_bad("file .", d.path, -EISDIR, "cannot read", NULL); /* a directory */
+        expect_bad("file .", d.path, -EISDIR, "a directory, not a file",
+                   NULL); /* refused at open */
     }
     assert_int_equal(rmdir(d.path), 0);
 }

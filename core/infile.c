@@ -1,0 +1,95 @@
+/*
+ * infile.c - input files: regular files only, opened without blocking; bounded lines
+ * (infile.h).
+ */
+#include "core/infile.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int infile_open(const char *path, FILE **out)
+{
+    struct stat st;
+    int fd, err = 0;
+
+    *out = NULL;
+    fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0)
+        return -errno;
+    if (fstat(fd, &st) != 0)
+        err = -errno;
+    else if (S_ISDIR(st.st_mode))
+        err = -EISDIR;
+    else if (!S_ISREG(st.st_mode))
+        err = -ESPIPE;
+    if (!err) {
+        int fl = fcntl(fd, F_GETFL);
+        if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0)
+            err = -errno;
+    }
+    if (!err && !(*out = fdopen(fd, "rb")))
+        err = -ENOMEM;
+    if (err)
+        close(fd);
+    return err;
+}
+
+/* What @path is, for a message. */
+static const char *kind_of(const char *path)
+{
+    struct stat st;
+
+    if (stat(path, &st) != 0)
+        return "not a regular file";
+    if (S_ISFIFO(st.st_mode))
+        return "a FIFO";
+    if (S_ISCHR(st.st_mode))
+        return "a character device";
+    if (S_ISSOCK(st.st_mode))
+        return "a socket";
+    if (S_ISBLK(st.st_mode))
+        return "a block device";
+    return "not a regular file";
+}
+
+const char *infile_strerror(const char *path, int err)
+{
+    static char msg[160];
+
+    if (err == -ESPIPE) {
+        snprintf(msg, sizeof msg,
+                 "%s, not a regular file: refused (a stream has no end to read to; "
+                 "save it to a regular file first)",
+                 kind_of(path));
+        return msg;
+    }
+    if (err == -EISDIR)
+        return "a directory, not a file";
+    return strerror(-err);
+}
+
+int infile_line(FILE *f, char *buf, size_t size, size_t *len)
+{
+    size_t n = 0;
+    int c = EOF;
+
+    *len = 0;
+    while (n + 2 <= size && (c = getc_unlocked(f)) != EOF) {
+        if (c == '\n') {
+            buf[n++] = '\n';
+            break;
+        }
+        if (n + 2 == size) /* size - 2 bytes already and no '\n' yet */
+            return -E2BIG;
+        buf[n++] = (char)c;
+    }
+    if (c == EOF && ferror(f))
+        return -EIO;
+    buf[n] = '\0';
+    *len = n;
+    return n > 0 ? 1 : 0;
+}

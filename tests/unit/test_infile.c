@@ -1,0 +1,100 @@
+/*
+ * test_infile.c - input files (core/infile.c): a regular file opens; a FIFO (with no
+ * writer: open() must not block), a character device (/dev/zero), a directory are
+ * refused with words saying what they are; bounded lines: a line of exactly the maximum
+ * is read, one byte more is -E2BIG without reading the rest, a last line without '\n',
+ * NUL bytes counted in the length, the end of the file.
+ */
+#include "testutil.h"
+
+#include "core/infile.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static char dir[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/test_infile.XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    char cmd[128];
+    (void)state;
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void test_infile_kinds(void **state)
+{
+    char p[128];
+    FILE *f;
+    (void)state;
+
+    snprintf(p, sizeof p, "%s/plain.txt", dir);
+    f = fopen(p, "w");
+    fputs("x\n", f);
+    fclose(f);
+    assert_int_equal(infile_open(p, &f), 0);
+    assert_int_equal(fgetc(f), 'x');
+    fclose(f);
+    snprintf(p, sizeof p, "%s/fifo", dir);
+    assert_int_equal(mkfifo(p, 0600), 0);
+    assert_int_equal(infile_open(p, &f), -ESPIPE); /* returns: no writer, no block */
+    assert_null(f);
+    assert_non_null(strstr(infile_strerror(p, -ESPIPE), "a FIFO, not a regular file"));
+    assert_int_equal(infile_open("/dev/zero", &f), -ESPIPE);
+    assert_non_null(strstr(infile_strerror("/dev/zero", -ESPIPE), "a character device"));
+    assert_int_equal(infile_open(dir, &f), -EISDIR);
+    snprintf(p, sizeof p, "%s/missing", dir);
+    assert_int_equal(infile_open(p, &f), -ENOENT);
+}
+
+static void test_infile_line_bounds(void **state)
+{
+    char p[128], buf[6]; /* lines of at most 4 bytes */
+    size_t len;
+    FILE *f;
+    (void)state;
+
+    snprintf(p, sizeof p, "%s/lines.txt", dir);
+    f = fopen(p, "w");
+    fwrite("abcd\na\0c\nabcde\n", 1, 15, f);
+    fclose(f);
+    assert_int_equal(infile_open(p, &f), 0);
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), 1);
+    assert_int_equal(len, 5);
+    assert_string_equal(buf, "abcd\n");
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), 1);
+    assert_int_equal(len, 4); /* the NUL counted: the caller sees strlen(buf) < len */
+    assert_int_equal(strlen(buf), 1);
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), -E2BIG);
+    assert_int_equal(fgetc(f), '\n'); /* stopped at the fifth byte, the rest unread */
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), 0);
+    fclose(f);
+    f = fopen(p, "w");
+    fputs("end", f); /* a last line without '\n' */
+    fclose(f);
+    assert_int_equal(infile_open(p, &f), 0);
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), 1);
+    assert_string_equal(buf, "end");
+    assert_int_equal(infile_line(f, buf, sizeof buf, &len), 0);
+    fclose(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_infile_kinds, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_infile_line_bounds, setup, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
