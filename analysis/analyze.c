@@ -341,6 +341,7 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .seed = opt->seed,
         .gm_tc_s = res->fit.gm_tc_s,
         .floor_mask = res->floor_mask,
+        .stop = opt->stop,
     };
     return bootstrap_run(&bs, res->fit.coef, bo);
 }

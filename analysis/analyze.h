@@ -80,6 +80,7 @@
 #ifndef GB_ANALYZE_H
 #define GB_ANALYZE_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -152,6 +153,7 @@ struct analyze_options {
                                 offset_dps besides the scene's noise (no gain, no drift):
                                 N_eff may be the exact rounded value (above) */
     double offset_dps;       /* deg/s, with offset_known */
+    const volatile sig_atomic_t *stop; /* set by a signal: the bootstrap stops, -EINTR */
 };
 
 /** One term's outcome. */

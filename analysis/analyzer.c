@@ -25,6 +25,8 @@ static const char *analyze_error(int err)
         return "the record is constant: no noise above one LSB (below resolution)";
     case -ENOMEM:
         return "out of memory";
+    case -EINTR:
+        return "stopped by a signal during the bootstrap: no intervals, no verdict";
     default:
         return "analysis failed";
     }
@@ -79,6 +81,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .filter_m = g ? g->filter_m : opt->filter_m,
         .sat_counts = g ? g->sat_counts : ADIS_SAT_MAX,
         .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
+        .stop = opt->stop,
     };
 }
 

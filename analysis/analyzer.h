@@ -25,6 +25,8 @@ struct analyzer_options {
     unsigned filter_m;  /* SENS_AVG M of a record without a scene gyro (--filter) */
     const char *source; /* "vcan0", "log:FILE" */
     double vib_hz;      /* V's frequency, Hz, when there is no scene gyro (--vib-hz) */
+    const volatile sig_atomic_t *stop; /* set by a signal: each gyro's bootstrap stops
+                                          (its error: "stopped by a signal") */
 };
 
 /** Per-gyro results, caller-owned (large: keep it off the stack or static in main). */

@@ -409,6 +409,10 @@ static int run_replicas(const struct bootstrap_setup *s, const struct noise_para
     }
     for (unsigned rep = 0; rep < s->reps; rep++) {
         struct fit_result fr;
+        if (s->stop && *s->stop) {
+            err = -EINTR; /* a signal: stopped between replicas */
+            goto out;
+        }
         if (replica(s, np, rep, c, rate, blk, pts, &fr) < 0)
             continue;
         for (int t = 0; t < TERM_COUNT; t++)

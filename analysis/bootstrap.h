@@ -37,6 +37,7 @@
 #define GB_BOOTSTRAP_H
 
 #include <stddef.h>
+#include <signal.h>
 #include <stdint.h>
 
 #include "analysis/avar.h"
@@ -77,6 +78,8 @@ struct bootstrap_setup {
                             analyze.h): N simulated as the white noise beyond the rounding
                             only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
                             replica's own rounding makes the staircase) */
+    const volatile sig_atomic_t *stop; /* non-NULL and set (a signal): stop before the
+                                          next replica, -EINTR (gyro-analyze's SIGINT) */
 };
 
 /** Everything one bootstrap gives (bootstrap_run()); entries of terms not fitted are 0. */
@@ -116,7 +119,8 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coe
  * log scale, where the estimate's interval stops at the extreme replica), and the
  * correlations of the terms' estimates
  * over the replicas (the fit's trade-off between coefficients).
- * Return: as bootstrap_intervals_tc(); -EINVAL also for verdict_confidence outside
+ * Return: as bootstrap_intervals_tc(); -EINTR when s->stop was set; -EINVAL also for
+ * verdict_confidence outside
  * {0} and [confidence, 1), or @out NULL.
  */
 int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],

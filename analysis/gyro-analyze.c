@@ -5,8 +5,11 @@
  *
  * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable;
  * 2 usage or scene error; 3 I/O or bus error (including a gyro with no data, and a --save
- * file that could not be written); 4 the capture was stopped by SIGINT or SIGTERM (the
- * report, marked partial, was written from what was received).
+ * file that could not be written, an output path refused: a link, a missing directory,
+ * checked before the work); 4 stopped by SIGINT or SIGTERM: the capture or the reading of a
+ * --log (what was read is analyzed, the report marked partial), the analysis (the
+ * bootstrap stops between replicas; the report is partial, its cut gyros without a
+ * verdict), or the reading of a --csv/--raw record (nothing analyzed, no report).
  */
 #include <errno.h>
 #include <math.h>
@@ -35,14 +38,29 @@
 #include "core/outfile.h"
 #include "core/terms.h"
 
-static volatile sig_atomic_t stop_flag; /* the signal that stopped the capture, or 0 */
+static volatile sig_atomic_t stop_flag;     /* the signal that stopped the capture or the
+                                                reading, or 0 */
+static volatile sig_atomic_t analysis_stop; /* a signal during the analysis, or 0 */
+static volatile sig_atomic_t analyzing;     /* 1 while analyzer_run*() runs */
 
+/* A signal stops the phase it arrives in: the capture or reading (what was read is then
+ * analyzed, the report partial), or the analysis (the bootstrap stops between replicas). */
 static void on_signal(int sig)
 {
-    stop_flag = sig;
+    if (analyzing)
+        analysis_stop = sig;
+    else
+        stop_flag = sig;
 }
 
-static int read_log(struct anaopts *cf, struct stream *st)
+static const char *signal_name(int sig)
+{
+    return sig == SIGTERM ? "SIGTERM" : "SIGINT";
+}
+
+/* The --log into @st; *@partial set when a signal stopped the reading. Return: 0, 2, 3,
+ * CAPTURE_UNREADABLE, or CAPTURE_PARTIAL (stopped: what was read is analyzed). */
+static int read_log(struct anaopts *cf, struct stream *st, const char **partial)
 {
     char err[512] = "";
     struct logread_stats ls;
@@ -54,8 +72,17 @@ static int read_log(struct anaopts *cf, struct stream *st)
         fprintf(stderr, "gyro-analyze: %s: %s\n", cf->log, infile_strerror(cf->log, r));
         return CAPTURE_UNREADABLE;
     }
-    r = logread_stream(f, cf->log, st, &ls, err, sizeof err);
+    r = logread_stream_until(f, cf->log, st, &ls, &stop_flag, err, sizeof err);
     fclose(f);
+    if (r == -EINTR) {
+        *partial =
+            stop_flag == SIGTERM ? "SIGTERM while reading the log" : "SIGINT while reading the log";
+        fprintf(stderr,
+                "gyro-analyze: %s:%llu: reading stopped by %s: the report is partial (the "
+                "lines before are analyzed)\n",
+                cf->log, (unsigned long long)ls.lines + 1, signal_name(stop_flag));
+        return CAPTURE_PARTIAL;
+    }
     if (!r && ls.truncated)
         fprintf(stderr,
                 "gyro-analyze: %s:%llu: warning: the last line is cut (a write interrupted): "
@@ -170,12 +197,33 @@ static void report_errors(const char *source, const struct report *rep)
                     rep->g[i].error);
 }
 
+/* The analysis phase begins: a signal now stops the bootstrap (between replicas). */
+static void analysis_begin(struct anaopts *cf)
+{
+    cf->ao.stop = &analysis_stop;
+    analyzing = 1;
+}
+
+/* The analysis phase ends. Return: the partial reason when a signal cut it, else NULL. */
+static const char *analysis_end(void)
+{
+    analyzing = 0;
+    if (!analysis_stop)
+        return NULL;
+    fprintf(stderr,
+            "gyro-analyze: analysis stopped by %s: the bootstrap was cut short, the report is "
+            "partial (no verdict for the gyros it stopped)\n",
+            signal_name(analysis_stop));
+    return analysis_stop == SIGTERM ? "SIGTERM during the analysis" : "SIGINT during the analysis";
+}
+
 /*
  * The analysis of the frames in @st, live (@cr: what the capture left) or from a log (@cr
- * NULL), and its outputs. Return: the exit status, at least @src_status's.
+ * NULL; @partial: why the reading was cut short, or NULL), and its outputs.
+ * Return: the exit status, at least @src_status's.
  */
 static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
-                  const struct capture_result *cr, int src_status)
+                  const struct capture_result *cr, const char *partial, int src_status)
 {
     static struct analyzer_results res;
     struct report rep;
@@ -187,7 +235,9 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     cf->ao.seed = cf->has_seed ? cf->seed : sc->seed;
     if (stream_finish(st))
         fprintf(stderr, "gyro-analyze: out of memory while closing the stream\n");
+    analysis_begin(cf);
     analyzer_run(sc, st, &cf->ao, &res, &rep);
+    const char *cut = analysis_end();
     static struct typical typ; /* gyros without terms are characterized: typical beside */
     int use_typ = 0;
     for (size_t i = 0; i < sc->ngyros; i++)
@@ -198,7 +248,11 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
             rep.g[i].typical = &typ;
     rep.drops = cr ? cr->drops : -1;
     rep.controller = cr ? &cr->ctrl : NULL;
-    rep.partial = cr ? cr->partial : NULL;
+    rep.partial = cr ? cr->partial : partial;
+    if (cut) { /* the latest cut is named */
+        rep.partial = cut;
+        src_status = CAPTURE_PARTIAL;
+    }
     struct rusage ru;
     if (getrusage(RUSAGE_SELF, &ru) == 0)
         rep.peak_rss_kib = ru.ru_maxrss; /* Linux: KiB */
@@ -228,8 +282,14 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, infile_strerror(cf->file, r));
         return 3;
     }
+    cf->in.stop = &stop_flag;
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
     fclose(f);
+    if (r == -EINTR) { /* nothing is kept of a record cut short: no report */
+        fprintf(stderr, "gyro-analyze: %s (%s): nothing analyzed, no report written\n", err,
+                signal_name(stop_flag));
+        return CAPTURE_PARTIAL;
+    }
     if (r) {
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EIO ? 3 : 2;
@@ -248,10 +308,13 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         input_record_free(&in);
         return 2;
     }
+    analysis_begin(cf);
     analyzer_run_record(cf->file, &rec, sc, g, &cf->ao, &res, &rep);
+    const char *cut = analysis_end();
     if (use_typ)
         rep.g[0].typical = &typ;
-    r = write_outputs(cf, &rep) ? 3 : analyzer_exit_code(&rep);
+    rep.partial = cut;
+    r = write_outputs(cf, &rep) ? 3 : cut ? CAPTURE_PARTIAL : analyzer_exit_code(&rep);
     report_errors(source, &rep);
     input_record_free(&in);
     return r;
@@ -302,6 +365,7 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
 {
     static struct stream st;
     struct capture_result cr = {.drops = -1, .ctrl = {.state = CANIF_STATE_NA}};
+    const char *partial = NULL;
     int status;
 
     if (open_stream(cf, sc, &st)) {
@@ -316,12 +380,12 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
         struct capture_live_options lo = live_options(cf);
         status = capture_live(&lo, sc, &st, &stop_flag, &cr);
     } else {
-        status = read_log(cf, &st);
+        status = read_log(cf, &st, &partial);
     }
     if (status == CAPTURE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)
-        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, status);
+        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, partial, status);
 out_free_stream:
     stream_free(&st);
     return status;

@@ -524,6 +524,16 @@ static int csv_line(struct reader *rd, struct csv *cs)
     return csv_value(rd, cs, p);
 }
 
+/* 0, or -EINTR with its message once the options' stop flag is set (a signal). */
+static int stopped(const struct reader *rd)
+{
+    if (!rd->opt->stop || !*rd->opt->stop)
+        return 0;
+    seterr(rd->err, rd->errsz, "%s: byte %llu: reading stopped by a signal", rd->name,
+           (unsigned long long)rd->rec->bytes);
+    return -EINTR;
+}
+
 static int read_csv(struct reader *rd, FILE *f)
 {
     struct csv cs = {.column = rd->opt->column ? rd->opt->column : 1};
@@ -536,8 +546,7 @@ static int read_csv(struct reader *rd, FILE *f)
     }
     flockfile(f);
     while ((r = next_line(rd, &cs, f)) > 0) {
-        r = csv_line(rd, &cs);
-        if (r)
+        if ((r = stopped(rd)) != 0 || (r = csv_line(rd, &cs)) != 0)
             break;
     }
     funlockfile(f);
@@ -631,6 +640,8 @@ static int read_raw(struct reader *rd, FILE *f)
         whole = have - have % size;
         for (off = 0; off < whole && r == 0; off += size)
             r = raw_sample(rd, buf + off, index++);
+        if (!r)
+            r = stopped(rd);
         if (r)
             return r;
         memmove(buf, buf + whole, have - whole);

@@ -55,6 +55,7 @@
 #define GB_INPUT_H
 
 #include <stddef.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -90,6 +91,7 @@ struct input_options {
                              resolution, only passed on to input_record.lsb_dps */
     unsigned column;      /* 1-based CSV column, 0 = 1; at most INPUT_COLUMN_MAX; raw: 0 or 1 */
     uint64_t max_samples; /* refuse more samples than this; 0 = INPUT_MAX_SAMPLES_DEFAULT */
+    const volatile sig_atomic_t *stop; /* set (a signal): stop reading, -EINTR; NULL: never */
 };
 
 /**
@@ -154,7 +156,8 @@ const char *input_format_name(enum input_format f);
  *   -ENODATA no sample (an empty file, or only header, comments and blank lines);
  *   -EFBIG   more than max_samples samples;
  *   -ENOMEM  out of memory;
- *   -EIO     a read error on @f.
+ *   -EIO     a read error on @f;
+ *   -EINTR   opt->stop was set (a signal), checked per CSV line and per raw block.
  */
 int input_read(FILE *f, const char *name, const struct input_options *opt, struct input_record *rec,
                char *err, size_t errsz);

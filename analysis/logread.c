@@ -58,6 +58,12 @@ static int check_line(const char *line, size_t len, const char *name, uint64_t n
 int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
                    char *err, size_t errsz)
 {
+    return logread_stream_until(f, name, st, ls, NULL, err, errsz);
+}
+
+int logread_stream_until(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
+                         const volatile sig_atomic_t *stop, char *err, size_t errsz)
+{
     char line[LOGREAD_LINE_MAX + 2]; /* a line, its '\n', a NUL */
     size_t len;
     int r = 0, got;
@@ -65,6 +71,10 @@ int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_
     memset(ls, 0, sizeof *ls);
     while ((got = infile_line(f, line, sizeof line, &len)) == 1) {
         const char *why = "malformed line";
+        if (stop && *stop) {
+            r = -EINTR; /* what was read stays in the stream */
+            break;
+        }
         ls->lines++;
         r = check_line(line, len, name, ls->lines, err, errsz);
         if (r)

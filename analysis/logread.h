@@ -1,7 +1,9 @@
 /*
  * logread.h - a can-utils log file (candump -L) into a stream (stream.h).
  *
- * Lines are parsed by canlog.h; comment, blank and DROPCOUNT lines are skipped and
+ * Lines are read through core/infile.h, at most LOGREAD_LINE_MAX bytes each (a longer
+ * line is an error at its number, found without buffering the rest of it); they are
+ * parsed by canlog.h; comment, blank and DROPCOUNT lines are skipped and
  * counted; error and remote frames go to the stream's counters; CAN FD frames are counted
  * (fd_frames) and fed through stream_feed_fd() (fd-batch gyros; others are foreign). A malformed
  * line stops the read with a message naming the file and line; what was read before it stays in the
@@ -14,6 +16,7 @@
 #ifndef GB_LOGREAD_H
 #define GB_LOGREAD_H
 
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -37,5 +40,13 @@ struct logread_stats {
  */
 int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
                    char *err, size_t errsz);
+
+/**
+ * logread_stream_until() - logread_stream(), stopping before the next line once *@stop
+ * is set (a signal; @stop NULL: never): the lines read stay in @st, ls->lines counts them.
+ * Return: as logread_stream(), or -EINTR when stopped.
+ */
+int logread_stream_until(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
+                         const volatile sig_atomic_t *stop, char *err, size_t errsz);
 
 #endif

@@ -10,6 +10,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -125,6 +126,23 @@ static void test_bootstrap_deterministic(void **state)
     assert_true(lo3[TERM_N] != lo1[TERM_N] || hi3[TERM_N] != hi1[TERM_N]);
 }
 
+/* A stop flag (a signal) set: -EINTR before the first replica; unset: the same intervals. */
+static void test_bootstrap_stop_flag(void **state)
+{
+    (void)state;
+    double lo[TERM_COUNT] = {0}, hi[TERM_COUNT] = {0}, lo0[TERM_COUNT] = {0}, hi0[TERM_COUNT] = {0};
+    const double coef[TERM_COUNT] = {[TERM_N] = 0.05, [TERM_K] = 0.1};
+    volatile sig_atomic_t stop = 0;
+    struct bootstrap_setup s = make_setup(BIT(N) | BIT(K), 40, 0.95, 42);
+    assert_int_equal(bootstrap_intervals(&s, coef, lo0, hi0), 0);
+    s.stop = &stop;
+    assert_int_equal(bootstrap_intervals(&s, coef, lo, hi), 0);
+    assert_memory_equal(lo, lo0, sizeof lo);
+    assert_memory_equal(hi, hi0, sizeof hi);
+    stop = SIGINT;
+    assert_int_equal(bootstrap_intervals(&s, coef, lo, hi), -EINTR);
+}
+
 static void test_bootstrap_brackets_n(void **state)
 {
     (void)state;
@@ -231,6 +249,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bootstrap_invalid_arguments),
         cmocka_unit_test(test_bootstrap_deterministic),
+        cmocka_unit_test(test_bootstrap_stop_flag),
         cmocka_unit_test(test_bootstrap_brackets_n),
         cmocka_unit_test(test_bootstrap_confidence_widens),
         cmocka_unit_test(test_bootstrap_zero_coefficient),

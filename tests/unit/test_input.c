@@ -12,6 +12,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -460,16 +461,16 @@ static void test_input_bad_options(void **state)
         struct input_options o;
         const char *word;
     } bad[] = {
-        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0}, "unit LSB"},
-        {{INPUT_S16, INPUT_LSB, NAN, 1, 0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0}, "column"},
-        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0}, "CSV"},
-        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0}, "format"},
-        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0}, "unit"},
+        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL}, "unit LSB"},
+        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL}, "unit LSB"},
+        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL}, "column"},
+        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL}, "CSV"},
+        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL}, "format"},
+        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL}, "unit"},
     };
     struct input_record rec;
     char err[INPUT_ERR_MAX];
@@ -716,6 +717,34 @@ static void test_input_named_file(void **state)
     unlink(path);
 }
 
+/* A stop flag set (a signal): -EINTR with a message naming the file, nothing kept. */
+static void test_input_stop_flag(void **state)
+{
+    volatile sig_atomic_t stop = SIGTERM;
+    struct input_options opt;
+    struct input_record rec;
+    char err[256];
+    FILE *f = tmpfile();
+
+    (void)state;
+    assert_non_null(f);
+    fputs("0.1\n0.2\n0.3\n", f);
+    rewind(f);
+    input_options_default(&opt);
+    opt.stop = &stop;
+    assert_int_equal(input_read(f, "rec.csv", &opt, &rec, err, sizeof err), -EINTR);
+    assert_non_null(strstr(err, "rec.csv"));
+    assert_non_null(strstr(err, "stopped by a signal"));
+    assert_null(rec.rate);
+    assert_null(rec.counts);
+    stop = 0;
+    rewind(f);
+    assert_int_equal(input_read(f, "rec.csv", &opt, &rec, err, sizeof err), 0);
+    assert_int_equal(rec.n, 3);
+    input_record_free(&rec);
+    fclose(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -735,6 +764,7 @@ int main(void)
         cmocka_unit_test(test_input_long_lines),
         cmocka_unit_test(test_input_hostile_raw_catalogue),
         cmocka_unit_test(test_input_named_file),
+        cmocka_unit_test(test_input_stop_flag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

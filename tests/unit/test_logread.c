@@ -19,6 +19,7 @@
 #include <errno.h>
 #include <linux/can.h>
 #include <gsl/gsl_errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -320,6 +321,47 @@ static void test_logread_long_line_rejected(void **state)
     free(text);
 }
 
+/* A stop flag set (a signal): -EINTR before the next line, the lines before kept; a line of
+ * exactly LOGREAD_LINE_MAX bytes still reads. */
+static void test_logread_stop_flag(void **state)
+{
+    char text[512] = "";
+    struct stream st;
+    struct logread_stats ls;
+    struct tmplog t;
+    char err[256] = "";
+    volatile sig_atomic_t stop = 0;
+
+    (void)state;
+    append_sample(text, sizeof text, GX, 5, 0, 1700000000u, 1);
+    append_sample(text, sizeof text, GX, 6, 1, 1700000000u, 2);
+    assert_int_equal(stream_init(&st, ids2, 2, END, 1000), 0);
+    tmp_open(&t, text, strlen(text));
+    assert_int_equal(logread_stream_until(t.f, "NAME", &st, &ls, &stop, err, sizeof err), 0);
+    assert_int_equal(ls.frames, 2);
+    tmp_close(&t);
+    stream_free(&st);
+    stop = SIGTERM;
+    assert_int_equal(stream_init(&st, ids2, 2, END, 1000), 0);
+    tmp_open(&t, text, strlen(text));
+    assert_int_equal(logread_stream_until(t.f, "NAME", &st, &ls, &stop, err, sizeof err), -EINTR);
+    assert_int_equal(ls.lines, 0);
+    assert_int_equal(st.g[0].frames, 0);
+    tmp_close(&t);
+    stream_free(&st);
+
+    char *exact = malloc(LOGREAD_LINE_MAX + 2);
+    assert_non_null(exact);
+    exact[0] = '#';
+    memset(exact + 1, 'x', LOGREAD_LINE_MAX - 1);
+    strcpy(exact + LOGREAD_LINE_MAX, "\n");
+    assert_int_equal(stream_init(&st, ids2, 2, END, 1000), 0);
+    assert_int_equal(read_text(exact, strlen(exact), &st, &ls, err, sizeof err), 0);
+    assert_int_equal(ls.skipped, 1);
+    stream_free(&st);
+    free(exact);
+}
+
 static void test_logread_empty_file(void **state)
 {
     struct stream st;
@@ -480,6 +522,7 @@ int main(void)
         cmocka_unit_test(test_logread_truncated_last_line),
         cmocka_unit_test(test_logread_nul_byte_names_line),
         cmocka_unit_test(test_logread_long_line_rejected),
+        cmocka_unit_test(test_logread_stop_flag),
         cmocka_unit_test(test_logread_empty_file),
         cmocka_unit_test(test_logread_gyro_sim_log_round_trips),
     };
