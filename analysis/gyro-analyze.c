@@ -335,7 +335,7 @@ static int write_decode(const struct anaopts *cf, const struct scene *sc)
     if ((rc = outfile_open(&of, cf->decode_out)) == 0) {
         rc = decode_log(sc, in, cf->log, of.f, err, sizeof err);
         if (rc)
-            outfile_abort(&of);
+            rc = outfile_fail(&of, rc);
         else
             rc = outfile_commit(&of);
     }

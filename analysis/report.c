@@ -524,7 +524,7 @@ int report_json_write(const char *path, const struct report *r)
     }
     err = json_put(root, of.f);
     if (err)
-        outfile_abort(&of); /* never leave a half-written report behind */
+        err = outfile_fail(&of, err); /* never leave a half-written report behind */
     else
         err = outfile_commit(&of);
     json_decref(root);

@@ -606,10 +606,8 @@ static int job_to_file(const struct scene *sc, const struct tradeoff_setting *s,
         err = outfile_open(&of, path);
     if (err)
         return err;
-    if ((err = tradeoff_write_rows(of.f, rows, n)) != 0) {
-        outfile_abort(&of);
-        return err;
-    }
+    if ((err = tradeoff_write_rows(of.f, rows, n)) != 0)
+        return outfile_fail(&of, err);
     return outfile_commit(&of);
 }
 

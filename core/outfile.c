@@ -156,6 +156,13 @@ void outfile_abort(struct outfile *of)
     release(of, -ECANCELED);
 }
 
+int outfile_fail(struct outfile *of, int err)
+{
+    int seen = of->err;
+    outfile_abort(of);
+    return seen ? seen : err;
+}
+
 /* @path's directory, writable: 0, -ENOENT when it is missing, or access()'s -errno. */
 static int dir_writable(const char *path)
 {
@@ -205,6 +212,9 @@ const char *outfile_strerror(int err)
         return "not a regular file, a character device or a FIFO: refused";
     case -EISDIR:
         return "a directory, not a file";
+    case -EEXIST:
+        return "its temporary file PATH.tmp exists and is not a regular file (a link?): "
+               "refused, remove it";
     default:
         return strerror(-err);
     }

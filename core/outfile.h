@@ -40,8 +40,8 @@ struct outfile {
 /**
  * outfile_open() - start writing @path (see the rules above; "-" is stdout).
  * Return: 0 (@of->f is ready), or -errno: -ELOOP a symbolic link, -EISDIR a directory,
- * -ENOTSUP another kind of file, -ENXIO a FIFO without a reader, -ENAMETOOLONG, or the
- * error of creating the temporary file.
+ * -ENOTSUP another kind of file, -ENXIO a FIFO without a reader, -ENAMETOOLONG, -EEXIST
+ * a PATH.tmp that is not a regular file (left alone), or the error of creating it.
  */
 int outfile_open(struct outfile *of, const char *path);
 
@@ -54,6 +54,13 @@ int outfile_commit(struct outfile *of);
 
 /** outfile_abort() - give up @of: close it and remove its temporary file (no rename). */
 void outfile_abort(struct outfile *of);
+
+/**
+ * outfile_fail() - outfile_abort() after the caller's writer failed with @err (often a
+ * bare -EIO from stdio or a library).
+ * Return: the write error @of saw (it explains @err: a full device is -ENOSPC), else @err.
+ */
+int outfile_fail(struct outfile *of, int err);
 
 /**
  * outfile_check() - before the work starts, whether @path could be written: the same

@@ -38,7 +38,9 @@ static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
     int n = canlog_format(&f, line, sizeof line);
     if (n < 0)
         return n;
-    return fwrite(line, 1, (size_t)n, s->log) == (size_t)n ? 0 : -EIO;
+    if (fwrite(line, 1, (size_t)n, s->log) == (size_t)n)
+        return 0;
+    return s->out.err ? s->out.err : -EIO; /* the write's own error (a full disk: -ENOSPC) */
 }
 
 int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)

@@ -3,10 +3,11 @@
  * written to PATH.tmp and renamed into place at commit only (an abort leaves the old file
  * as it was); a character device is written in place, never replaced (null: 0, full:
  * -ENOSPC at commit); a symbolic link is refused and left alone, as is a stale PATH.tmp
- * that is a link; a FIFO without a reader is -ENXIO without blocking, with one it gets the
- * bytes; a directory is -EISDIR; the up-front checks name a missing directory; stdout.
- * Device nodes are made with mknod in a scratch directory when the test runs as root (a
- * bug then replaces a private node, not /dev/full); otherwise /dev/null and /dev/full.
+ * that is a link; a writer's bare -EIO is explained by the write's own errno; a FIFO without a
+ * reader is -ENXIO without blocking, with one it gets the bytes; a directory is -EISDIR; the
+ * up-front checks name a missing directory; stdout. Device nodes are made with mknod in a scratch
+ * directory when the test runs as root (a bug then replaces a private node, not /dev/full);
+ * otherwise /dev/null and /dev/full.
  */
 #include "testutil.h"
 
@@ -189,6 +190,12 @@ static void test_outfile_full_device_enospc(void **state)
     for (int i = 0; i < 100000; i++) /* errors while writing: the first one is kept */
         fprintf(of.f, "line %d\n", i);
     assert_int_equal(outfile_commit(&of), -ENOSPC);
+    assert_int_equal(outfile_open(&of, p), 0);
+    for (int i = 0; i < 100000; i++)
+        fprintf(of.f, "line %d\n", i);
+    assert_true(ferror(of.f));
+    assert_int_equal(outfile_fail(&of, -EIO), -ENOSPC); /* a writer's bare -EIO explained */
+    assert_true(is_kind(p, S_IFCHR));
 }
 
 static void test_outfile_fifo(void **state)
