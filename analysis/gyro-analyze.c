@@ -114,9 +114,8 @@ static int write_outputs(const struct anaopts *cf, const struct report *rep)
     }
     if (cf->plot && (err = plot_write(cf->plot, rep, getenv("GB_GNUPLOT"))) != 0) {
         int gp = err == -ENOENT && access(cf->plot, F_OK) == 0; /* else: the directory */
-        fprintf(stderr, "gyro-analyze: %s: cannot draw the figures: %s%s\n", cf->plot,
-                gp ? "gnuplot not found" : outfile_strerror(err),
-                gp ? " (apt-get install gnuplot-nox)" : "");
+        fprintf(stderr, "gyro-analyze: %s: cannot draw the figures: %s\n", cf->plot,
+                gp ? "gnuplot not found: apt-get install gnuplot-nox" : outfile_strerror(err));
         return -1;
     }
     if (cf->junit && (err = junit_write(cf->junit, rep)) != 0) {

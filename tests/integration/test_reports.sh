@@ -115,11 +115,11 @@ st=$?
 check "--plot without gnuplot: exit 3 with the apt-get hint (got $st)" \
   exited_saying "$st" 3 "$T_DIR/e.txt" 'gnuplot not found: apt-get install gnuplot-nox'
 
-# An unwritable JUnit path: exit 3, named.
+# An unwritable JUnit path: exit 3, named, before the analysis (outfile_check()).
 "$A" --scene config/quick.ini --log "$LOG" --junit /nonexistent/dir/j.xml --bootstrap 50 \
   --quiet 2>"$T_DIR/e.txt"
 st=$?
 check "unwritable --junit: exit 3 naming the path (got $st)" \
-  exited_saying "$st" 3 "$T_DIR/e.txt" '/nonexistent/dir/j.xml: cannot write the JUnit report'
+  exited_saying "$st" 3 "$T_DIR/e.txt" '--junit /nonexistent/dir/j.xml: cannot write there: the directory does not exist'
 
 summary test_reports
