@@ -130,7 +130,7 @@
 
 #define SCENE_MAX_GYROS           16
 #define SCENE_NAME_MAX            64
-#define SCENE_ERR_MAX             256
+#define SCENE_ERR_MAX             1024 /* the origin (< SCENE_ORIGIN_MAX) and a section's key list */
 #define SCENE_PROFILE_MAX         128
 #define SCENE_ORIGIN_MAX          512
 #define SCENE_DEFAULT_BATCH       8u

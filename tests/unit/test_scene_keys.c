@@ -414,6 +414,27 @@ static void test_scene_keys_scene_row_writes_only_its_field(void **state)
     assert_memory_equal(&sc.gyro[0], &base.gyro[0], sizeof sc.gyro[0]);
 }
 
+/* An unknown key's message lists every key of its section, the last one too (issue 13:
+ * the list of a gyro section was cut at j1939_axis by a 256-byte message). */
+static void test_scene_keys_scene_unknown_key_lists_every_key(void **state)
+{
+    static struct scene sc;
+    char err[SCENE_ERR_MAX];
+
+    (void)state;
+    assert_int_equal(scene_parse("[scene]\nrate = 256 Hz\nduration = 2 min\n[gyro X]\nfoo = 1\n",
+                                 "t.ini", &sc, err, sizeof err),
+                     -EINVAL);
+    assert_non_null(strstr(err, "t.ini:5: unknown key 'foo' in [gyro X] (known: can_id, range, "));
+    assert_non_null(strstr(err, ", j1939_axis, j1939_sa, j1939_priority, id_format, "));
+    assert_non_null(strstr(err, ", batch, alarm1, alarm2)"));
+    assert_int_equal(err[strlen(err) - 1], ')');
+    assert_int_equal(scene_parse("[scene]\nrat = 256 Hz\n", "t.ini", &sc, err, sizeof err),
+                     -EINVAL);
+    assert_non_null(strstr(err, "t.ini:2: unknown key 'rat' in [scene] (known: "));
+    assert_int_equal(err[strlen(err) - 1], ')');
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -422,6 +443,7 @@ int main(void)
         cmocka_unit_test(test_scene_keys_scene_term_rows_at_their_sane_limits),
         cmocka_unit_test(test_scene_keys_scene_word_rows_store_each_word),
         cmocka_unit_test(test_scene_keys_scene_row_writes_only_its_field),
+        cmocka_unit_test(test_scene_keys_scene_unknown_key_lists_every_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
