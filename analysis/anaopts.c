@@ -77,7 +77,8 @@ void anaopts_usage(FILE *f)
 }
 
 /* An explicit grid: tau values in seconds, comma separated. */
-static int parse_tau_list(const char *s, struct analyzer_options *ao, double *taus)
+static int parse_tau_list(const char *s, struct analyzer_options *ao, double *taus,
+                          struct cli_why *why)
 {
     const char *p = s;
     char *end;
@@ -86,23 +87,25 @@ static int parse_tau_list(const char *s, struct analyzer_options *ao, double *ta
     while (*p) {
         errno = 0;
         double v = strtod(p, &end);
-        if (end == p || errno || !(v > 0.0) || !isfinite(v) || n == ANAOPTS_MAX_TAUS ||
-            (*end && *end != ','))
-            return -EINVAL;
+        if (n == ANAOPTS_MAX_TAUS)
+            return cli_why_set(why, "more than %d tau values", ANAOPTS_MAX_TAUS);
+        if (end == p || errno || !(v > 0.0) || !isfinite(v) || (*end && *end != ','))
+            return cli_why_set(why, "'%.*s' is not a tau in seconds above 0 (a list: 0.1,1,10)",
+                               (int)strcspn(p, ","), p);
         taus[n++] = v;
         p = *end ? end + 1 : end;
     }
     ao->taus_s = taus;
     ao->ntaus = n;
-    return n ? 0 : -EINVAL;
+    return n ? 0 : cli_why_set(why, "no tau value");
 }
 
 /* --taus: a named grid, K/decade, or a list of tau values. */
-static int parse_grid(const char *s, struct analyzer_options *ao, double *taus)
+static int parse_grid(const char *s, struct analyzer_options *ao, double *taus, struct cli_why *why)
 {
     char *end;
     if (strchr(s, ',') || (s[0] >= '0' && s[0] <= '9' && !strchr(s, '/')))
-        return parse_tau_list(s, ao, taus);
+        return parse_tau_list(s, ao, taus, why);
     if (strcmp(s, "octave") == 0)
         ao->grid = AVAR_GRID_OCTAVE;
     else if (strcmp(s, "decade") == 0)
@@ -111,12 +114,35 @@ static int parse_grid(const char *s, struct analyzer_options *ao, double *taus)
         ao->grid = AVAR_GRID_ALL;
     else {
         unsigned long k = strtoul(s, &end, 10);
-        if (end == s || strcmp(end, "/decade") != 0 || k < 1 || k > 1000)
-            return -EINVAL;
+        if (end == s || strcmp(end, "/decade") != 0)
+            return cli_why_set(why,
+                               "'%s' is not octave, decade, K/decade, all or a list of "
+                               "tau in seconds",
+                               s);
+        if (k < 1 || k > 1000)
+            return cli_why_set(why, "%lu/decade: K is from 1 to 1000", k);
         ao->grid = AVAR_GRID_PER_DECADE;
         ao->per_decade = (unsigned)k;
     }
     return 0;
+}
+
+/* --confidence: a fraction in [0.5, 0.999]; a percentage (95) is refused with the
+ * fraction it means. */
+static int parse_confidence(const char *s, double *c, struct cli_why *why)
+{
+    double v;
+
+    if (cli_double(s, 0.5, 0.999, &v, why) == 0) {
+        *c = v;
+        return 0;
+    }
+    if (cli_double(s, 50, 99.9, &v, NULL) == 0)
+        return cli_why_set(why,
+                           "%s is above the maximum of 0.999: a fraction, not a "
+                           "percentage (%g for %s %%)",
+                           s, v / 100.0, s);
+    return -EINVAL;
 }
 
 enum {
@@ -154,20 +180,21 @@ enum {
     OPT_DECODE_OUT
 };
 
-static int parse_terms(const char *s, unsigned *mask)
+static int parse_terms(const char *s, unsigned *mask, struct cli_why *why)
 {
+    static const char names[] = "N, K, B, R, Q, G, V";
     char buf[64], *save = NULL;
     if (strlen(s) >= sizeof buf)
-        return -EINVAL;
+        return cli_why_set(why, "too long (a list of %s)", names);
     strcpy(buf, s);
     *mask = 0;
     for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         int k = term_from_name(t);
         if (k < 0)
-            return -EINVAL;
+            return cli_why_set(why, "'%s' is not a term (%s)", t, names);
         *mask |= TERM_BIT(k);
     }
-    return *mask ? 0 : -EINVAL;
+    return *mask ? 0 : cli_why_set(why, "no term (a list of %s)", names);
 }
 
 static int parse_fit(const char *s, enum analyze_fit *f)
@@ -184,30 +211,36 @@ static int parse_fit(const char *s, enum analyze_fit *f)
 }
 
 /* Options of file records (--csv, --raw). */
-static int input_opt(int c, const char *arg, struct anaopts *cf)
+static int input_opt(int c, const char *arg, struct anaopts *cf, struct cli_why *why)
 {
-    double v;
+    unsigned long u;
     switch (c) {
     case OPT_CSV:
         cf->file = arg;
         cf->in.format = INPUT_CSV;
+        cf->nfiles++;
         return 0;
     case OPT_RAW:
         cf->file = arg;
         cf->raw = 1;
+        cf->nfiles++;
         return 0;
     case OPT_FORMAT:
-        return input_parse_format(arg, &cf->in.format);
+        return input_parse_format(arg, &cf->in.format)
+                   ? cli_why_set(why, "'%s' is not one of s16, s32, f32, f64", arg)
+                   : 0;
     case OPT_RATE:
-        return cli_double(arg, 1e-6, 1e7, &cf->rate_hz);
+        return cli_quantity(arg, UNIT_FREQ, 1e-6, 1e7, &cf->rate_hz, why);
     case OPT_UNIT:
-        return input_parse_unit(arg, &cf->in.unit);
+        return input_parse_unit(arg, &cf->in.unit)
+                   ? cli_why_set(why, "'%s' is not one of deg/s, rad/s, deg/h, LSB", arg)
+                   : 0;
     case OPT_LSB:
-        return cli_double(arg, 1e-12, 1e6, &cf->in.lsb_dps);
+        return cli_double(arg, 1e-12, 1e6, &cf->in.lsb_dps, why);
     case OPT_COLUMN:
-        if (cli_double(arg, 1, 1000, &v))
+        if (cli_ulong(arg, 1, 1000, &u, why))
             return -EINVAL;
-        cf->in.column = (unsigned)v;
+        cf->in.column = (unsigned)u;
         return 0;
     case OPT_GYRO:
         cf->gyro = arg;
@@ -218,8 +251,9 @@ static int input_opt(int c, const char *arg, struct anaopts *cf)
 }
 
 /* The source and the live capture: --scene, --iface, --log, --idle ... */
-static int source_opt(int c, const char *arg, struct anaopts *cf)
+static int source_opt(int c, const char *arg, struct anaopts *cf, struct cli_why *why)
 {
+    unsigned long u;
     double v;
     switch (c) {
     case 's':
@@ -232,27 +266,28 @@ static int source_opt(int c, const char *arg, struct anaopts *cf)
         cf->log = arg;
         return 0;
     case OPT_IDLE:
-        if (cli_double(arg, 0.1, 86400, &v))
+        if (cli_quantity(arg, UNIT_TIME, 0.1, 86400, &v, why))
             return -EINVAL;
         cf->idle_ms = (int)(v * 1000);
         return 0;
     case OPT_START:
-        if (cli_double(arg, 0.1, 86400, &v))
+        if (cli_quantity(arg, UNIT_TIME, 0.1, 86400, &v, why))
             return -EINVAL;
         cf->start_ms = (int)(v * 1000);
         return 0;
     case OPT_RCVBUF:
-        if (cli_double(arg, 0, 1 << 30, &v))
+        if (cli_ulong(arg, 0, 1ul << 30, &u, why))
             return -EINVAL;
-        cf->rcvbuf = (int)v;
+        cf->rcvbuf = (int)u;
         return 0;
     case OPT_READY:
-        if (cli_double(arg, 0, 1 << 20, &v))
+        if (cli_ulong(arg, 0, 1ul << 20, &u, why))
             return -EINVAL;
-        cf->ready_fd = (int)v;
+        cf->ready_fd = (int)u;
         return 0;
     case OPT_SPEED:
-        return cli_double(arg, 1e-3, 1e6, &cf->speed);
+        cf->has_speed = 1;
+        return cli_double(arg, 1e-3, 1e6, &cf->speed, why);
     case OPT_FAST:
         cf->fast = 1;
         return 0;
@@ -268,45 +303,46 @@ static int source_opt(int c, const char *arg, struct anaopts *cf)
 }
 
 /* The estimate and the fit: --seed, --taus, --estimator, --fit, --terms ... */
-static int analysis_opt(int c, const char *arg, struct anaopts *cf)
+static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_why *why)
 {
     unsigned long u;
-    double v;
     switch (c) {
     case OPT_SEED:
-        if (cli_double(arg, 0, 1.8e19, &v))
-            return -EINVAL;
-        cf->seed = strtoull(arg, NULL, 0);
         cf->has_seed = 1;
-        return 0;
+        return cli_u64(arg, &cf->seed, why);
     case OPT_GRID:
-        return parse_grid(arg, &cf->ao, cf->taus);
+        return parse_grid(arg, &cf->ao, cf->taus, why);
     case OPT_EST:
         if (strcmp(arg, "overlapping") == 0)
             cf->ao.est = AVAR_OVERLAPPING;
         else if (strcmp(arg, "non-overlapping") == 0)
             cf->ao.est = AVAR_NON_OVERLAPPING;
         else
-            return -EINVAL;
+            return cli_why_set(why, "'%s' is not one of overlapping, non-overlapping", arg);
         return 0;
     case OPT_CONF:
-        return cli_double(arg, 0.5, 0.999, &cf->ao.confidence);
+        return parse_confidence(arg, &cf->ao.confidence, why);
     case OPT_BOOT:
-        if (cli_double(arg, 20, 100000, &v))
+        if (cli_ulong(arg, 20, 100000, &u, why))
             return -EINVAL;
-        cf->ao.bootstrap = (unsigned)v;
+        cf->ao.bootstrap = (unsigned)u;
         return 0;
     case OPT_FIT:
-        return parse_fit(arg, &cf->ao.fit);
+        cf->has_fit = 1;
+        return parse_fit(arg, &cf->ao.fit)
+                   ? cli_why_set(why, "'%s' is not one of scene, auto, slope", arg)
+                   : 0;
     case OPT_TERMS:
-        return parse_terms(arg, &cf->ao.terms);
+        cf->has_terms = 1;
+        return parse_terms(arg, &cf->ao.terms, why);
     case OPT_FILTER:
-        if (cli_ulong(arg, 7, &u))
+        cf->has_filter = 1;
+        if (cli_ulong(arg, 0, 7, &u, why))
             return -EINVAL;
         cf->ao.filter_m = (unsigned)u;
         return 0;
     case OPT_VIB_HZ:
-        return cli_double(arg, 1e-300, 1e300, &cf->ao.vib_hz);
+        return cli_quantity(arg, UNIT_FREQ, 1e-300, 1e300, &cf->ao.vib_hz, why);
     default:
         return NOT_MINE;
     }
@@ -345,22 +381,44 @@ static int output_opt(int c, const char *arg, struct anaopts *cf)
     }
 }
 
-static int anaopts_option(void *arg, int c, const char *optarg)
+static int anaopts_option(void *arg, int c, const char *optarg, struct cli_why *why)
 {
     struct anaopts *cf = arg;
-    int rc = source_opt(c, optarg, cf);
+    int rc = source_opt(c, optarg, cf, why);
     if (rc == NOT_MINE)
-        rc = analysis_opt(c, optarg, cf);
+        rc = analysis_opt(c, optarg, cf, why);
     if (rc == NOT_MINE)
         rc = output_opt(c, optarg, cf);
     if (rc == NOT_MINE)
-        rc = input_opt(c, optarg, cf);
+        rc = input_opt(c, optarg, cf, why);
     return rc == NOT_MINE ? -EINVAL : rc;
+}
+
+/* Options that contradict each other: a usage error naming both. */
+static int check_conflicts(const struct anaopts *cf)
+{
+    const char *what = NULL;
+    if (cf->fast && cf->has_speed)
+        what = "--fast and --speed: the sender was either unpaced (--fast) or paced at X "
+               "times real time (--speed X), give one";
+    else if (cf->nfiles > 1)
+        what = "--csv and --raw: one record per run, give one";
+    else if (cf->has_filter && cf->scene_path)
+        what = "--filter and --scene: the scene's 'filter' key sets the part's SENS_AVG; "
+               "--filter is for a record without a scene";
+    else if (cf->has_fit && cf->ao.fit == ANALYZE_FIT_SCENE && !cf->scene_path)
+        what = "--fit scene needs --scene (the terms to fit); without one the terms are "
+               "chosen by --fit auto (the default) or --fit slope";
+    if (what)
+        fprintf(stderr, "gyro-analyze: %s\n", what);
+    return what ? -EINVAL : 0;
 }
 
 static int check_args(const struct anaopts *cf, int extra)
 {
     int sources = !!cf->iface + !!cf->log + !!cf->file;
+    if (check_conflicts(cf))
+        return -EINVAL;
     if (extra || sources != 1) {
         fprintf(stderr, "gyro-analyze: need exactly one of --iface, --log, --csv, --raw\n");
         return -EINVAL;
@@ -391,6 +449,31 @@ static int check_args(const struct anaopts *cf, int extra)
     }
     if (cf->file && cf->scene_path && !cf->gyro) {
         fprintf(stderr, "gyro-analyze: with --scene, a --csv/--raw record needs --gyro NAME\n");
+        return -EINVAL;
+    }
+    return 0;
+}
+
+int anaopts_check_scene(const struct anaopts *cf, const struct scene *sc)
+{
+    const struct scene_gyro *with = NULL;
+    for (size_t i = 0; i < sc->ngyros; i++) {
+        const struct scene_gyro *g = &sc->gyro[i];
+        if (g->terms && !with && (!cf->gyro || strcmp(cf->gyro, g->name) == 0))
+            with = g;
+    }
+    if (cf->has_terms && with) {
+        fprintf(stderr,
+                "gyro-analyze: --terms and --scene: [gyro %s] of %s has its own terms (they are "
+                "fitted, not --terms); --terms is for a record without scene terms\n",
+                with->name, cf->scene_path);
+        return -EINVAL;
+    }
+    if (cf->has_fit && cf->ao.fit == ANALYZE_FIT_SCENE && !with) {
+        fprintf(stderr,
+                "gyro-analyze: --fit scene: %s gives %s no terms to fit; use --fit auto (the "
+                "default then) or --fit slope\n",
+                cf->scene_path, cf->gyro ? "this gyro" : "its gyros");
         return -EINVAL;
     }
     return 0;

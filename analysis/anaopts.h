@@ -11,6 +11,7 @@
 
 #include "analysis/analyzer.h"
 #include "analysis/input.h"
+#include "core/scene.h"
 
 /* The most tau values of an explicit --taus list. */
 #define ANAOPTS_MAX_TAUS 128
@@ -25,7 +26,8 @@ struct anaopts {
     const char *gyro;       /* --gyro: the scene gyro a file record is compared with */
     struct input_options in;
     double rate_hz;
-    int raw; /* --raw given: --format is required */
+    int raw;    /* --raw given: --format is required */
+    int nfiles; /* --csv and --raw given: one record per run */
     uint64_t seed;
     int has_seed;
     int ready_fd;
@@ -35,6 +37,8 @@ struct anaopts {
     const char *save; /* --save FILE: the live capture as a candump -L log */
     double speed;     /* the sender's pace (gyro-sim --speed): ARI period tau0 / speed */
     int fast;         /* the sender was unpaced: no ARI loss detection by time */
+    int has_speed;    /* --speed given (it conflicts with --fast) */
+    int has_fit, has_terms, has_filter; /* --fit, --terms, --filter given */
     struct analyzer_options ao;
     double taus[ANAOPTS_MAX_TAUS]; /* an explicit --taus list (ao.taus_s points here) */
 };
@@ -48,6 +52,14 @@ void anaopts_init(struct anaopts *cf);
  * and the usage text printed on stderr).
  */
 int anaopts_parse(int argc, char **argv, struct anaopts *cf);
+
+/**
+ * anaopts_check_scene() - the options against the loaded scene @sc (after
+ * anaopts_parse() of @cf with --scene): --terms is refused when a gyro to be analyzed
+ * (all of them, or --gyro's) has terms of its own (they would be ignored), --fit scene
+ * when none has (it would become auto). Return: 0, or -EINVAL after a message on stderr.
+ */
+int anaopts_check_scene(const struct anaopts *cf, const struct scene *sc);
 
 /** anaopts_usage() - the --help text to @f. */
 void anaopts_usage(FILE *f);

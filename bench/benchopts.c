@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "bench/tradeoff.h"
+#include "core/busload.h"
 #include "core/cli.h"
 
 void benchopts_usage(FILE *f)
@@ -33,9 +34,12 @@ void benchopts_usage(FILE *f)
             "without a bus: gyro-bench tradeoff|merge|calibrate|plan (gyro-bench tradeoff -h)\n");
 }
 
-static int run_option(void *arg_cf, int c, const char *arg)
+static int run_option(void *arg_cf, int c, const char *arg, struct cli_why *why)
 {
     struct benchopts *cf = arg_cf;
+    unsigned long u;
+    uint64_t seed;
+    double x;
     long v;
     switch (c) {
     case 'i':
@@ -44,23 +48,28 @@ static int run_option(void *arg_cf, int c, const char *arg)
     case 'r':
         cf->report = arg;
         return 0;
-    case 'S':
+    case 'S': /* passed on as written, checked here as the nodes will */
         cf->seed = arg;
-        return 0;
+        return cli_u64(arg, &seed, why);
     case 'F':
         cf->fast = 1;
         return 0;
     case 'X':
         cf->speed = arg;
-        return 0;
+        return cli_double(arg, 1e-3, 1e6, &x, why);
     case 'B':
         cf->bootstrap = arg;
-        return 0;
+        return cli_ulong(arg, 20, 100000, &u, why);
     case 'R':
         cf->bitrate = arg;
-        return 0;
+        return busload_parse_bitrate(arg, &x)
+                   ? cli_why_set(why,
+                                 "'%s' is not a bit rate from 10 kbit/s to 1 Mbit/s "
+                                 "(500000, 250k, '500 kbit/s')",
+                                 arg)
+                   : 0;
     case 'M':
-        if (cli_long(arg, 0, 600000, &v))
+        if (cli_long(arg, 0, 600000, &v, why))
             return -EINVAL;
         cf->restart_ms = (int)v;
         return 0;
@@ -78,6 +87,11 @@ static int run_operands(void *arg_cf, int argc, char **argv, int first)
     struct benchopts *cf = arg_cf;
     if (first + 2 != argc || strcmp(argv[first], "run") != 0) {
         fprintf(stderr, "gyro-bench: usage: gyro-bench run SCENE [options]\n");
+        return -EINVAL;
+    }
+    if (cf->fast && cf->speed) {
+        fprintf(stderr, "gyro-bench: --fast and --speed: the simulator unpaced (--fast) or "
+                        "paced at X times real time (--speed X), give one\n");
         return -EINVAL;
     }
     cf->scene = argv[first + 1];
@@ -101,58 +115,75 @@ int benchopts_parse_run(int argc, char **argv, struct benchopts *cf)
                                   .usage = benchopts_usage,
                                   .option = run_option,
                                   .operands = run_operands,
+                                  .hint = "see --help",
                                   .usage_on_error = 1};
     return cli_parse(&cl, argc, argv, cf);
 }
 
 /* --target K=10% (or K=0.1): the relative half-width wanted for term K. */
-static int parse_target(const char *s, struct benchopts_sweep *cf)
+static int parse_target(const char *s, struct benchopts_sweep *cf, struct cli_why *why)
 {
     char name[8], *end;
     const char *eq = strchr(s, '=');
-    if (!eq || eq == s || (size_t)(eq - s) >= sizeof name || cf->ntargets >= TERM_COUNT)
-        return -EINVAL;
+    if (cf->ntargets >= TERM_COUNT)
+        return cli_why_set(why, "more than %d targets", TERM_COUNT);
+    if (!eq || eq == s || (size_t)(eq - s) >= sizeof name)
+        return cli_why_set(why,
+                           "'%s' is not T=P%% (a term and its relative half-width: "
+                           "K=10%%)",
+                           s);
     memcpy(name, s, (size_t)(eq - s));
     name[eq - s] = '\0';
     double v = strtod(eq + 1, &end);
     if (end == eq + 1 || !(v > 0.0))
-        return -EINVAL;
+        return cli_why_set(why,
+                           "'%s': the half-width is a fraction above 0 and below 1 "
+                           "(0.1 or 10%%)",
+                           s);
     if (*end == '%') {
         v /= 100.0;
         end++;
     }
     int t = term_from_name(name);
-    if (*end || t < 0 || !(v < 1.0))
-        return -EINVAL;
+    if (t < 0)
+        return cli_why_set(why, "'%s' is not a term (N, K, B, R, Q, G, V)", name);
+    if (*end || !(v < 1.0))
+        return cli_why_set(why,
+                           "'%s': the half-width is a fraction above 0 and below 1 "
+                           "(0.1 or 10%%)",
+                           s);
     cf->target[cf->ntargets].term = t;
     cf->target[cf->ntargets++].frac = v;
     return 0;
 }
 
-static int parse_only(const char *s, struct benchopts_sweep *cf)
+static int parse_only(const char *s, struct benchopts_sweep *cf, struct cli_why *why)
 {
     unsigned a, b;
     char tail;
-    if (sscanf(s, "%u:%u%c", &a, &b, &tail) != 2 || a >= TRADEOFF_MAX_SETTINGS)
-        return -EINVAL;
+    if (sscanf(s, "%u:%u%c", &a, &b, &tail) != 2 || strchr(s, '-'))
+        return cli_why_set(why, "'%s' is not S:R (setting and run indices: 3:17)", s);
+    if (a >= TRADEOFF_MAX_SETTINGS)
+        return cli_why_set(why, "setting %u is above the maximum of %d", a,
+                           TRADEOFF_MAX_SETTINGS - 1);
     cf->only_set = (int)a;
     cf->only_run = (int)b;
     return 0;
 }
 
-static int sweep_opt(void *arg_cf, int c, const char *arg)
+static int sweep_opt(void *arg_cf, int c, const char *arg, struct cli_why *why)
 {
     struct benchopts_sweep *cf = arg_cf;
     unsigned long v;
     switch (c) {
     case 'n':
-        return cli_ulong(arg, 100000, &v) || v < 1 ? -EINVAL : (cf->runs = (unsigned)v, 0);
+        return cli_ulong(arg, 1, 100000, &v, why) ? -EINVAL : (cf->runs = (unsigned)v, 0);
     case 'B':
-        return cli_ulong(arg, 100000, &v) || v < 20 ? -EINVAL : (cf->bootstrap = (unsigned)v, 0);
+        return cli_ulong(arg, 20, 100000, &v, why) ? -EINVAL : (cf->bootstrap = (unsigned)v, 0);
     case 'w':
-        return cli_ulong(arg, 256, &v) || v < 1 ? -EINVAL : (cf->workers = (unsigned)v, 0);
+        return cli_ulong(arg, 1, 256, &v, why) ? -EINVAL : (cf->workers = (unsigned)v, 0);
     case 'm':
-        return cli_ulong(arg, 1000000000, &v) || v < 16 ? -EINVAL : (cf->max_samples = v, 0);
+        return cli_ulong(arg, 16, 1000000000, &v, why) ? -EINVAL : (cf->max_samples = v, 0);
     case 'o':
         cf->out = arg;
         return 0;
@@ -166,9 +197,9 @@ static int sweep_opt(void *arg_cf, int c, const char *arg)
         cf->check = 1;
         return 0;
     case 'O':
-        return parse_only(arg, cf);
+        return parse_only(arg, cf, why);
     case 't':
-        return parse_target(arg, cf);
+        return parse_target(arg, cf, why);
     default:
         return -EINVAL;
     }
@@ -227,6 +258,7 @@ static const struct option sweep_longopts[] = {{"runs", required_argument, 0, 'n
 
 int benchopts_parse_sweep(int argc, char **argv, struct benchopts_sweep *cf)
 {
+    static const int repeatable[] = {'t', 0};
     char prog[64], hint[64];
     snprintf(prog, sizeof prog, "gyro-bench %s", argv[0]);
     snprintf(hint, sizeof hint, "gyro-bench %s -h", argv[0]);
@@ -237,6 +269,6 @@ int benchopts_parse_sweep(int argc, char **argv, struct benchopts_sweep *cf)
                            .option = sweep_opt,
                            .operands = sweep_operands,
                            .hint = hint,
-                           .name_option = 1};
+                           .repeatable = repeatable};
     return cli_parse(&cl, argc, argv, cf);
 }

@@ -35,7 +35,8 @@ struct benchopts_sweep {
 
 /**
  * benchopts_parse_run() - "gyro-bench run SCENE [options]", @argc words @argv, into @cf
- * (its defaults set by the caller). A bad value gets the usage text alone.
+ * (its defaults set by the caller). A bad value is said with its option (cli.h); the
+ * usage text follows.
  * Return: 0, CLI_DONE (--help or --version printed), or -EINVAL (a usage error: said,
  * and the usage text printed on stderr).
  */

@@ -55,7 +55,7 @@ enum {
     OPT_FAULT
 };
 
-static int simopts_option(void *arg_cf, int c, const char *arg)
+static int simopts_option(void *arg_cf, int c, const char *arg, struct cli_why *why)
 {
     struct simopts *cf = arg_cf;
 
@@ -71,32 +71,41 @@ static int simopts_option(void *arg_cf, int c, const char *arg)
         return 0;
     case OPT_SEED:
         cf->has_seed = 1;
-        return cli_u64(arg, &cf->seed);
+        return cli_u64(arg, &cf->seed, why);
     case OPT_FAST:
         cf->fast = 1;
         return 0;
     case OPT_SPEED:
-        return cli_double(arg, 1e-3, 1e6, &cf->speed);
+        cf->has_speed = 1;
+        return cli_double(arg, 1e-3, 1e6, &cf->speed, why);
     case OPT_T0:
         cf->has_t0 = 1;
-        return cli_double(arg, 0, 1e10, &cf->t0);
+        return cli_quantity(arg, UNIT_TIME, 0, 1e10, &cf->t0, why);
     case OPT_LOGIF:
         cf->log_iface = arg;
-        return strlen(arg) < CANLOG_IFNAME_MAX ? 0 : -EINVAL;
+        return strlen(arg) < CANLOG_IFNAME_MAX
+                   ? 0
+                   : cli_why_set(why, "'%s' is longer than %d characters", arg,
+                                 CANLOG_IFNAME_MAX - 1);
     case OPT_NOEND:
         cf->no_end = 1;
         return 0;
     case OPT_BITRATE:
-        return busload_parse_bitrate(arg, &cf->bitrate);
+        return busload_parse_bitrate(arg, &cf->bitrate)
+                   ? cli_why_set(why,
+                                 "'%s' is not a bit rate from 10 kbit/s to 1 Mbit/s "
+                                 "(500000, 250k, '500 kbit/s')",
+                                 arg)
+                   : 0;
     case OPT_TRUTH:
         cf->truth = arg;
         return 0;
     case OPT_FAULT: {
         char msg[FAULT_ERR_MSG];
         int err = fault_parse(arg, &cf->fault, msg, sizeof msg);
-        if (err)
-            fprintf(stderr, "gyro-sim: %s\n", msg);
-        return err;
+        /* fault_parse()'s messages begin with the option's name: said once */
+        size_t skip = strncmp(msg, "--fault: ", 9) == 0 ? 9 : 0;
+        return err ? cli_why_set(why, "%s", msg + skip) : 0;
     }
     default:
         return -EINVAL;
@@ -109,6 +118,11 @@ static int simopts_operands(void *arg_cf, int argc, char **argv, int first)
     struct simopts *cf = arg_cf;
     if (first + 1 != argc || (!cf->iface == !cf->out)) {
         fprintf(stderr, "gyro-sim: need one SCENE and exactly one of --iface, --out\n");
+        return -EINVAL;
+    }
+    if (cf->fast && cf->has_speed) {
+        fprintf(stderr, "gyro-sim: --fast and --speed: unpaced (--fast) or paced at X times "
+                        "real time (--speed X), give one\n");
         return -EINVAL;
     }
     cf->scene_path = argv[first];
@@ -138,6 +152,7 @@ void simopts_init(struct simopts *cf)
 
 int simopts_parse(int argc, char **argv, struct simopts *cf)
 {
+    static const int repeatable[] = {OPT_FAULT, 0};
     static const struct cli cl = {.prog = "gyro-sim",
                                   .shortopts = "i:o:qh",
                                   .longopts = simopts_longopts,
@@ -146,6 +161,7 @@ int simopts_parse(int argc, char **argv, struct simopts *cf)
                                   .option = simopts_option,
                                   .operands = simopts_operands,
                                   .hint = "see --help",
-                                  .usage_on_error = 1};
+                                  .usage_on_error = 1,
+                                  .repeatable = repeatable};
     return cli_parse(&cl, argc, argv, cf);
 }

@@ -20,6 +20,7 @@ struct simopts {
     const char *scene_path, *iface, *out, *log_iface;
     uint64_t seed;
     int has_seed, fast, quiet, no_end;
+    int has_speed; /* --speed given (it conflicts with --fast) */
     double speed, t0;
     int has_t0;
     double bitrate;          /* bit/s; 0: the scene's */

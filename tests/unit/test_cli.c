@@ -1,9 +1,11 @@
 /*
- * test_cli.c - the command-line helper (core/cli.c): a bad value's message with and
- * without the option's name, getopt_long's message for an unknown option followed by the
- * usage text, --help and --version stopping the parse (CLI_DONE, text on stdout), the
- * operands' check, a second parse starting afresh, the exit statuses, and the numeric
- * values with their ranges. stdout and stderr are captured through temporary files.
+ * test_cli.c - the command-line helper (core/cli.c): a bad value's message naming its
+ * option, with the reason the number readers give (the range, "not a whole number") or
+ * the generic one, getopt_long's message for an unknown option followed by the usage
+ * text, --help and --version stopping the parse (CLI_DONE, text on stdout), the
+ * operands' check, an option given twice, a second parse starting afresh, the exit
+ * statuses, and the numeric values with their ranges, units and reasons. stdout and stderr are
+ * captured through temporary files.
  */
 #include "testutil.h"
 
@@ -29,13 +31,17 @@ static void usage(FILE *f)
     fputs(USAGE_TEXT, f);
 }
 
-static int option(void *arg, int c, const char *optarg)
+static int option(void *arg, int c, const char *optarg, struct cli_why *why)
 {
     struct opts *o = arg;
     o->calls++;
     switch (c) {
     case 'n':
-        return cli_double(optarg, 1, 100, &o->count);
+        return cli_double(optarg, 1, 100, &o->count, why);
+    case 'w': /* a word option refused without a reason: the generic message */
+        return strcmp(optarg, "yes") == 0 ? 0 : -EINVAL;
+    case 't': /* repeatable */
+        return 0;
     case 'q':
         o->quiet = 1;
         return 0;
@@ -58,22 +64,26 @@ static int operands(void *arg, int argc, char **argv, int first)
 }
 
 static const struct option longopts[] = {{"count", required_argument, 0, 'n'},
+                                         {"word", required_argument, 0, 'w'},
+                                         {"tag", required_argument, 0, 't'},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"help", no_argument, 0, 'h'},
                                          {"version", no_argument, 0, 'V'},
                                          {0, 0, 0, 0}};
 
+static const int repeatable[] = {'t', 0};
+
 static const struct cli named = {.prog = "prog sub",
-                                 .shortopts = "n:qh",
+                                 .shortopts = "n:w:t:qh",
                                  .longopts = longopts,
                                  .usage = usage,
                                  .option = option,
                                  .operands = operands,
                                  .hint = "prog sub -h",
-                                 .name_option = 1};
+                                 .repeatable = repeatable};
 
 static const struct cli plain = {.prog = "prog",
-                                 .shortopts = "n:qh",
+                                 .shortopts = "n:w:t:qh",
                                  .longopts = longopts,
                                  .version = 'V',
                                  .usage = usage,
@@ -135,15 +145,20 @@ static void test_cli_bad_value_names_option(void **state)
 
     parse(&named, (const char *[]){"sub", "--count", "abc", "x", NULL}, &o, &r);
     assert_int_equal(r.rc, -EINVAL);
-    assert_string_equal(r.err, "prog sub: invalid value 'abc' of --count (prog sub -h)\n");
+    assert_string_equal(r.err, "prog sub: --count: 'abc' is not a number\n");
     assert_string_equal(r.out, "");
     assert_int_equal(o.operands, -1); /* the operands are not looked at after a bad value */
 
-    /* the short spelling is named as given; out of range is as bad as no number */
+    /* the short spelling is named as given; out of range says the range */
     parse(&named, (const char *[]){"sub", "-q", "-n", "1000", "x", NULL}, &o, &r);
     assert_int_equal(r.rc, -EINVAL);
-    assert_string_equal(r.err, "prog sub: invalid value '1000' of -n (prog sub -h)\n");
+    assert_string_equal(r.err, "prog sub: -n: 1000 is above the maximum of 100\n");
     assert_int_equal(o.quiet, 1);
+
+    /* no reason given: the generic message, still naming the option */
+    parse(&named, (const char *[]){"sub", "--word", "no", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog sub: invalid value 'no' of --word (prog sub -h)\n");
 }
 
 static void test_cli_bad_value_plain_then_usage(void **state)
@@ -154,14 +169,20 @@ static void test_cli_bad_value_plain_then_usage(void **state)
 
     parse(&plain, (const char *[]){"prog", "--count=7x", "x", NULL}, &o, &r);
     assert_int_equal(r.rc, -EINVAL);
-    assert_string_equal(r.err, "prog: invalid value '7x' (see --help)\n" USAGE_TEXT);
+    assert_string_equal(r.err, "prog: --count: '7x' is not a number\n" USAGE_TEXT);
+    parse(&plain, (const char *[]){"prog", "-w", "no", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: invalid value 'no' of -w (see --help)\n" USAGE_TEXT);
 
-    /* no hint: the usage text alone */
+    /* no hint: the option and its reason still, then the usage text */
     struct cli silent = plain;
     silent.hint = NULL;
     parse(&silent, (const char *[]){"prog", "--count", "0", "x", NULL}, &o, &r);
     assert_int_equal(r.rc, -EINVAL);
-    assert_string_equal(r.err, USAGE_TEXT);
+    assert_string_equal(r.err, "prog: --count: 0 is below the minimum of 1\n" USAGE_TEXT);
+    parse(&silent, (const char *[]){"prog", "--word", "no", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: invalid value 'no' of --word\n" USAGE_TEXT);
 }
 
 static void test_cli_unknown_option(void **state)
@@ -242,6 +263,29 @@ static void test_cli_operands_checked(void **state)
     assert_int_equal(cli_exit_status(r.rc), 2);
 }
 
+static void test_cli_option_given_twice(void **state)
+{
+    struct opts o;
+    struct run r;
+    (void)state;
+
+    /* a second value would replace the first: refused, both named, in either spelling */
+    parse(&plain, (const char *[]){"prog", "--count", "2", "x", "-n", "3", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err, "prog: -n given twice ('2', then '3'): give it once\n" USAGE_TEXT);
+    assert_int_equal(o.operands, -1);
+    parse(&plain, (const char *[]){"prog", "-w", "yes", "--word=yes", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL);
+    assert_string_equal(r.err,
+                        "prog: --word given twice ('yes', then 'yes'): give it once\n" USAGE_TEXT);
+    /* flags may repeat; so may the options the program lists as repeatable */
+    parse(&named, (const char *[]){"sub", "-q", "-q", "--tag", "a", "-t", "b", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, 0);
+    assert_string_equal(r.err, "");
+    parse(&plain, (const char *[]){"prog", "--tag", "a", "-t", "b", "x", NULL}, &o, &r);
+    assert_int_equal(r.rc, -EINVAL); /* not repeatable there */
+}
+
 static void test_cli_second_parse_starts_afresh(void **state)
 {
     struct opts o;
@@ -266,32 +310,96 @@ static void test_cli_numbers_in_range(void **state)
     uint64_t q;
     (void)state;
 
-    assert_int_equal(cli_double("0.5", 0.5, 1, &d), 0);
+    assert_int_equal(cli_double("0.5", 0.5, 1, &d, NULL), 0);
     assert_true(d == 0.5);
-    assert_int_equal(cli_double("1e3", 0, 1000, &d), 0);
-    assert_int_equal(cli_double("1.0001", 0, 1, &d), -EINVAL);
-    assert_int_equal(cli_double("", 0, 1, &d), -EINVAL);
-    assert_int_equal(cli_double("0.5s", 0, 1, &d), -EINVAL);
-    assert_int_equal(cli_double("nan", 0, 1, &d), -EINVAL);
-    assert_int_equal(cli_double("1e999", 0, 1e308, &d), -EINVAL);
+    assert_int_equal(cli_double("1e3", 0, 1000, &d, NULL), 0);
+    assert_int_equal(cli_double("1.0001", 0, 1, &d, NULL), -EINVAL);
+    assert_int_equal(cli_double("", 0, 1, &d, NULL), -EINVAL);
+    assert_int_equal(cli_double("0.5s", 0, 1, &d, NULL), -EINVAL);
+    assert_int_equal(cli_double("nan", 0, 1, &d, NULL), -EINVAL);
+    assert_int_equal(cli_double("1e999", 0, 1e308, &d, NULL), -EINVAL);
 
-    assert_int_equal(cli_long("600000", 0, 600000, &l), 0);
+    assert_int_equal(cli_long("600000", 0, 600000, &l, NULL), 0);
     assert_int_equal(l, 600000);
-    assert_int_equal(cli_long("-1", 0, 10, &l), -EINVAL);
-    assert_int_equal(cli_long("0x10", 0, 100, &l), -EINVAL); /* decimal only */
+    assert_int_equal(cli_long("-1", 0, 10, &l, NULL), -EINVAL);
+    assert_int_equal(cli_long("0x10", 0, 100, &l, NULL), -EINVAL); /* decimal only */
 
-    assert_int_equal(cli_ulong("7", 7, &u), 0);
+    assert_int_equal(cli_ulong("7", 0, 7, &u, NULL), 0);
     assert_int_equal(u, 7);
-    assert_int_equal(cli_ulong("8", 7, &u), -EINVAL);
-    assert_int_equal(cli_ulong("99999999999999999999999", ~0ul, &u), -EINVAL);
+    assert_int_equal(cli_ulong("8", 0, 7, &u, NULL), -EINVAL);
+    assert_int_equal(cli_ulong("19", 20, 100, &u, NULL), -EINVAL);
+    assert_int_equal(cli_ulong("-1", 0, ~0ul, &u, NULL), -EINVAL); /* strtoul would wrap */
+    assert_int_equal(cli_ulong("1e3", 0, ~0ul, &u, NULL), -EINVAL);
+    assert_int_equal(cli_ulong("99999999999999999999999", 0, ~0ul, &u, NULL), -EINVAL);
 
-    assert_int_equal(cli_u64("0x10", &q), 0);
+    assert_int_equal(cli_u64("0x10", &q, NULL), 0);
     assert_int_equal(q, 16);
-    assert_int_equal(cli_u64("18446744073709551615", &q), 0);
+    assert_int_equal(cli_u64("18446744073709551615", &q, NULL), 0);
     assert_true(q == UINT64_MAX);
-    assert_int_equal(cli_u64("-1", &q), -EINVAL);
-    assert_int_equal(cli_u64("18446744073709551616", &q), -EINVAL);
-    assert_int_equal(cli_u64("12a", &q), -EINVAL);
+    assert_int_equal(cli_u64("-1", &q, NULL), -EINVAL);
+    assert_int_equal(cli_u64("18446744073709551616", &q, NULL), -EINVAL);
+    assert_int_equal(cli_u64("12a", &q, NULL), -EINVAL);
+    assert_int_equal(cli_u64("1e3", &q, NULL), -EINVAL); /* not seed 1 */
+}
+
+/* The reasons, worded for "PROG: --NAME: REASON". */
+static void test_cli_numbers_say_why(void **state)
+{
+    struct cli_why w = {""};
+    double d;
+    long l;
+    unsigned long u;
+    uint64_t q;
+    (void)state;
+
+    assert_int_equal(cli_ulong("10", 20, 100000, &u, &w), -EINVAL);
+    assert_string_equal(w.text, "10 is below the minimum of 20");
+    assert_int_equal(cli_ulong("100001", 20, 100000, &u, &w), -EINVAL);
+    assert_string_equal(w.text, "100001 is above the maximum of 100000");
+    assert_int_equal(cli_ulong("2.5", 0, 7, &u, &w), -EINVAL);
+    assert_string_equal(w.text, "'2.5' is not a whole number (a decimal integer, no sign)");
+    assert_int_equal(cli_u64("1e3", &q, &w), -EINVAL);
+    assert_string_equal(w.text,
+                        "'1e3' is not a whole number (unsigned: decimal, 0x hex or 0 octal)");
+    assert_int_equal(cli_u64("99999999999999999999", &q, &w), -EINVAL);
+    assert_string_equal(w.text,
+                        "99999999999999999999 is above the maximum of 18446744073709551615");
+    assert_int_equal(cli_long("-5", 0, 600000, &l, &w), -EINVAL);
+    assert_string_equal(w.text, "-5 is below the minimum of 0");
+    assert_int_equal(cli_double("95", 0.5, 0.999, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "95 is above the maximum of 0.999");
+    assert_int_equal(cli_double("1e-9", 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "1e-9 is below the minimum of 1e-6");
+    assert_int_equal(cli_double("2e8", 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "2e8 is above the maximum of 1e7");
+    assert_int_equal(cli_double("0,05", 0, 1, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "'0,05' is not a number");
+    assert_int_equal(cli_double("1e999", 0, 1e308, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "'1e999' is out of range");
+}
+
+/* A quantity: a plain number in the canonical unit, or with a unit of its kind. */
+static void test_cli_quantity_with_unit(void **state)
+{
+    struct cli_why w = {""};
+    double d;
+    (void)state;
+
+    assert_int_equal(cli_quantity("100", UNIT_FREQ, 1e-6, 1e7, &d, &w), 0);
+    assert_true(d == 100.0);
+    assert_int_equal(cli_quantity("100 Hz", UNIT_FREQ, 1e-6, 1e7, &d, &w), 0);
+    assert_true(d == 100.0);
+    assert_int_equal(cli_quantity("1 kHz", UNIT_FREQ, 1e-6, 1e7, &d, &w), 0);
+    assert_true(d == 1000.0);
+    assert_int_equal(cli_quantity("2 min", UNIT_TIME, 0.1, 86400, &d, &w), 0);
+    assert_true(d == 120.0);
+    assert_int_equal(cli_quantity("100 deg/s", UNIT_FREQ, 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_non_null(strstr(w.text, "'100 deg/s': "));
+    assert_int_equal(cli_quantity("20 MHz", UNIT_FREQ, 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_int_equal(cli_quantity("1e8 Hz", UNIT_FREQ, 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "1e8 Hz is above the maximum of 1e7");
+    assert_int_equal(cli_quantity("Hz", UNIT_FREQ, 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "'Hz' is not a number");
 }
 
 int main(void)
@@ -305,6 +413,9 @@ int main(void)
         cmocka_unit_test(test_cli_operands_checked),
         cmocka_unit_test(test_cli_second_parse_starts_afresh),
         cmocka_unit_test(test_cli_numbers_in_range),
+        cmocka_unit_test(test_cli_numbers_say_why),
+        cmocka_unit_test(test_cli_quantity_with_unit),
+        cmocka_unit_test(test_cli_option_given_twice),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
