@@ -2,6 +2,7 @@
  * analyze.c - one gyro: AVAR, fit, bootstrap intervals, verdicts (analyze.h).
  */
 #include "analysis/analyze.h"
+#include "analysis/taugrid.h"
 
 #include <errno.h>
 #include <math.h>
@@ -217,29 +218,6 @@ static int fit_curve(const struct analyze_options *opt, const struct analyze_rec
     return fit_nnls(res->pts, res->npts, r->tau0, fo, &res->fit);
 }
 
-static int cmp_u64(const void *a, const void *b)
-{
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-    return (x > y) - (x < y);
-}
-
-/* An explicit tau list as cluster sizes: rounded, within [1, m_max], sorted, unique. */
-static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max, uint64_t *m)
-{
-    size_t k = 0;
-    for (size_t i = 0; i < nt && k < ANALYZE_MAX_POINTS; i++) {
-        double v = nearbyint(taus[i] / tau0);
-        if (v >= 1.0 && v <= (double)m_max)
-            m[k++] = (uint64_t)v;
-    }
-    qsort(m, k, sizeof *m, cmp_u64);
-    size_t u = 0;
-    for (size_t i = 0; i < k; i++)
-        if (u == 0 || m[i] != m[u - 1])
-            m[u++] = m[i];
-    return u;
-}
-
 /* Points left out below the filter's span: 4 * 2^M samples, in reads for a read record. */
 static uint64_t filter_m_min(const struct analyze_options *opt, const struct model_decim *dm)
 {
@@ -265,14 +243,12 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
                     struct fit_options *fo, uint64_t *m)
 {
     uint64_t m_max = avar_default_m_max(r->n, opt->est);
-    size_t nm = opt->ntaus ? explicit_grid(opt->taus_s, opt->ntaus, r->tau0, m_max, m)
-                           : avar_grid(opt->grid, opt->per_decade, m_max, m, ANALYZE_MAX_POINTS);
+    size_t nm = taugrid_build(opt->grid, opt->per_decade, opt->taus_s, opt->ntaus, r->tau0, m_max,
+                              m, ANALYZE_MAX_POINTS, &res->grid);
     int err;
 
     if (nm == 0)
         return -EDOM;
-    if (nm > ANALYZE_MAX_POINTS)
-        nm = ANALYZE_MAX_POINTS;
     err = record_avar(r, opt->est, m, nm, res->pts);
     if (err)
         return err;

@@ -87,6 +87,7 @@
 #include "analysis/avar.h"
 #include "analysis/fit.h"
 #include "analysis/stationarity.h"
+#include "analysis/taugrid.h"
 #include "core/terms.h"
 
 #define ANALYZE_MAX_POINTS           128
@@ -196,6 +197,7 @@ struct analyze_result {
     struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */
+    struct taugrid_note grid;              /* what became of the tau grid asked for */
     bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };

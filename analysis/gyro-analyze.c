@@ -28,6 +28,7 @@
 #include "analysis/input.h"
 #include "analysis/junit.h"
 #include "analysis/plot.h"
+#include "analysis/taugrid.h"
 #include "analysis/logread.h"
 #include "core/scene.h"
 #include "analysis/stream.h"
@@ -139,10 +140,15 @@ static int load_typical(const struct anaopts *cf, struct typical *t, int *use)
 /* A gyro that could not be analyzed (no frames, too few samples) is said on stderr too. */
 static void report_errors(const char *source, const struct report *rep)
 {
-    for (size_t i = 0; i < rep->ngyros; i++)
-        if (rep->g[i].error)
-            fprintf(stderr, "gyro-analyze: %s: gyro %s: %s\n", source, rep->g[i].name,
-                    rep->g[i].error);
+    char note[512];
+    for (size_t i = 0; i < rep->ngyros; i++) {
+        const struct report_gyro *g = &rep->g[i];
+        if (g->error)
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: %s\n", source, g->name, g->error);
+        if (g->ar && taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: --taus: %s\n", source, g->name,
+                    note);
+    }
 }
 
 /*
@@ -304,6 +310,10 @@ int main(int argc, char **argv)
         return cli_exit_status(rc);
     if (cf.scene_path && scene_load(cf.scene_path, &sc, err, sizeof err)) {
         fprintf(stderr, "gyro-analyze: %s\n", err);
+        return 2;
+    }
+    if (cf.scene_path && anaopts_check_scene(&cf, &sc)) {
+        anaopts_usage(stderr);
         return 2;
     }
     signal(SIGINT, on_signal);

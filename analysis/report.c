@@ -147,6 +147,14 @@ static void text_table_head(FILE *f, bool vcol)
                 "estimate", "interval", "verdict", "unit");
 }
 
+/* What became of the tau grid asked for (taugrid.h), when not used as asked. */
+static void text_grid(FILE *f, const struct report_gyro *g)
+{
+    char note[512];
+    if (taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
+        fprintf(f, "    tau grid: %s\n", note);
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -207,6 +215,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
         fprintf(f, "       V: peak amplitude (RMS = V/sqrt(2)) at the known %.6g Hz\n",
                 g->ar->vib_hz);
     text_stationarity(f, g->ar);
+    text_grid(f, g);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
 
@@ -395,6 +404,21 @@ static json_t *json_floor(const struct analyze_result *ar)
     return o;
 }
 
+/* The tau grid: points asked and analyzed, and what was left out (taugrid.h). */
+static json_t *json_grid(const struct report_gyro *g)
+{
+    const struct taugrid_note *n = &g->ar->grid;
+    char note[512];
+    json_t *o = json_pack("{s:I,s:I,s:I,s:I,s:I,s:I,s:I,s:f}", "asked", (json_int_t)n->asked,
+                          "used", (json_int_t)n->used, "thinned", (json_int_t)n->thinned, "below",
+                          (json_int_t)n->below, "beyond", (json_int_t)n->beyond, "merged",
+                          (json_int_t)n->merged, "rounded", (json_int_t)n->rounded, "stop_tau_s",
+                          n->stop_tau_s);
+    taugrid_note_text(n, g->tau0, note, sizeof note);
+    json_object_set_new(o, "note", note[0] ? json_string(note) : json_null());
+    return o;
+}
+
 static json_t *json_gyro(const struct report_gyro *g)
 {
     json_t *o = json_counters(g);
@@ -444,6 +468,7 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "terms", terms);
     if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
         json_object_set_new(o, "device_floor", json_floor(g->ar));
+    json_object_set_new(o, "tau_grid", json_grid(g));
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
     return o;
