@@ -3,6 +3,7 @@
  */
 #include "core/cli.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -152,11 +153,20 @@ static int out_of_range(const char *s, double v, double lo, double hi, struct cl
     return cli_why_set(why, "%s is above the maximum of %s", s, num_text(hi, b, sizeof b));
 }
 
+/* "0,5": a decimal comma, read as 0 by strtod; the message shows the number with a point. */
+static int decimal_comma(const char *s, const char *comma, struct cli_why *why)
+{
+    return cli_why_set(why, "'%s' is not a number (a decimal comma? write %.*s.%s)", s,
+                       (int)(comma - s), s, comma + 1);
+}
+
 int cli_double(const char *s, double lo, double hi, double *v, struct cli_why *why)
 {
     char *end;
     errno = 0;
     *v = strtod(s, &end);
+    if (end != s && *end == ',' && isdigit((unsigned char)end[1]))
+        return decimal_comma(s, end, why);
     if (end == s || *end || isnan(*v))
         return cli_why_set(why, "'%s' is not a number", s);
     if (errno || isinf(*v))
@@ -172,7 +182,7 @@ int cli_quantity(const char *s, enum unit_kind kind, double lo, double hi, doubl
 
     errno = 0;
     strtod(s, &end);
-    if (end == s || !*end)
+    if (end == s || !*end || (*end == ',' && isdigit((unsigned char)end[1])))
         return cli_double(s, lo, hi, v, why);
     if (unit_parse(s, kind, v, &uwhy))
         return cli_why_set(why, "'%s': %s", s, uwhy ? uwhy : "not a number");

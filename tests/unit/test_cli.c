@@ -373,7 +373,9 @@ static void test_cli_numbers_say_why(void **state)
     assert_int_equal(cli_double("2e8", 1e-6, 1e7, &d, &w), -EINVAL);
     assert_string_equal(w.text, "2e8 is above the maximum of 1e7");
     assert_int_equal(cli_double("0,05", 0, 1, &d, &w), -EINVAL);
-    assert_string_equal(w.text, "'0,05' is not a number");
+    assert_string_equal(w.text, "'0,05' is not a number (a decimal comma? write 0.05)");
+    assert_int_equal(cli_quantity("0,5 Hz", UNIT_FREQ, 1e-6, 1e7, &d, &w), -EINVAL);
+    assert_string_equal(w.text, "'0,5 Hz' is not a number (a decimal comma? write 0.5 Hz)");
     assert_int_equal(cli_double("1e999", 0, 1e308, &d, &w), -EINVAL);
     assert_string_equal(w.text, "'1e999' is out of range");
 }

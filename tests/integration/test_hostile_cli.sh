@@ -1,0 +1,74 @@
+#!/bin/bash
+# test_hostile_cli.sh - the command-line part of the hostile-input catalogue (issue 13):
+# tests/hostile/cli/cases.txt, one misuse per line with its expected exit and message
+# (numbers read whole or refused with the option and its range, words with their list,
+# units accepted, conflicting or repeated options refused naming both, the tau grid's
+# thinning, dropping and rounding said, a scene's unknown key with every known key).
+# Each runs under a timeout on the host (no bus: live cases are refused before opening
+# the interface) and must exit as listed (never a crash >= 128 or a hang 124), print the
+# message, and after a refusal leave no output file behind.
+#   tests/integration/test_hostile_cli.sh
+set -u
+cd "$(dirname "$0")/../.." || exit 2
+. tests/integration/lib.sh
+scratch
+BIN=${GB_BIN:-bin}
+TMO=60
+
+"$BIN/gyro-sim" config/quick.ini --out "$T_DIR/q.log" --quiet
+python3 - "$T_DIR" <<'PY'
+import random, struct, sys
+d = sys.argv[1]
+rng = random.Random(13)
+x = [rng.gauss(0.0, 0.5) for _ in range(3000)]
+open(d + "/x.csv", "w").write("rate_dps\n" + "".join("%.6f\n" % v for v in x))
+open(d + "/other.csv", "w").write("rate_dps\n" + "".join("%.6f\n" % v for v in x))
+open(d + "/x.s16", "wb").write(b"".join(struct.pack("<h", int(round(v / 0.07326))) for v in x))
+open(d + "/noterms.ini", "w").write("[scene]\nrate = 100 Hz\nduration = 30 s\n[gyro X]\n")
+PY
+
+# one EXIT MESSAGE COMMAND: run COMMAND (placeholders replaced) and judge it.
+one() {
+  local want=$1 msg=$2 cmd=$3 st ok=1 why=""
+  local -a args
+  cmd=${cmd//@T/$T_DIR}
+  cmd=${cmd//@LOG/$T_DIR/q.log}
+  cmd=${cmd//@CSV/$T_DIR/x.csv}
+  cmd=${cmd//@S16/$T_DIR/x.s16}
+  cmd=${cmd//@NOTERMS/$T_DIR/noterms.ini}
+  msg=${msg//@T/$T_DIR}
+  msg=${msg//@CSV/$T_DIR/x.csv}
+  msg=${msg//@NOTERMS/$T_DIR/noterms.ini}
+  eval "args=($cmd)"
+  rm -rf "$T_DIR"/out*
+  timeout $TMO nice -n 10 "$BIN/${args[0]}" "${args[@]:1}" >"$T_DIR/stdout" 2>"$T_DIR/err"
+  st=$?
+  [ "$st" -eq "$want" ] || { ok=0; why="exit $st, want $want"; }
+  case $msg in
+  json:*)
+    [ "$(json "$T_DIR/out.json" "${msg#json: }" 2>&1)" = True ] || { ok=0; why="$why; $msg false"; } ;;
+  *) grep -qF -- "$msg" "$T_DIR/err" || { ok=0; why="$why; message not said"; } ;;
+  esac
+  if [ "$want" -eq 2 ] && compgen -G "$T_DIR/out*" >/dev/null; then
+    ok=0
+    why="$why; wrote $(cd "$T_DIR" && echo out*)"
+  fi
+  local said
+  said=$(head -n 1 "$T_DIR/err" | cut -c1-160)
+  if [ "$ok" -eq 1 ]; then
+    ok "${args[0]} ${cmd#* }: exit $st, '$said'"
+  else
+    not_ok "${args[0]} ${cmd#* }: ${why#; } (said '$said')"
+  fi
+}
+
+while IFS= read -r line; do
+  case $line in '' | '#'*) continue ;; esac
+  want=${line%% | *}
+  rest=${line#* | }
+  msg=${rest%% | *}
+  cmd=${rest#* | }
+  one "$want" "$msg" "$cmd"
+done <tests/hostile/cli/cases.txt
+
+summary test_hostile_cli
