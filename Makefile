@@ -10,6 +10,7 @@
 #   make bench    speed, side by side with references and bounds (docs/benchmarks.md; ~11 min)
 #   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
 #   make check-stats     interval coverage and bias over 200 seeds (quick.ini, calib-b.ini)
+#                        and the calibration map (gyro-bench map, docs/calibration-map.md)
 #   make format   clang-format every C file in place
 #
 # Libraries come from pkg-config; every object lands in build/, binaries in bin/.
@@ -202,6 +203,11 @@ uninstall:
 # 200 bootstrap replicas, on all cores; exit 1 when a term fails the binomial or bias check.
 # About 5 min of CPU; the tables land in build/check-stats/*.txt too.
 CHECK_STATS_RUNS ?= 200
+# The map: 129 cells x 80 runs x ~0.32 s of CPU per run (80 replicas, mean record 210 s at
+# 256 Hz; measured with tests/integration/test_map.sh: 45 s CPU for 250 runs of 120 s) =
+# ~3300 s of CPU: ~28 min on 2 cores.
+MAP_RUNS ?= 80
+MAP_BOOTSTRAP ?= 80
 check-stats: all
 	@mkdir -p build/check-stats
 	bin/gyro-bench calibrate config/quick.ini --runs $(CHECK_STATS_RUNS) --check \
@@ -210,6 +216,9 @@ check-stats: all
 	bin/gyro-bench calibrate config/calib-b.ini --runs $(CHECK_STATS_RUNS) --check \
 		--out build/check-stats/calib-b >build/check-stats/calib-b.txt; st=$$?; \
 		cat build/check-stats/calib-b.txt; exit $$st
+	bin/gyro-bench map --runs $(MAP_RUNS) --bootstrap $(MAP_BOOTSTRAP) --workers 2 --check \
+		--out build/check-stats/map >build/check-stats/map.txt; st=$$?; \
+		cat build/check-stats/map.txt; exit $$st
 
 # libFuzzer targets (clang): the frame decoders via the stream, the log reader, the scene
 # parser, the CSV/raw reader. Each runs FUZZ_TIME seconds from its seeds (tests/fuzz/seeds,

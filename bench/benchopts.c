@@ -140,6 +140,16 @@ static int parse_only(const char *s, struct benchopts_sweep *cf)
     return 0;
 }
 
+static int parse_level(const char *s, struct benchopts_sweep *cf)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end || !(v > 0.0 && v < 0.5))
+        return -EINVAL;
+    cf->level = v;
+    return 0;
+}
+
 static int sweep_opt(void *arg_cf, int c, const char *arg)
 {
     struct benchopts_sweep *cf = arg_cf;
@@ -167,6 +177,11 @@ static int sweep_opt(void *arg_cf, int c, const char *arg)
         return 0;
     case 'O':
         return parse_only(arg, cf);
+    case 'L':
+        return parse_level(arg, cf);
+    case 'M':
+        cf->markdown = 1;
+        return 0;
     case 't':
         return parse_target(arg, cf);
     default:
@@ -181,17 +196,24 @@ void benchopts_sweep_usage(FILE *f)
             "       gyro-bench merge DIR                      job files -> summary\n"
             "       gyro-bench calibrate SCENE.ini [options]  interval coverage and bias\n"
             "       gyro-bench plan SCENE.ini --target T=P%% [--target ...]\n"
+            "       gyro-bench map [GRID]                     calibration map over a grid of\n"
+            "                       one-gyro scenes (default: the built-in grid, bench/grid.h;\n"
+            "                       docs/calibration-map.md); --runs 100 --bootstrap 100\n"
             "  -n, --runs M         seeded realizations per setting (tradeoff 20, calibrate 200)\n"
             "      --bootstrap R    replicas per analysis (default 200)\n"
             "  -o, --out DIR        job files, summary.csv, summary.md, tradeoff.png\n"
-            "                       (default tradeoff-SCENE or calibrate-SCENE)\n"
+            "                       (default tradeoff-SCENE or calibrate-SCENE; map: map, with\n"
+            "                       grid.txt, runs-W.tsv, map.tsv, map.txt, map.png)\n"
             "      --workers N      local processes (default: all cores)\n"
             "      --jobs           print one command per job (GNU parallel, Slurm array) and\n"
             "                       write DIR/settings.csv; run them, then gyro-bench merge DIR\n"
             "      --only S:R       run job S:R (setting index, run index) into DIR only\n"
             "      --max-samples N  skip settings whose record exceeds N samples per gyro\n"
             "                       (default %llu; also a cap of %.3g sample-replicas per run)\n"
-            "      --check          calibrate: exit 1 when a term fails the binomial/bias check\n"
+            "      --check          calibrate: exit 1 when a term fails the binomial/bias check;\n"
+            "                       map: exit 1 when a cell misses a target\n"
+            "      --level A        map: false-alarm level of the targets (default 0.05)\n"
+            "      --markdown       map: the table in Markdown (for docs/calibration-map.md)\n"
             "  -t, --target T=P%%    plan: the relative 95 %% half-width wanted for term T\n"
             "      --gnuplot PROG   the plotting program (default gnuplot)\n"
             "seeds: job S:R simulates with tradeoff_seed(scene seed, S, R); results do not depend\n"
@@ -203,6 +225,10 @@ void benchopts_sweep_usage(FILE *f)
 static int sweep_operands(void *arg_cf, int argc, char **argv, int first)
 {
     struct benchopts_sweep *cf = arg_cf;
+    if (strcmp(argv[0], "map") == 0 && first + 1 >= argc) {
+        cf->scene = first < argc ? argv[first] : NULL; /* the grid file, or the default */
+        return 0;
+    }
     if (first + 1 != argc) {
         fprintf(stderr, "gyro-bench %s: one %s expected (gyro-bench %s -h)\n", argv[0],
                 strcmp(argv[0], "merge") ? "SCENE" : "DIR", argv[0]);
@@ -222,6 +248,8 @@ static const struct option sweep_longopts[] = {{"runs", required_argument, 0, 'n
                                                {"check", no_argument, 0, 'c'},
                                                {"target", required_argument, 0, 't'},
                                                {"gnuplot", required_argument, 0, 'g'},
+                                               {"level", required_argument, 0, 'L'},
+                                               {"markdown", no_argument, 0, 'M'},
                                                {"help", no_argument, 0, 'h'},
                                                {0, 0, 0, 0}};
 

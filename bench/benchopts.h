@@ -19,12 +19,14 @@ struct benchopts {
     int controller; /* a real controller was configured */
 };
 
-/** The options of tradeoff, merge, calibrate and plan. */
+/** The options of tradeoff, merge, calibrate, plan and map. */
 struct benchopts_sweep {
     const char *scene, *out, *gnuplot;
     unsigned runs, bootstrap, workers;
     int jobs, check;
     int only_set, only_run;
+    double level; /* map: false-alarm level of the targets (--level) */
+    int markdown; /* map: the table in Markdown (--markdown) */
     uint64_t max_samples;
     struct {
         int term;
@@ -43,16 +45,16 @@ int benchopts_parse_run(int argc, char **argv, struct benchopts *cf);
 
 /**
  * benchopts_parse_sweep() - "CMD SCENE|DIR [options]" (@argv[0] the subcommand: tradeoff,
- * merge, calibrate, plan) into @cf (its defaults set by the caller). A bad value's message
- * names its option; no usage text follows an error.
- * Return: 0, CLI_DONE (-h printed the sweep usage), or -EINVAL (a usage error, said).
+ * merge, calibrate, plan, map; map's GRID is optional) into @cf (its defaults set by the caller). A
+ * bad value's message names its option; no usage text follows an error. Return: 0, CLI_DONE (-h
+ * printed the sweep usage), or -EINVAL (a usage error, said).
  */
 int benchopts_parse_sweep(int argc, char **argv, struct benchopts_sweep *cf);
 
 /** benchopts_usage() - gyro-bench run's --help text to @f. */
 void benchopts_usage(FILE *f);
 
-/** benchopts_sweep_usage() - the -h text of tradeoff, merge, calibrate and plan to @f. */
+/** benchopts_sweep_usage() - the -h text of tradeoff, merge, calibrate, plan, map to @f. */
 void benchopts_sweep_usage(FILE *f);
 
 #endif

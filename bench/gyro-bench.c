@@ -10,8 +10,11 @@
  *   gyro-bench merge DIR
  *   gyro-bench calibrate SCENE [--runs M] [--bootstrap R] [--out DIR] [--workers N]
  *   gyro-bench plan SCENE --target TERM=PCT% [--target ...] [--bootstrap R]
+ *   gyro-bench map [GRID] [--runs M] [--bootstrap R] [--out DIR] [--workers N] [--check]
+ *                        [--level A] [--markdown]
  *
- * tradeoff, merge, calibrate and plan need no bus (tradeoff.h, calib.h, plan.h).
+ * tradeoff, merge, calibrate, plan and map need no bus (tradeoff.h, calib.h, plan.h,
+ * grid.h).
  *
  * On a real controller (canif.h) --bitrate and --restart-ms configure it and bring it up
  * before the nodes start (CAP_NET_ADMIN); on a virtual interface it says they do not
@@ -219,6 +222,8 @@ int main(int argc, char **argv)
         return sweep_calibrate(argc - 1, argv + 1);
     if (argc >= 2 && strcmp(argv[1], "plan") == 0)
         return sweep_plan(argc - 1, argv + 1);
+    if (argc >= 2 && strcmp(argv[1], "map") == 0)
+        return sweep_map(argc - 1, argv + 1);
     int rc = benchopts_parse_run(argc, argv, &cf);
     if (rc)
         return cli_exit_status(rc);

@@ -9,11 +9,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/busload.h"
 #include "bench/benchopts.h"
 #include "bench/calib.h"
+#include "bench/grid.h"
+#include "bench/gridstat.h"
 #include "core/cli.h"
 #include "bench/plan.h"
 #include "core/scene.h"
@@ -249,4 +252,81 @@ int sweep_plan(int argc, char **argv)
     if (busload_scene(&sc, sc.bitrate_bps, &bl) == 0 && busload_format(&bl, line, sizeof line) >= 0)
         printf("bus: %s\n", line);
     return 0;
+}
+
+/* map.tsv and map.txt (the table as printed) into @dir, the heat map drawn. */
+static int map_outputs(const char *dir, const struct grid *g, const struct gridstat *st,
+                       const struct benchopts_sweep *cf, double level)
+{
+    char path[PATH_MAX];
+    int rc = 0;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/map.tsv", dir);
+    if (!(f = fopen(path, "w")) || gridstat_write_tsv(f, g, st) || fclose(f))
+        rc = 3;
+    snprintf(path, sizeof path, "%s/map.txt", dir);
+    if (!(f = fopen(path, "w")) || gridstat_table(f, g, st, level, cf->markdown) || fclose(f))
+        rc = 3;
+    if (rc)
+        fprintf(stderr, "gyro-bench map: %s: cannot write the table\n", dir);
+    int perr = gridstat_plot(dir, g, st, cf->gnuplot);
+    if (perr)
+        fprintf(stderr, "gyro-bench map: heat map not drawn: %s (map.dat and map.gp are in %s)\n",
+                perr == -ENOENT ? "gnuplot not found" : strerror(-perr), dir);
+    return rc;
+}
+
+static int map_grid(const struct benchopts_sweep *cf, struct grid *g)
+{
+    char err[512];
+    if (!cf->scene) {
+        grid_default(g);
+        return 0;
+    }
+    if (grid_load(cf->scene, g, err, sizeof err)) {
+        fprintf(stderr, "gyro-bench map: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+int sweep_map(int argc, char **argv)
+{
+    static struct grid g;
+    static struct gridstat st[GRID_MAX_CELLS];
+    struct benchopts_sweep cf = {.level = 0.05};
+    struct grid_run *runs = NULL;
+    char path[PATH_MAX];
+    size_t nruns = 0;
+    int rc;
+    FILE *f;
+
+    if ((rc = benchopts_parse_sweep(argc, argv, &cf)) != 0)
+        return cli_exit_status(rc);
+    if ((rc = map_grid(&cf, &g)) != 0)
+        return rc;
+    unsigned n = cf.runs ? cf.runs : g.runs ? g.runs : 100;
+    unsigned reps = cf.bootstrap ? cf.bootstrap : g.bootstrap ? g.bootstrap : 100;
+    const char *dir = cf.out ? cf.out : "map";
+    if (mkdir(dir, 0755) != 0 && errno != EEXIST) {
+        fprintf(stderr, "gyro-bench map: %s: %s\n", dir, strerror(errno));
+        return 3;
+    }
+    snprintf(path, sizeof path, "%s/grid.txt", dir);
+    if (!(f = fopen(path, "w")) || grid_write(f, &g, n, reps) || fclose(f)) {
+        fprintf(stderr, "gyro-bench map: %s: cannot write\n", path);
+        return 3;
+    }
+    if ((rc = grid_run_all(&g, n, reps, cf.workers ? cf.workers : cores(), dir, &runs, &nruns))) {
+        fprintf(stderr, "gyro-bench map: %s\n", strerror(-rc));
+        return 3;
+    }
+    size_t bad = gridstat_summarize(&g, runs, nruns, cf.level, st);
+    free(runs);
+    printf("Calibration map: %zu cells, %u seeded runs each, %u bootstrap replicas, 95 %% "
+           "intervals; targets at level %g (gridstat.h).\n\n",
+           g.n, n, reps, cf.level);
+    gridstat_table(stdout, &g, st, cf.level, cf.markdown);
+    rc = map_outputs(dir, &g, st, &cf, cf.level);
+    return rc ? rc : cf.check && bad ? 1 : 0;
 }

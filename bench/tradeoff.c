@@ -148,8 +148,7 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The whole run into @st, as a capture of gyro-sim would store it. */
-static int simulate(const struct scene *sc, uint64_t seed, struct stream *st)
+int tradeoff_simulate(const struct scene *sc, uint64_t seed, struct stream *st)
 {
     struct simrun_frame fr[SCENE_MAX_GYROS];
     uint8_t end[FRAME_DLC];
@@ -214,7 +213,8 @@ int tradeoff_job(const struct scene *base, const struct tradeoff_setting *s, uns
     proto.seed = tradeoff_seed(base->seed, si, run);
     snprintf(proto.name, sizeof proto.name, "%s", s->name);
     double t0 = now_s();
-    if ((err = analyzer_stream_open(sc, st, 0.0)) != 0 || (err = simulate(sc, proto.seed, st)) != 0)
+    if ((err = analyzer_stream_open(sc, st, 0.0)) != 0 ||
+        (err = tradeoff_simulate(sc, proto.seed, st)) != 0)
         goto out_stream;
     double t1 = now_s();
     struct analyzer_options ao = {

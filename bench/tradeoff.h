@@ -42,6 +42,7 @@
 #include <stdio.h>
 
 #include "analysis/analyze.h"
+#include "analysis/stream.h"
 #include "core/scene.h"
 
 #define TRADEOFF_MAX_SETTINGS 10
@@ -116,6 +117,13 @@ uint64_t tradeoff_seed(uint64_t scene_seed, unsigned setting, unsigned run);
  * samples or reads).
  */
 int tradeoff_scene(const struct scene *base, const struct tradeoff_setting *s, struct scene *out);
+
+/**
+ * tradeoff_simulate() - the whole run of @sc with @seed into @st (opened by
+ * analyzer_stream_open()), as a capture of gyro-sim would store it, then stream_finish().
+ * Return: 0, -errno (simrun_create()), or stream_feed()'s / stream_finish()'s error.
+ */
+int tradeoff_simulate(const struct scene *sc, uint64_t seed, struct stream *st);
 
 /**
  * tradeoff_job() - job (@si, @run): simulate @base under @s, analyze with @bootstrap
