@@ -114,7 +114,10 @@ void gridstat_check(const struct grid_cell *c, struct gridstat *s, double alpha)
         if (!(c->terms & TERM_BIT(t)) || !ts->resolved)
             continue;
         ts->cov_ok = ts->covered >= lo && ts->covered <= hi;
-        ts->bias_ok = fabs(ts->bias) <= z * ts->se || ts->bias == 0.0;
+        /* se 0: every run gave the same estimate (a deterministic scene, R alone: one
+         * record seen n times); bias in SE means nothing, the record's interval decides */
+        ts->bias_ok =
+            ts->se == 0.0 ? ts->covered == ts->ok : fabs(ts->bias) <= z * ts->se || ts->bias == 0.0;
         snprintf(what, sizeof what, "%s coverage %zu/%zu outside %u..%u", term_name((enum term)t),
                  ts->covered, s->runs, lo, hi);
         if (!ts->cov_ok)
@@ -203,7 +206,10 @@ static void table_row(FILE *f, const struct grid_cell *c, const struct gridstat 
     snprintf(cov, sizeof cov, "%zu (%u..%u)", ts->covered, ts->range_lo, ts->range_hi);
     snprintf(cp, sizeof cp, "%.1f %% [%.1f, %.1f]", 100.0 * (double)ts->covered / (double)s->runs,
              100.0 * ts->cp_lo, 100.0 * ts->cp_hi);
-    snprintf(bias, sizeof bias, "%+.3g %% (%+.1f SE)", 100.0 * ts->bias, ts->bias / ts->se);
+    if (ts->se == 0.0)
+        snprintf(bias, sizeof bias, "%+.3g %% (1 record)", 100.0 * ts->bias);
+    else
+        snprintf(bias, sizeof bias, "%+.3g %% (%+.1f SE)", 100.0 * ts->bias, ts->bias / ts->se);
     auto_text(c, s, au, sizeof au);
     const char *target = !ts->resolved ? (s->ok ? "unresolved" : "unresolved, MISS")
                          : s->ok       ? "met"

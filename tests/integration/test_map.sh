@@ -36,13 +36,13 @@ for cell in K0.1-120s R0.01-120s R100-120s N0.001-120s N0.05_K0.1-120s; do
   f=$(col "$cell" "$t" fail)
   check "$cell: false fails <= 9 of 50 (got $f)" le "$f" 9
 done
-for ct in K0.1-120s:K N0.001-120s:N N0.05_K0.1-120s:N N0.05_K0.1-120s:K; do
+for ct in K0.1-120s:K R100-120s:R N0.001-120s:N N0.05_K0.1-120s:N N0.05_K0.1-120s:K; do
   c=${ct%:*} t=${ct#*:}
   r=$(col "$c" "$t" resolved) k=$(col "$c" "$t" covered)
   check "$c $t: resolved (got $r) and its 95 % interval covers in >= 41 of 50 runs (got $k)" \
     ge "$((r * ${k:-0}))" 41
 done
-for c in R0.01-120s R100-120s; do
+for c in R0.01-120s; do
   p=$(col "$c" R pass) f=$(col "$c" R fail)
   check "$c: R never passes or fails (pass $p, fail $f of 50)" [ "${p:-x}${f:-x}" = 00 ]
 done
