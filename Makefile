@@ -69,7 +69,7 @@ REL_LIBS  = $(patsubst %,build/rel/lib%.a,$(below_$(1)))
 SAN_LIBS  := $(patsubst %,build/san/lib%.a,$(below_bench))
 REL_ALL   := $(call REL_LIBS,bench)
 
-.PHONY: all demo test unit deps format clean check-extremes check-stats fuzz man install \
+.PHONY: all demo test unit deps format clean check-extremes check-select check-stats fuzz man install \
         uninstall bench bench-large soak test-build check-fresh
 .DEFAULT_GOAL := all
 
@@ -160,6 +160,15 @@ build/rel/check_extremes: tests/extremes/check_extremes.c tests/perf/measure.c $
 
 check-extremes: build/rel/check_extremes
 	build/rel/check_extremes
+
+# The false-inclusion rate of --fit auto per absent term over seeded scenes (check_select.c).
+CHECK_SELECT_RUNS ?= 200
+build/rel/check_select: tests/stats/check_select.c $(REL_ALL) | $(VIEWS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_REL) -Ibuild/inc/tests -o $@ $< $(REL_ALL) $(LDLIBS_ALL)
+
+check-select: build/rel/check_select
+	build/rel/check_select $(CHECK_SELECT_RUNS)
 
 # Man pages: help2man from each program's --help and --version plus man/NAME.h2m (name,
 # description, examples, exit status). Kept in the repo; tests/integration/test_man.sh
@@ -256,4 +265,4 @@ clean:
 	rm -rf build bin
 
 -include $(REL_OBJ:.o=.d) $(SAN_OBJ:.o=.d) $(patsubst %.c,build/rel/%.d,$(MAIN_SRC)) \
-  $(TESTS:=.d) $(TEST_HELP_OBJ:.o=.d) build/rel/check_extremes.d build/rel/bench_perf.d
+  $(TESTS:=.d) $(TEST_HELP_OBJ:.o=.d) build/rel/check_extremes.d build/rel/check_select.d build/rel/bench_perf.d

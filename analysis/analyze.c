@@ -10,6 +10,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "analysis/autofit.h"
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
 #include "analysis/model.h"
@@ -197,19 +198,41 @@ static int record_avar(const struct analyze_record *r, enum avar_estimator est, 
     return avar_rate(r->rate, r->n, r->tau0, est, m, nm, pts);
 }
 
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs);
+
+/* --fit auto (autofit.h): the calibrated selection with the device floor forced in (N for a
+ * record with a resolution, as the floor's N_q when N is no candidate) and the bounds of
+ * the dropped candidates. */
+static int auto_fit(const struct analyze_options *opt, const struct analyze_record *r,
+                    const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
+{
+    struct autofit_setup as = {.pts = res->pts, .n = res->npts, .tau0 = r->tau0, .base = *fo,
+                               .pre_alpha = ANALYZE_AUTO_ALPHA};
+    struct autofit_out ao;
+    bool resolved = r->counts || r->lsb > 0.0;
+
+    as.forced = resolved ? TERM_BIT(TERM_N) | res->floor_mask : 0;
+    boot_setup(r, opt, fo, m, res, &as.boot);
+    int err = autofit_select(&as, &ao);
+    if (err)
+        return err;
+    fo->mask = ao.mask;
+    res->fit = ao.fit;
+    res->dropped_mask = ao.dropped & ~res->floor_mask;
+    memcpy(res->drop_bound, ao.bound, sizeof res->drop_bound);
+    return fo->mask ? 0 : -EDOM;
+}
+
 /* The coefficients by the chosen method; fo->mask ends as the terms fitted. */
 static int fit_curve(const struct analyze_options *opt, const struct analyze_record *r,
-                     struct analyze_result *res, struct fit_options *fo)
+                     const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
 {
     unsigned found;
 
-    if (opt->fit == ANALYZE_FIT_AUTO) {
-        int err = select_terms(res->pts, res->npts, r->tau0, fo, ANALYZE_AUTO_ALPHA, &fo->mask,
-                               &res->fit);
-        if (err || fo->mask == 0)
-            return err ? err : -EDOM;
-        return 0; /* res->fit is already the NNLS fit of the selected terms */
-    }
+    if (opt->fit == ANALYZE_FIT_AUTO)
+        return auto_fit(opt, r, m, res, fo);
     if (opt->fit == ANALYZE_FIT_SLOPE) {
         memset(&res->fit, 0, sizeof res->fit);
         return slope_estimate(res->pts, res->npts, fo->mask, res->fit.coef, &found);
@@ -250,12 +273,12 @@ static uint64_t filter_m_min(const struct analyze_options *opt, const struct mod
     return (uint64_t)ceil((double)(4u << opt->filter_m) * dm->read_hz / dm->int_hz);
 }
 
-/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a scene fit
- * without N of a record with a resolution. */
+/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a fit (scene,
+ * auto or slope) without N of a record with a resolution. */
 static unsigned floor_terms(const struct analyze_record *r, const struct analyze_options *opt)
 {
     bool resolved = r->counts || r->lsb > 0.0;
-    if (opt->fit != ANALYZE_FIT_SCENE || !resolved || (opt->mask & TERM_BIT(TERM_N)))
+    if (!resolved || (opt->mask & TERM_BIT(TERM_N)))
         return 0;
     return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
 }
@@ -287,7 +310,7 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
         .decim = dm,
     };
-    err = fit_curve(opt, r, res, fo);
+    err = fit_curve(opt, r, m, res, fo);
     res->mask = fo->mask;
     return err;
 }
@@ -318,11 +341,12 @@ static double verdict_level(const struct analyze_options *opt)
     return opt->family_m > 1 ? pow(opt->confidence, 1.0 / (double)opt->family_m) : opt->confidence;
 }
 
-static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
-                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     struct bootstrap_out *bo)
+/* The bootstrap's description of the record and of the fit @fo. */
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs)
 {
-    struct bootstrap_setup bs = {
+    *bs = (struct bootstrap_setup){
         .pattern = r->counts,
         .rate_pattern = r->counts ? NULL : r->rate,
         .n = r->n,
@@ -342,6 +366,14 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .gm_tc_s = res->fit.gm_tc_s,
         .floor_mask = res->floor_mask,
     };
+}
+
+static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
+                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
+                     struct bootstrap_out *bo)
+{
+    struct bootstrap_setup bs;
+    boot_setup(r, opt, fo, m, res, &bs);
     return bootstrap_run(&bs, res->fit.coef, bo);
 }
 

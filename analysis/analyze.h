@@ -196,6 +196,9 @@ struct analyze_result {
     struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */
+    unsigned dropped_mask;                 /* --fit auto: the candidates it dropped */
+    double drop_bound[TERM_COUNT];         /* their upper bounds at about 95 % (autofit.h),
+                                              terms.h units; 0 for the others */
     bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };

@@ -517,3 +517,31 @@ out:
         free(est[t]);
     return err;
 }
+
+int bootstrap_curve(const struct bootstrap_setup *s, const double coef[TERM_COUNT], unsigned rep,
+                    struct avar_point *pts)
+{
+    struct noise_params np;
+    int err;
+
+    if (!s || !(!s->pattern != !s->rate_pattern) || s->n == 0 || !s->m || s->nm == 0 || !coef ||
+        !pts || ((s->fit.mask & TERM_BIT(TERM_G)) && !(s->gm_tc_s > 0.0)))
+        return -EINVAL;
+    int16_t *c = s->pattern ? malloc(s->n * sizeof *c) : NULL;
+    size_t nrate = s->pattern ? (s->n < BOOT_BLOCK ? s->n : BOOT_BLOCK) : s->n;
+    double *rate = malloc(nrate * sizeof *rate);
+    double *blk = s->fit.decim ? malloc(BOOT_BLOCK * sizeof *blk) : NULL;
+    struct noise *g = NULL;
+
+    err = (s->pattern && !c) || !rate || (s->fit.decim && !blk) ? -ENOMEM : 0;
+    if (!err) {
+        model_params(s, coef, &np);
+        g = noise_create(&np, s->seed, rep);
+        err = g ? replica_avar(s, g, c, rate, blk, pts) : -errno;
+    }
+    noise_destroy(g);
+    free(blk);
+    free(rate);
+    free(c);
+    return err;
+}

@@ -122,4 +122,14 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coe
 int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
                   struct bootstrap_out *out);
 
+/**
+ * bootstrap_curve() - the Allan-variance curve (s->nm points on the grid s->m) of replica
+ * @rep of the model @coef on s->fit.mask, simulated exactly as bootstrap_run()'s replica
+ * @rep (the same record pattern, rounding, filter, reads, device floor and seed), without
+ * fitting it: for tests calibrated on the record's own sampling (autofit.h).
+ * Return: 0; -EINVAL bad setup; -ENOMEM; the errors of the AVAR estimator.
+ */
+int bootstrap_curve(const struct bootstrap_setup *s, const double coef[TERM_COUNT], unsigned rep,
+                    struct avar_point *pts);
+
 #endif

@@ -1,0 +1,165 @@
+/*
+ * autofit.c - calibrated `--fit auto` (autofit.h): pre-screen by select_terms(), then a
+ * Monte Carlo test of every kept term against replicas of the fit without it, and upper
+ * bounds for the dropped candidates from replicas of the final fit.
+ */
+#include "analysis/autofit.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_sort.h>
+
+#include "analysis/select.h"
+
+struct autofit_ctx {
+    const struct autofit_setup *s;
+    struct fit_options opt;
+    struct bootstrap_setup boot;
+    struct avar_point *rp; /* a replica's curve, boot.nm points */
+};
+
+static int fit_mask(struct autofit_ctx *cx, const struct avar_point *pts, size_t n, unsigned mask,
+                    struct fit_result *r)
+{
+    cx->opt.mask = mask;
+    return fit_nnls(pts, n, cx->s->tau0, &cx->opt, r);
+}
+
+/* Replica @rep of the model @coef on @mask into cx->rp (seeded per test by @salt). */
+static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef, unsigned salt,
+                      unsigned rep)
+{
+    cx->boot.fit = cx->s->base;
+    cx->boot.fit.mask = mask;
+    /* the forced N is the device floor: only its white noise beyond the rounding is
+     * simulated, so that a sub-LSB input keeps its staircase (analyze.h); N alone stays
+     * a regular term (the exact rounded-Gaussian replica, bootstrap.h) */
+    unsigned fl = mask != TERM_BIT(TERM_N) ? cx->s->forced & TERM_BIT(TERM_N) : 0u;
+    cx->boot.floor_mask = (cx->s->boot.floor_mask | fl) & mask;
+    cx->boot.seed = cx->s->boot.seed ^ (0xA5A5F17Eull * (salt + 1u));
+    return bootstrap_curve(&cx->boot, coef, rep, cx->rp);
+}
+
+/* The Monte Carlo test of term @t in @mask (fit @full): 1 keep, 0 drop, < 0 error. */
+static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_result *full, int t,
+                     double *p)
+{
+    unsigned sub = mask & ~TERM_BIT(t);
+    struct fit_result r0, a, b;
+    int err = fit_mask(cx, cx->s->pts, cx->s->n, sub, &r0);
+    if (err)
+        return err == -EDOM ? 1 : err; /* no smaller model to test against: kept */
+    double obs = r0.chi2 - full->chi2;
+    unsigned allowed = (unsigned)floor(AUTOFIT_ALPHA * (AUTOFIT_REPS + 1) + 1e-9) - 1u, hits = 0;
+    for (unsigned rep = 0; rep < AUTOFIT_REPS && hits <= allowed; rep++) {
+        err = null_curve(cx, sub, r0.coef, (unsigned)t, rep);
+        if (err == -ENOMEM)
+            return err;
+        bool ok = !err && !fit_mask(cx, cx->rp, cx->boot.nm, sub, &a) &&
+                  !fit_mask(cx, cx->rp, cx->boot.nm, mask, &b);
+        hits += !ok || a.chi2 - b.chi2 >= obs;
+    }
+    *p = (1.0 + hits) / (AUTOFIT_REPS + 1.0);
+    return hits <= allowed;
+}
+
+/* One pass over the tested terms of @mask, weakest first: the first dropped, or -1. */
+static int weakest_dropped(struct autofit_ctx *cx, unsigned mask, const struct fit_result *fit,
+                           struct autofit_out *out)
+{
+    double d[TERM_COUNT];
+    int order[TERM_COUNT], k = 0;
+    for (int t = 0; t < TERM_COUNT; t++) {
+        struct fit_result r;
+        if (!(mask & TERM_BIT(t)) || (cx->s->forced & TERM_BIT(t)) || mask == TERM_BIT(t))
+            continue;
+        d[t] = fit_mask(cx, cx->s->pts, cx->s->n, mask & ~TERM_BIT(t), &r) ? INFINITY
+                                                                          : r.chi2 - fit->chi2;
+        int j = k++;
+        for (; j > 0 && d[order[j - 1]] > d[t]; j--)
+            order[j] = order[j - 1];
+        order[j] = t;
+    }
+    for (int j = 0; j < k; j++) {
+        int rc = keep_term(cx, mask, fit, order[j], &out->pvalue[order[j]]);
+        if (rc < 0)
+            return rc;
+        if (rc == 0)
+            return order[j];
+    }
+    return -1;
+}
+
+/* The upper bound of each dropped candidate (autofit.h). */
+static int drop_bounds(struct autofit_ctx *cx, struct autofit_out *out)
+{
+    double *c2 = malloc(AUTOFIT_REPS * TERM_COUNT * sizeof *c2), obs[TERM_COUNT] = {0};
+    size_t got[TERM_COUNT] = {0};
+    struct fit_result r;
+    if (!c2)
+        return -ENOMEM;
+    for (int t = 0; t < TERM_COUNT; t++)
+        if ((out->dropped & TERM_BIT(t)) &&
+            !fit_mask(cx, cx->s->pts, cx->s->n, out->mask | TERM_BIT(t), &r))
+            obs[t] = r.coef[t];
+    for (unsigned rep = 0; rep < AUTOFIT_REPS; rep++) {
+        int err = null_curve(cx, out->mask, out->fit.coef, TERM_COUNT + 1u, rep);
+        if (err == -ENOMEM) {
+            free(c2);
+            return err;
+        }
+        for (int t = 0; !err && t < TERM_COUNT; t++)
+            if ((out->dropped & TERM_BIT(t)) &&
+                !fit_mask(cx, cx->rp, cx->boot.nm, out->mask | TERM_BIT(t), &r))
+                c2[(size_t)t * AUTOFIT_REPS + got[t]++] = r.coef[t] * r.coef[t];
+    }
+    for (int t = 0; t < TERM_COUNT; t++) {
+        if (!(out->dropped & TERM_BIT(t)))
+            continue;
+        double *v = c2 + (size_t)t * AUTOFIT_REPS, q = INFINITY;
+        size_t k = (size_t)ceil((double)(got[t] + 1) * AUTOFIT_BOUND_CL);
+        if (got[t] > 0 && k <= got[t]) {
+            gsl_sort(v, 1, got[t]);
+            q = v[k - 1];
+        }
+        out->bound[t] = sqrt(obs[t] * obs[t] + q);
+    }
+    free(c2);
+    return 0;
+}
+
+int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
+{
+    if (out)
+        memset(out, 0, sizeof *out);
+    if (!s || !out || !s->pts || s->base.mask == 0 || !(s->pre_alpha > 0.0 && s->pre_alpha < 1.0))
+        return -EINVAL;
+    struct autofit_ctx cx = {s, s->base, s->boot, malloc(s->boot.nm * sizeof *cx.rp)};
+    unsigned mask;
+    int err = cx.rp ? select_terms(s->pts, s->n, s->tau0, &s->base, s->pre_alpha, &mask, &out->fit)
+                    : -ENOMEM;
+    cx.boot.method = BOOTSTRAP_NNLS;
+    if (!err && (mask | s->forced) != mask) {
+        mask |= s->forced;
+        err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
+    }
+    while (!err) {
+        int t = weakest_dropped(&cx, mask, &out->fit, out);
+        if (t < 0) {
+            err = t == -1 ? 0 : t;
+            break;
+        }
+        mask &= ~TERM_BIT(t);
+        memset(out->pvalue, 0, sizeof out->pvalue);
+        err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
+    }
+    out->mask = mask;
+    out->dropped = s->base.mask & ~mask;
+    if (!err && out->dropped)
+        err = drop_bounds(&cx, out);
+    free(cx.rp);
+    return err;
+}

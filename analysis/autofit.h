@@ -1,0 +1,85 @@
+/*
+ * autofit.h - `--fit auto` with a selection whose false-inclusion rate is calibrated on
+ * the record's own sampling, the device floor always in the model, and an upper bound for
+ * every candidate it drops.
+ *
+ * Why the plain chi-square-difference test (select.h) keeps absent terms too often: its
+ * threshold chi2_{0.99}(1) assumes independent Gaussian points, but the long-tau AVAR
+ * points of one record are few, correlated and chi-square skewed (EDF 2..13), and a
+ * record rounded to counts with an input that moves less than an LSB per sample carries
+ * the rounding staircase, a flicker-shaped excess (analyze.h, "The device floor") that B
+ * and Q absorb. Measured before this module (build/rel/check_select 40 20, the cases of
+ * tests/stats/check_select.c): R kept in 10 % of N + K records of 33 min (quick X's
+ * values), K 17.5 % on N + B, B 100 % and Q 75 % on K alone (2 min, the staircase).
+ *
+ * The test here (a parametric-bootstrap, i.e. Monte Carlo, test; Davison & Hinkley
+ * 1997, 4.2.5): select_terms() at ANALYZE_AUTO_ALPHA pre-screens the candidates; then
+ * every kept term t that is not forced is tested against the null "t absent": the record
+ * is re-simulated AUTOFIT_REPS times from the fit of S - {t} exactly as the bootstrap does
+ * (bootstrap_curve(): the same length, gaps, rounding, filter, reads), each replica is
+ * fitted with S - {t} and with S, and its dchi2* = chi2(S - {t}) - chi2(S) is compared with
+ * the record's. t is kept when p = (1 + #{dchi2* >= dchi2}) / (reps + 1) <= AUTOFIT_ALPHA
+ * (49 replicas, 0.02: no replica may reach the record's dchi2; the replicas stop at the
+ * first that does). Tested in increasing order of the record's dchi2; when one is
+ * dropped the set is refitted and the tests start again. Whatever the correlation of the
+ * points, the EDF tail or the staircase, the replicas have them too, so the false-keep
+ * rate of an absent term is about AUTOFIT_ALPHA = 2 % (nominal; exact if the fitted null
+ * were the truth). Measured: docs/analysis.md ("--fit auto: false inclusion").
+ *
+ * The device floor: a record with a resolution always contains white noise (the
+ * rounding, lsb^2 tau0 / 12): N is forced into the model (autofit_setup.forced), never
+ * tested nor dropped; without N among the candidates it is the floor's nuisance N_q (and
+ * B_q without B) as in a scene fit (analyze.h).
+ *
+ * Bound of a dropped candidate d: with S the final set, c_obs = d's coefficient in the fit
+ * of S + {d} to the record (0 when NNLS sets it to 0), and c*_d the same coefficient in
+ * the fits of S + {d} to AUTOFIT_REPS replicas of the fit of S (where d is 0), the bound
+ * is sqrt(c_obs^2 + q_{0.95}(c*_d^2)) (the AVAR is linear in c^2: the record's excess plus
+ * what noise alone makes at 95 %). It is a bound at about 95 %, measured on dropped
+ * present terms in check_select.
+ */
+#ifndef GB_AUTOFIT_H
+#define GB_AUTOFIT_H
+
+#include <stddef.h>
+
+#include "analysis/avar.h"
+#include "analysis/bootstrap.h"
+#include "analysis/fit.h"
+#include "core/terms.h"
+
+#define AUTOFIT_REPS     49   /* replicas per test and for the bounds */
+#define AUTOFIT_ALPHA    0.02 /* nominal false-keep level: 1 / (AUTOFIT_REPS + 1) */
+#define AUTOFIT_BOUND_CL 0.95 /* confidence of the dropped terms' upper bounds */
+
+/** What autofit_select() needs. */
+struct autofit_setup {
+    const struct avar_point *pts; /* the record's curve */
+    size_t n;
+    double tau0;
+    struct fit_options base; /* fit options; base.mask the candidates */
+    unsigned forced;         /* terms always fitted, never tested (the device floor) */
+    double pre_alpha;        /* select_terms()' level for the pre-screen, (0, 1) */
+    struct bootstrap_setup boot; /* the record's sampling (pattern, lsb, m, nm, seed, mean,
+                                    floor_mask ...); its fit and method are set here */
+};
+
+/** What it gives. */
+struct autofit_out {
+    unsigned mask;            /* the selected terms, forced ones included */
+    struct fit_result fit;    /* their NNLS fit */
+    unsigned dropped;         /* candidates not selected */
+    double bound[TERM_COUNT]; /* dropped terms: the upper bound (terms.h units), else 0 */
+    double pvalue[TERM_COUNT]; /* kept, tested terms: the calibrated p; else 0 */
+};
+
+/**
+ * autofit_select() - the selection and bounds above.
+ * Return: 0; -EINVAL (NULL arguments, empty candidates, bad alpha); the errors of
+ * select_terms() and of the first fit_nnls(); -ENOMEM. A replica that fails to simulate
+ * or fit counts as reaching the record's dchi2 (conservative: the term is dropped only by
+ * evidence... of none; see autofit.c).
+ */
+int autofit_select(const struct autofit_setup *s, struct autofit_out *out);
+
+#endif
