@@ -208,7 +208,10 @@ static void boot_setup(const struct analyze_record *r, const struct analyze_opti
 static int auto_fit(const struct analyze_options *opt, const struct analyze_record *r,
                     const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
 {
-    struct autofit_setup as = {.pts = res->pts, .n = res->npts, .tau0 = r->tau0, .base = *fo,
+    struct autofit_setup as = {.pts = res->pts,
+                               .n = res->npts,
+                               .tau0 = r->tau0,
+                               .base = *fo,
                                .pre_alpha = ANALYZE_AUTO_ALPHA};
     struct autofit_out ao;
     bool resolved = r->counts || r->lsb > 0.0;
@@ -467,6 +470,45 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
         stationarity_analyze(r->counts, r->n, r->lsb, r->tau0, &so, &res->stationarity) == 0;
 }
 
+/*
+ * A counts record that is constant (every sample the same count: no noise above one LSB)
+ * under --fit auto (characterization): not an error but N below the resolution. Its
+ * bound is the largest white N for which a record of n iid rounded Gaussian samples is
+ * constant with probability >= 5 % (offset at a count's centre, the most likely case):
+ * (2 Phi(0.5 / s) - 1)^n = 0.05, N = s lsb sqrt(tau0). N is reported with estimate 0 and
+ * interval [0, bound], unidentifiable when it has a truth. True when it took over.
+ */
+static bool constant_bound(const struct analyze_record *r, const struct analyze_options *opt,
+                           const double *injected, struct analyze_result *res)
+{
+    if (opt->fit != ANALYZE_FIT_AUTO || !r->counts || r->device_lsb != 0.0 || r->n < 2)
+        return false;
+    double p = (1.0 + pow(0.05, 1.0 / (double)(r->n - res->missing))) / 2.0;
+    double sd = 0.5 / gsl_cdf_ugaussian_Pinv(p) * r->lsb * sqrt(r->tau0);
+    struct analyze_term *n = &res->term[TERM_N];
+    memset(&res->fit, 0, sizeof res->fit);
+    res->mask = TERM_BIT(TERM_N);
+    res->floor_mask = 0;
+    res->dropped_mask = 0;
+    *n = (struct analyze_term){.present = true,
+                               .estimate = 0.0,
+                               .lo = 0.0,
+                               .hi = sd,
+                               .vlo = 0.0,
+                               .vhi = sd,
+                               .corr_with = -1,
+                               .record_needed_s = NAN};
+    n->has_injected = injected != NULL;
+    if (injected) {
+        n->injected = injected[TERM_N];
+        n->effective = effective_n(res, r, opt, injected[TERM_N]);
+    }
+    n->verdict = injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
+    res->verdict = n->verdict;
+    stationarity_of(r, opt, res);
+    return true;
+}
+
 static bool record_valid(const struct analyze_record *r)
 {
     return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
@@ -499,6 +541,8 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         return -EINVAL;
     res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
     err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
+    if (err == -ERANGE && constant_bound(r, opt, injected, res))
+        return 0;
     if (err)
         return err;
     curve_bars(r, opt, res);

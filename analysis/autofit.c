@@ -77,7 +77,7 @@ static int weakest_dropped(struct autofit_ctx *cx, unsigned mask, const struct f
         if (!(mask & TERM_BIT(t)) || (cx->s->forced & TERM_BIT(t)) || mask == TERM_BIT(t))
             continue;
         d[t] = fit_mask(cx, cx->s->pts, cx->s->n, mask & ~TERM_BIT(t), &r) ? INFINITY
-                                                                          : r.chi2 - fit->chi2;
+                                                                           : r.chi2 - fit->chi2;
         int j = k++;
         for (; j > 0 && d[order[j - 1]] > d[t]; j--)
             order[j] = order[j - 1];

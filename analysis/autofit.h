@@ -57,19 +57,19 @@ struct autofit_setup {
     const struct avar_point *pts; /* the record's curve */
     size_t n;
     double tau0;
-    struct fit_options base; /* fit options; base.mask the candidates */
-    unsigned forced;         /* terms always fitted, never tested (the device floor) */
-    double pre_alpha;        /* select_terms()' level for the pre-screen, (0, 1) */
+    struct fit_options base;     /* fit options; base.mask the candidates */
+    unsigned forced;             /* terms always fitted, never tested (the device floor) */
+    double pre_alpha;            /* select_terms()' level for the pre-screen, (0, 1) */
     struct bootstrap_setup boot; /* the record's sampling (pattern, lsb, m, nm, seed, mean,
                                     floor_mask ...); its fit and method are set here */
 };
 
 /** What it gives. */
 struct autofit_out {
-    unsigned mask;            /* the selected terms, forced ones included */
-    struct fit_result fit;    /* their NNLS fit */
-    unsigned dropped;         /* candidates not selected */
-    double bound[TERM_COUNT]; /* dropped terms: the upper bound (terms.h units), else 0 */
+    unsigned mask;             /* the selected terms, forced ones included */
+    struct fit_result fit;     /* their NNLS fit */
+    unsigned dropped;          /* candidates not selected */
+    double bound[TERM_COUNT];  /* dropped terms: the upper bound (terms.h units), else 0 */
     double pvalue[TERM_COUNT]; /* kept, tested terms: the calibrated p; else 0 */
 };
 

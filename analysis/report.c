@@ -147,6 +147,15 @@ static void text_table_head(FILE *f, bool vcol)
                 "estimate", "interval", "verdict", "unit");
 }
 
+/* --fit auto's dropped candidates: "T < bound unit (dropped by --fit auto, ...)". */
+static void text_dropped(FILE *f, const struct analyze_result *ar)
+{
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (ar->dropped_mask & TERM_BIT(t))
+            fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
+                    term_name((enum term)t), ar->drop_bound[t], term_unit((enum term)t));
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -198,6 +207,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
                     g->ar->floor[t].hi, term_unit((enum term)t));
+    text_dropped(f, g->ar);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
         if (!g->ar->fit.gm_tc_inside)
@@ -380,6 +390,18 @@ static json_t *json_typical(enum term t, const struct analyze_term *at, const st
     return json_pack("{s:f,s:s}", "value", typ->coef[t], "source", typ->source);
 }
 
+/* "dropped": {"K": {"unit", "bound"}, ...}: --fit auto's dropped candidates, "< bound". */
+static json_t *json_dropped(const struct analyze_result *ar)
+{
+    json_t *o = json_object();
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (ar->dropped_mask & TERM_BIT(t))
+            json_object_set_new(o, term_name((enum term)t),
+                                json_pack("{s:s,s:o}", "unit", term_unit((enum term)t), "bound",
+                                          real_or_null(ar->drop_bound[t])));
+    return o;
+}
+
 /* "device_floor": {"N": {"unit", "estimate", "ci"}, "B": ...} of the nuisance terms. */
 static json_t *json_floor(const struct analyze_result *ar)
 {
@@ -444,6 +466,8 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "terms", terms);
     if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
         json_object_set_new(o, "device_floor", json_floor(g->ar));
+    if (g->ar->dropped_mask) /* --fit auto: upper bounds of the terms it dropped */
+        json_object_set_new(o, "dropped", json_dropped(g->ar));
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
     return o;

@@ -78,6 +78,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script hardening tests/integration/test_hardening.sh
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh
+  run_script autofit tests/integration/test_autofit.sh
   run_script familywise tests/integration/test_familywise.sh
   run_script dbc tests/integration/test_dbc.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"

@@ -47,9 +47,14 @@ static const struct scene_case cases[] = {
     {"N+B 33 min", 256, 1980, {[TERM_N] = 0.05, [TERM_B] = 0.01}},
     {"K 2 min", 256, 120, {[TERM_K] = 0.1}},
     {"B+R 33 min", 50, 1980, {[TERM_B] = 0.05, [TERM_R] = 0.001}},
-    {"seed-imu X 25 min", 50, 1500, {[TERM_N] = 0.0515946, [TERM_K] = 0.00342929,
-                                      [TERM_B] = 0.0144014, [TERM_R] = 0.000115585,
-                                      [TERM_Q] = 0.00604152}},
+    {"seed-imu X 25 min",
+     50,
+     1500,
+     {[TERM_N] = 0.0515946,
+      [TERM_K] = 0.00342929,
+      [TERM_B] = 0.0144014,
+      [TERM_R] = 0.000115585,
+      [TERM_Q] = 0.00604152}},
 };
 
 static int simulate(const struct scene_case *c, unsigned seed, int16_t *cnt, size_t n)
@@ -92,9 +97,12 @@ static int run_case(const struct scene_case *c, unsigned runs, unsigned reps, un
     if (!cnt || !res)
         return -ENOMEM;
     for (unsigned s = 1; s <= runs; s++) {
-        struct analyze_options o = {.mask = TERM_IEEE, .fit = ANALYZE_FIT_AUTO,
-                                    .grid = AVAR_GRID_OCTAVE, .confidence = 0.95,
-                                    .bootstrap = reps, .seed = 1000u + s,
+        struct analyze_options o = {.mask = TERM_IEEE,
+                                    .fit = ANALYZE_FIT_AUTO,
+                                    .grid = AVAR_GRID_OCTAVE,
+                                    .confidence = 0.95,
+                                    .bootstrap = reps,
+                                    .seed = 1000u + s,
                                     .sat_counts = ADIS_SAT_MAX};
         if (simulate(c, s, cnt, n) || analyze_gyro(cnt, n, LSB, 1.0 / c->rate_hz, &o, NULL, res))
             continue;
@@ -127,10 +135,13 @@ int main(int argc, char **argv)
     unsigned bad = 0;
     const char *only = getenv("CHECK_SELECT_ONLY");
     gsl_set_error_handler_off();
-    printf("--fit auto on simulated records: %% of %u seeds keeping each term (+ present, - absent)\n", runs);
+    printf(
+        "--fit auto on simulated records: %% of %u seeds keeping each term (+ present, - absent)\n",
+        runs);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
         if (!only || strstr(cases[i].name, only))
             run_case(&cases[i], runs, reps, &bad);
-    printf("check-select: %u absent terms above %.0f %% false inclusion\n", bad, 100 * CHECK_MAX_FALSE);
+    printf("check-select: %u absent terms above %.0f %% false inclusion\n", bad,
+           100 * CHECK_MAX_FALSE);
     return bad ? 1 : 0;
 }

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 
 #include "sim/adis.h"
@@ -403,6 +404,46 @@ static void test_analyze_coverage_quick(void **state)
     assert_true(cover_n >= 34);
 }
 
+/* --fit auto characterization of a constant (sub-LSB) record: N with [0, bound], not -ERANGE;
+ * the bound is the white N at which a constant record of n samples has probability 5 %. */
+static void test_analyze_auto_constant_record_bounds_n(void **state)
+{
+    (void)state;
+    int16_t *c = calloc(N_QUICK, sizeof *c);
+    assert_non_null(c);
+    struct analyze_options o = options(TERM_IEEE, 20, 3);
+    o.fit = ANALYZE_FIT_AUTO;
+    assert_int_equal(analyze_gyro(c, N_QUICK, LSB, TAU0, &o, NULL, &res), 0);
+    const struct analyze_term *t = &res.term[TERM_N];
+    double p = (1.0 + pow(0.05, 1.0 / N_QUICK)) / 2.0;
+    assert_true(t->present);
+    assert_rel(t->hi, 0.5 / gsl_cdf_ugaussian_Pinv(p) * LSB * sqrt(TAU0), 1e-12);
+    assert_true(t->estimate == 0.0 && t->lo == 0.0);
+    assert_int_equal(res.verdict, VERDICT_NONE);
+    o.fit = ANALYZE_FIT_SCENE; /* a scene fit still refuses it */
+    assert_int_equal(analyze_gyro(c, N_QUICK, LSB, TAU0, &o, NULL, &res), -ERANGE);
+    free(c);
+}
+
+/* --fit auto on white noise: N kept (forced: the device floor), the four others dropped,
+ * each with a finite positive upper bound. */
+static void test_analyze_auto_white_drops_with_bounds(void **state)
+{
+    (void)state;
+    int16_t *c = make_record(BIT(N), white_coef, 0.0, 7, N_QUICK);
+    struct analyze_options o = options(TERM_IEEE, 20, 3);
+    o.fit = ANALYZE_FIT_AUTO;
+    assert_int_equal(analyze_gyro(c, N_QUICK, LSB, TAU0, &o, NULL, &res), 0);
+    assert_int_equal(res.mask, BIT(N));
+    assert_int_equal(res.dropped_mask, TERM_IEEE & ~BIT(N));
+    for (int k = 0; k < TERM_COUNT; k++)
+        if (res.dropped_mask & TERM_BIT(k))
+            assert_true(res.drop_bound[k] > 0.0 && isfinite(res.drop_bound[k]));
+        else
+            assert_true(res.drop_bound[k] == 0.0);
+    free(c);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -419,6 +460,8 @@ int main(void)
         cmocka_unit_test(test_analyze_invalid_options),
         cmocka_unit_test(test_analyze_filter_excludes_points),
         cmocka_unit_test(test_analyze_coverage_quick),
+        cmocka_unit_test(test_analyze_auto_constant_record_bounds_n),
+        cmocka_unit_test(test_analyze_auto_white_drops_with_bounds),
     };
     return cmocka_run_group_tests_name("analyze", tests, NULL, NULL);
 }
