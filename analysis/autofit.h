@@ -77,8 +77,7 @@ struct autofit_out {
  * autofit_select() - the selection and bounds above.
  * Return: 0; -EINVAL (NULL arguments, empty candidates, bad alpha); the errors of
  * select_terms() and of the first fit_nnls(); -ENOMEM. A replica that fails to simulate
- * or fit counts as reaching the record's dchi2 (conservative: the term is dropped only by
- * evidence... of none; see autofit.c).
+ * or fit counts as reaching the record's dchi2 (the term is then kept only on evidence).
  */
 int autofit_select(const struct autofit_setup *s, struct autofit_out *out);
 
