@@ -11,6 +11,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "analysis/autofit.h"
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
 #include "analysis/model.h"
@@ -198,19 +199,44 @@ static int record_avar(const struct analyze_record *r, enum avar_estimator est, 
     return avar_rate(r->rate, r->n, r->tau0, est, m, nm, pts);
 }
 
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs);
+
+/* --fit auto (autofit.h): the calibrated selection with the device floor forced in (N for a
+ * record with a resolution, as the floor's N_q when N is no candidate) and the bounds of
+ * the dropped candidates. */
+static int auto_fit(const struct analyze_options *opt, const struct analyze_record *r,
+                    const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
+{
+    struct autofit_setup as = {.pts = res->pts,
+                               .n = res->npts,
+                               .tau0 = r->tau0,
+                               .base = *fo,
+                               .pre_alpha = ANALYZE_AUTO_ALPHA};
+    struct autofit_out ao;
+    bool resolved = r->counts || r->lsb > 0.0;
+
+    as.forced = resolved ? TERM_BIT(TERM_N) | res->floor_mask : 0;
+    boot_setup(r, opt, fo, m, res, &as.boot);
+    int err = autofit_select(&as, &ao);
+    if (err)
+        return err;
+    fo->mask = ao.mask;
+    res->fit = ao.fit;
+    res->dropped_mask = ao.dropped & ~res->floor_mask;
+    memcpy(res->drop_bound, ao.bound, sizeof res->drop_bound);
+    return fo->mask ? 0 : -EDOM;
+}
+
 /* The coefficients by the chosen method; fo->mask ends as the terms fitted. */
 static int fit_curve(const struct analyze_options *opt, const struct analyze_record *r,
-                     struct analyze_result *res, struct fit_options *fo)
+                     const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
 {
     unsigned found;
 
-    if (opt->fit == ANALYZE_FIT_AUTO) {
-        int err = select_terms(res->pts, res->npts, r->tau0, fo, ANALYZE_AUTO_ALPHA, &fo->mask,
-                               &res->fit);
-        if (err || fo->mask == 0)
-            return err ? err : -EDOM;
-        return 0; /* res->fit is already the NNLS fit of the selected terms */
-    }
+    if (opt->fit == ANALYZE_FIT_AUTO)
+        return auto_fit(opt, r, m, res, fo);
     if (opt->fit == ANALYZE_FIT_SLOPE) {
         memset(&res->fit, 0, sizeof res->fit);
         return slope_estimate(res->pts, res->npts, fo->mask, res->fit.coef, &found);
@@ -228,12 +254,12 @@ static uint64_t filter_m_min(const struct analyze_options *opt, const struct mod
     return (uint64_t)ceil((double)(4u << opt->filter_m) * dm->read_hz / dm->int_hz);
 }
 
-/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a scene fit
- * without N of a record with a resolution. */
+/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a fit (scene,
+ * auto or slope) without N of a record with a resolution. */
 static unsigned floor_terms(const struct analyze_record *r, const struct analyze_options *opt)
 {
     bool resolved = r->counts || r->lsb > 0.0;
-    if (opt->fit != ANALYZE_FIT_SCENE || !resolved || (opt->mask & TERM_BIT(TERM_N)))
+    if (!resolved || (opt->mask & TERM_BIT(TERM_N)))
         return 0;
     return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
 }
@@ -263,7 +289,7 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
         .decim = dm,
     };
-    err = fit_curve(opt, r, res, fo);
+    err = fit_curve(opt, r, m, res, fo);
     res->mask = fo->mask;
     return err;
 }
@@ -294,11 +320,12 @@ static double verdict_level(const struct analyze_options *opt)
     return opt->family_m > 1 ? pow(opt->confidence, 1.0 / (double)opt->family_m) : opt->confidence;
 }
 
-static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
-                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     struct bootstrap_out *bo)
+/* The bootstrap's description of the record and of the fit @fo. */
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs)
 {
-    struct bootstrap_setup bs = {
+    *bs = (struct bootstrap_setup){
         .pattern = r->counts,
         .rate_pattern = r->counts ? NULL : r->rate,
         .n = r->n,
@@ -318,6 +345,14 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .gm_tc_s = res->fit.gm_tc_s,
         .floor_mask = res->floor_mask,
     };
+}
+
+static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
+                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
+                     struct bootstrap_out *bo)
+{
+    struct bootstrap_setup bs;
+    boot_setup(r, opt, fo, m, res, &bs);
     return bootstrap_run(&bs, res->fit.coef, bo);
 }
 
@@ -411,6 +446,45 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
         stationarity_analyze(r->counts, r->n, r->lsb, r->tau0, &so, &res->stationarity) == 0;
 }
 
+/*
+ * A counts record that is constant (every sample the same count: no noise above one LSB)
+ * under --fit auto (characterization): not an error but N below the resolution. Its
+ * bound is the largest white N for which a record of n iid rounded Gaussian samples is
+ * constant with probability >= 5 % (offset at a count's centre, the most likely case):
+ * (2 Phi(0.5 / s) - 1)^n = 0.05, N = s lsb sqrt(tau0). N is reported with estimate 0 and
+ * interval [0, bound], unidentifiable when it has a truth. True when it took over.
+ */
+static bool constant_bound(const struct analyze_record *r, const struct analyze_options *opt,
+                           const double *injected, struct analyze_result *res)
+{
+    if (opt->fit != ANALYZE_FIT_AUTO || !r->counts || r->device_lsb != 0.0 || r->n < 2)
+        return false;
+    double p = (1.0 + pow(0.05, 1.0 / (double)(r->n - res->missing))) / 2.0;
+    double sd = 0.5 / gsl_cdf_ugaussian_Pinv(p) * r->lsb * sqrt(r->tau0);
+    struct analyze_term *n = &res->term[TERM_N];
+    memset(&res->fit, 0, sizeof res->fit);
+    res->mask = TERM_BIT(TERM_N);
+    res->floor_mask = 0;
+    res->dropped_mask = 0;
+    *n = (struct analyze_term){.present = true,
+                               .estimate = 0.0,
+                               .lo = 0.0,
+                               .hi = sd,
+                               .vlo = 0.0,
+                               .vhi = sd,
+                               .corr_with = -1,
+                               .record_needed_s = NAN};
+    n->has_injected = injected != NULL;
+    if (injected) {
+        n->injected = injected[TERM_N];
+        n->effective = effective_n(res, r, opt, injected[TERM_N]);
+    }
+    n->verdict = injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
+    res->verdict = n->verdict;
+    stationarity_of(r, opt, res);
+    return true;
+}
+
 static bool record_valid(const struct analyze_record *r)
 {
     return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
@@ -443,6 +517,8 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         return -EINVAL;
     res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
     err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
+    if (err == -ERANGE && constant_bound(r, opt, injected, res))
+        return 0;
     if (err)
         return err;
     curve_bars(r, opt, res);

@@ -198,6 +198,9 @@ struct analyze_result {
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */
     struct taugrid_note grid;              /* what became of the tau grid asked for */
+    unsigned dropped_mask;                 /* --fit auto: the candidates it dropped */
+    double drop_bound[TERM_COUNT];         /* their upper bounds at about 95 % (autofit.h),
+                                              terms.h units; 0 for the others */
     bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
