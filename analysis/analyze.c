@@ -12,6 +12,7 @@
 
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
+#include "analysis/gof.h"
 #include "analysis/model.h"
 #include "analysis/select.h"
 #include "analysis/slope.h"
@@ -189,6 +190,45 @@ static void judge_tc(struct analyze_result *res, const struct analyze_options *o
         res->verdict = VERDICT_UNIDENTIFIABLE;
 }
 
+/* Any fitted estimate (a judged term, a device-floor term, Tc) outside its own interval. */
+static bool any_outside(const struct analyze_result *res)
+{
+    for (int t = 0; t <= TERM_COUNT; t++) {
+        const struct analyze_term *a[2] = {t < TERM_COUNT ? &res->term[t] : &res->gm_tc,
+                                           t < TERM_COUNT ? &res->floor[t] : NULL};
+        for (int k = 0; k < 2; k++) {
+            double slack = a[k] ? 1e-9 * fabs(a[k]->estimate) : 0.0;
+            if (a[k] && a[k]->present &&
+                !(a[k]->estimate >= a[k]->lo - slack && a[k]->estimate <= a[k]->hi + slack))
+                return true;
+        }
+    }
+    return false;
+}
+
+/*
+ * The misfit flag (analyze.h): the goodness-of-fit p-value at or below GOF_MISFIT_LEVEL,
+ * or an estimate outside its own interval (gof.outside). A flagged gyro has no pass: each
+ * passing term (and Tc) becomes inconclusive (analyze_term.misfit), and the gyro's
+ * verdict, unless fail or none, inconclusive.
+ */
+static void judge_misfit(struct analyze_result *res)
+{
+    if (any_outside(res))
+        res->gof.misfit = res->gof.outside = true;
+    if (!res->gof.misfit)
+        return;
+    for (int t = 0; t <= TERM_COUNT; t++) {
+        struct analyze_term *at = t < TERM_COUNT ? &res->term[t] : &res->gm_tc;
+        if (at->present && at->verdict == VERDICT_PASS) {
+            at->verdict = VERDICT_INCONCLUSIVE;
+            at->misfit = true;
+        }
+    }
+    if (res->verdict == VERDICT_PASS || res->verdict == VERDICT_UNIDENTIFIABLE)
+        res->verdict = VERDICT_INCONCLUSIVE;
+}
+
 static int record_avar(const struct analyze_record *r, enum avar_estimator est, const uint64_t *m,
                        size_t nm, struct avar_point *pts)
 {
@@ -320,7 +360,7 @@ static double verdict_level(const struct analyze_options *opt)
 
 static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
                      const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     struct bootstrap_out *bo)
+                     struct bootstrap_out *bo, double *rep_chi2)
 {
     struct bootstrap_setup bs = {
         .pattern = r->counts,
@@ -341,8 +381,25 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .seed = opt->seed,
         .gm_tc_s = res->fit.gm_tc_s,
         .floor_mask = res->floor_mask,
+        .rep_chi2 = rep_chi2,
     };
     return bootstrap_run(&bs, res->fit.coef, bo);
+}
+
+/* The intervals, and the fit's goodness of fit against the replicas' own (gof.h). */
+static int intervals_gof(const struct analyze_record *r, const struct analyze_options *opt,
+                         const struct fit_options *fo, const uint64_t *m,
+                         struct analyze_result *res, struct bootstrap_out *bo)
+{
+    double *rep = malloc((opt->bootstrap ? opt->bootstrap : 1) * sizeof *rep);
+    if (!rep)
+        return -ENOMEM;
+    int err = intervals(r, opt, fo, m, res, bo, rep);
+    if (!err) /* -EDOM (no point where the model is > 0): res->gof.has stays false */
+        gof_evaluate(res->pts, res->dev_lo, res->dev_hi, res->npts, r->tau0, fo, res->fit.coef,
+                     res->fit.gm_tc_s, rep, bo->replicas, GOF_MISFIT_LEVEL, &res->gof);
+    free(rep);
+    return err;
 }
 
 /* The terms' estimates and intervals from the bootstrap. */
@@ -470,7 +527,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     if (err)
         return err;
     curve_bars(r, opt, res);
-    err = intervals(r, opt, &fo, m, res, &bo);
+    err = intervals_gof(r, opt, &fo, m, res, &bo);
     if (err)
         return err;
     fill_terms(res, &bo);
@@ -478,6 +535,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
     judge(res, injected, r, opt);
     judge_tc(res, opt, injected, r);
+    judge_misfit(res);
     stationarity_of(r, opt, res);
     return 0;
 }

@@ -42,6 +42,17 @@
  * and its bootstrap replicas go through the device and the J1939 quantizer (bootstrap.h).
  * With a SENS_AVG filter (M > 0) the points with m < 4 * 2^M are left out of the fit.
  *
+ * Misfit (analyze_result.gof, gof.h). The fit's goodness of fit on the AVAR curve, chi2
+ * of the residuals in units of each point's standard deviation, is referred to the same
+ * statistic of every bootstrap replica's own fit: p = (1 + #{chi2_b >= chi2}) / (R + 1).
+ * The gyro's model misfits (gof.misfit) when p <= GOF_MISFIT_LEVEL (0.01 per gyro, which
+ * needs R >= 99 replicas to be reachable: gof.testable), and whenever any fitted estimate
+ * (a judged term, a device-floor term, Tc; with or without injected values) lies outside
+ * its own interval (gof.outside): that cannot happen without the flag. A flagged gyro has
+ * no pass: every term (and Tc) that would pass is inconclusive (analyze_term.misfit,
+ * reason "model misfit"), a fail stays fail, and the gyro's verdict is inconclusive
+ * unless it is fail (or none: no injected values). Measured: docs/analysis.md.
+ *
  * Host reads (opt->int_rate_hz > 1 / tau0: the device sampled faster than the record):
  * the basis is model_basis_decim() and N is reported at the read rate (model.h):
  * N_eff^2 = N^2 r s + lsb^2 tau_read / 12, r = f_int / f_read, s the filter's overlap
@@ -86,6 +97,7 @@
 
 #include "analysis/avar.h"
 #include "analysis/fit.h"
+#include "analysis/gof.h"
 #include "analysis/stationarity.h"
 #include "core/terms.h"
 
@@ -166,6 +178,8 @@ struct analyze_term {
     double corr;                /* then the replicas' correlation with it, else 0 */
     int corr_with;              /* and the partner (enum term), else -1 */
     enum verdict verdict;
+    bool misfit;            /* inconclusive because the gyro's model misfits (gof.misfit)
+                               where it would have passed */
     double record_needed_s; /* unidentifiable terms: the record length that would bring
                                hi/lo to the ratio, assuming the log-width of the interval
                                shrinks as 1/sqrt(length) (a rule of thumb, exact for N and
@@ -196,6 +210,8 @@ struct analyze_result {
     struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */
+    struct gof_result gof;                 /* the fit's goodness of fit and the misfit flag
+                                              (above, gof.h) */
     bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };

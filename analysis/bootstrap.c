@@ -16,6 +16,7 @@
 #include "core/j1939.h"
 #include "sim/noise.h"
 #include "core/readout.h"
+#include "analysis/gof.h"
 #include "analysis/slope.h"
 
 #define BOOT_BLOCK 65536 /* samples generated at a time for a counts replica */
@@ -414,6 +415,8 @@ static int run_replicas(const struct bootstrap_setup *s, const struct noise_para
         for (int t = 0; t < TERM_COUNT; t++)
             est[t][*good] = fr.coef[t];
         est[TERM_COUNT][*good] = fr.gm_tc_s;
+        if (s->rep_chi2) /* the replica's misfit, the reference of gof.h's p-value */
+            s->rep_chi2[*good] = gof_chi2(pts, s->nm, s->tau0, &s->fit, fr.coef, fr.gm_tc_s, NULL);
         (*good)++;
     }
 out:

@@ -77,6 +77,10 @@ struct bootstrap_setup {
                             analyze.h): N simulated as the white noise beyond the rounding
                             only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
                             replica's own rounding makes the staircase) */
+    double *rep_chi2;    /* caller-owned, reps long, or NULL: each fitted replica's
+                            goodness-of-fit statistic gof_chi2() (gof.h) of its own fit,
+                            in the order of the replicas that fitted (bootstrap_out.
+                            replicas of them are set) */
 };
 
 /** Everything one bootstrap gives (bootstrap_run()); entries of terms not fitted are 0. */

@@ -69,11 +69,39 @@ static void text_term_row(FILE *f, const char *name, const char *unit,
                 ci, verdict_name(at->verdict), unit);
     if (at->verdict == VERDICT_UNIDENTIFIABLE)
         text_unidentifiable(f, name, at);
-    if (at->verdict == VERDICT_INCONCLUSIVE)
+    if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
+        fprintf(f, "       %s: would pass, but the model misfits the record (inconclusive)\n",
+                name);
+    else if (at->verdict == VERDICT_INCONCLUSIVE)
         fprintf(f,
                 "       %s: the estimate lies outside its own interval: the model does not "
                 "describe the record (inconclusive)\n",
                 name);
+}
+
+/* The fit's goodness of fit (analyze.h "Misfit", gof.h), and the misfit flag. */
+static void text_gof(FILE *f, const struct gof_result *q)
+{
+    if (!q->has) {
+        fprintf(f, "    fit: goodness of fit not known (no point where the model is > 0)\n");
+        return;
+    }
+    fprintf(f,
+            "    fit: chi2/dof %.3g (chi2 %.4g, %zu points - %u parameters), p = %.3g against "
+            "%zu replicas' own fits; largest deviation %+.3g band half-widths at tau %.4g s\n",
+            q->chi2_dof, q->chi2, q->points, q->params, q->p, q->replicas, q->worst,
+            q->worst_tau_s);
+    if (!q->testable)
+        fprintf(f,
+                "    fit: %zu replicas cannot reach p <= %g (at least %.0f needed): misfit "
+                "by chi2 untested\n",
+                q->replicas, GOF_MISFIT_LEVEL, ceil(1.0 / GOF_MISFIT_LEVEL - 1.0));
+    if (q->misfit)
+        fprintf(f,
+                "    MODEL MISFIT: %s: the model does not describe the record; no term "
+                "passes (inconclusive)\n",
+                q->outside ? "an estimate lies outside its own interval"
+                           : "the fit's chi2 is beyond the replicas' (p <= 0.01)");
 }
 
 static void text_stationarity(FILE *f, const struct analyze_result *ar)
@@ -206,6 +234,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     if (g->ar->term[TERM_V].present)
         fprintf(f, "       V: peak amplitude (RMS = V/sqrt(2)) at the known %.6g Hz\n",
                 g->ar->vib_hz);
+    text_gof(f, &g->ar->gof);
     text_stationarity(f, g->ar);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
@@ -295,7 +324,26 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
             : json_null());
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
     if (at->verdict == VERDICT_INCONCLUSIVE)
-        json_object_set_new(o, "reason", json_string("estimate outside its own interval"));
+        json_object_set_new(
+            o, "reason",
+            json_string(at->misfit ? "model misfit" : "estimate outside its own interval"));
+    return o;
+}
+
+/* "fit_quality": the goodness of fit and the misfit flag (report.h, gof.h). */
+static json_t *json_gof(const struct gof_result *q)
+{
+    if (!q->has)
+        return json_null();
+    json_t *o =
+        json_pack("{s:o,s:I,s:i,s:o,s:o,s:I,s:f,s:b}", "chi2", real_or_null(q->chi2), "points",
+                  (json_int_t)q->points, "params", (int)q->params, "chi2_dof",
+                  real_or_null(q->chi2_dof), "p", real_or_null(q->p), "replicas",
+                  (json_int_t)q->replicas, "level", GOF_MISFIT_LEVEL, "testable", q->testable);
+    json_object_set_new(o, "dof", json_integer((json_int_t)q->points - (json_int_t)q->params));
+    json_object_set_new(o, "worst_deviation",
+                        json_pack("{s:o,s:o}", "bands", real_or_null(q->worst), "tau_s",
+                                  real_or_null(q->worst_tau_s)));
     return o;
 }
 
@@ -433,6 +481,12 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
     json_object_set_new(o, "n_gain", json_real(g->ar->n_gain)); /* N_eff^2 / N^2 before rounding */
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
+    json_object_set_new(o, "misfit", json_boolean(g->ar->gof.misfit));
+    json_object_set_new(o, "misfit_reason",
+                        !g->ar->gof.misfit   ? json_null()
+                        : g->ar->gof.outside ? json_string("estimate outside its own interval")
+                                             : json_string("chi2 beyond the replicas"));
+    json_object_set_new(o, "fit_quality", json_gof(&g->ar->gof));
     json_t *terms = json_object();
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
