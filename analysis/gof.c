@@ -174,7 +174,7 @@ int gof_evaluate(const struct avar_point *pts, const double *dev_lo, const doubl
         out->chi2_dof = out->chi2 / (double)(out->points - out->params);
     out->p = gof_pvalue(out->chi2, rep, r, &out->replicas);
     out->testable = out->replicas > 0 && 1.0 / ((double)out->replicas + 1.0) <= level;
-    out->misfit = out->testable && out->p <= level;
+    out->misfit = out->by_chi2 = out->testable && out->p <= level;
     if (dev_lo && dev_hi)
         out->worst = gof_worst(pts, dev_lo, dev_hi, n, tau0, fo, coef, gm_tc_s, &out->worst_tau_s);
     return 0;

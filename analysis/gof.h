@@ -55,9 +55,9 @@ struct gof_result {
     double worst;       /* signed largest deviation in band half-widths (above) */
     double worst_tau_s; /* its tau, s */
     bool testable;      /* 1 / (R + 1) <= the level: the replicas can show a misfit */
-    bool misfit;        /* p <= the level, or (set by the caller) an estimate outside
-                           its own interval (analyze.h) */
-    bool outside;       /* the misfit flag was set by an estimate outside its interval */
+    bool by_chi2;       /* testable and p <= the level */
+    bool outside;       /* (set by the caller) an estimate lies outside its own interval */
+    bool misfit;        /* by_chi2 or outside: the model does not describe the record */
 };
 
 /**
@@ -98,7 +98,8 @@ double gof_worst(const struct avar_point *pts, const double *dev_lo, const doubl
  * gof_evaluate() - everything above for one fit into @out: chi2, points, params (the
  * terms of @fo->mask, and Tc when G is fitted with @fo->shape.gm_tc_s 0), chi2/dof,
  * the p-value against @r replica statistics @rep (may be NULL), the largest deviation
- * (with @dev_lo, @dev_hi; may be NULL: NaN), and misfit = testable and p <= @level.
+ * (with @dev_lo, @dev_hi; may be NULL: NaN), and misfit = by_chi2 = testable and
+ * p <= @level.
  * Return: 0; -EINVAL bad arguments; -EDOM no point with a model > 0 (out->has false).
  */
 int gof_evaluate(const struct avar_point *pts, const double *dev_lo, const double *dev_hi, size_t n,

@@ -57,6 +57,30 @@ static int property(xmlTextWriterPtr w, const char *name, const char *value)
     return xmlTextWriterEndElement(w) < 0 ? -1 : 0;
 }
 
+/* Each analyzed gyro's goodness of fit (gof.h) as properties "fit.GYRO.*": chi2_dof,
+ * p, replicas, worst_deviation (band half-widths), worst_tau_s, misfit (true/false). */
+static int gof_properties(xmlTextWriterPtr w, const struct report *r)
+{
+    char name[128], buf[64];
+    int e = 0;
+
+    for (size_t i = 0; i < r->ngyros && !e; i++) {
+        const struct gof_result *q = r->g[i].ar ? &r->g[i].ar->gof : NULL;
+        if (!q || !q->has)
+            continue;
+        const char *key[] = {"chi2_dof", "p", "replicas", "worst_deviation", "worst_tau_s"};
+        double val[] = {q->chi2_dof, q->p, (double)q->replicas, q->worst, q->worst_tau_s};
+        for (size_t k = 0; k < sizeof key / sizeof *key && !e; k++) {
+            snprintf(name, sizeof name, "fit.%s.%s", r->g[i].name, key[k]);
+            snprintf(buf, sizeof buf, "%.4g", val[k]);
+            e = property(w, name, buf) < 0;
+        }
+        snprintf(name, sizeof name, "fit.%s.misfit", r->g[i].name);
+        e = e || property(w, name, q->misfit ? "true" : "false") < 0;
+    }
+    return e ? -1 : 0;
+}
+
 static int properties(xmlTextWriterPtr w, const struct report *r)
 {
     char buf[64];
@@ -78,6 +102,7 @@ static int properties(xmlTextWriterPtr w, const struct report *r)
         snprintf(buf, sizeof buf, "%g", r->family_level);
         e = e || property(w, "verdict_level", buf) < 0;
     }
+    e = e || gof_properties(w, r) < 0;
     return e || xmlTextWriterEndElement(w) < 0 ? -1 : 0;
 }
 
@@ -100,6 +125,12 @@ static void failure_message(char *msg, size_t sz, const struct subject *sj,
                  "Sidak m = %u) [%.4g, %.4g]: effective truth %.4g %s (injected %.4g) outside it",
                  name, at->estimate, unit, conf, at->lo, at->hi, unit, level, r->family_m, at->vlo,
                  at->vhi, at->effective, unit, at->injected);
+    else if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
+        snprintf(msg, sz,
+                 "%s inconclusive: model misfit (the gyro's fit does not describe the record, "
+                 "fit.*.p): estimate %.4g %s, %.0f %% interval [%.4g, %.4g] %s (effective "
+                 "truth %.4g)",
+                 name, at->estimate, unit, conf, at->lo, at->hi, unit, at->effective);
     else if (at->verdict == VERDICT_INCONCLUSIVE)
         snprintf(msg, sz,
                  "%s inconclusive: estimate %.4g %s outside its own %.0f %% interval [%.4g, %.4g] "
@@ -138,6 +169,7 @@ static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const stru
     }
     failure_message(msg, sizeof msg, sj, at, r);
     const char *type = at->verdict == VERDICT_FAIL           ? "fail"
+                       : at->misfit                          ? "misfit"
                        : at->verdict == VERDICT_INCONCLUSIVE ? "inconclusive"
                                                              : "unidentifiable";
     return xmlTextWriterStartElement(w, BAD_CAST "failure") < 0 ||

@@ -23,7 +23,11 @@
  * testcase "Tc" of its own. A fail is judged on the verdict interval (family-wise, analyze.h);
  * the properties then carry verdict_rule "sidak", verdict_family_m and verdict_level; an
  * unidentifiable term's message names a K/B/R trade-off partner. Every number carries
- * its unit. Written with libxml2's text writer (escaping is the library's job), to
+ * its unit. Each analyzed gyro's goodness of fit (gof.h) is in the properties
+ * "fit.GYRO.chi2_dof", ".p", ".replicas", ".worst_deviation" (band half-widths, signed:
+ * > 0 the model above the data), ".worst_tau_s" and ".misfit" ("true"/"false"); a term
+ * that would pass in a gyro whose model misfits is a failure of type "misfit" (analyze.h:
+ * inconclusive, reason model misfit). Written with libxml2's text writer (escaping is the library's job), to
  * PATH.tmp and renamed. tests/data/junit.xsd is the schema the tests validate against.
  */
 #ifndef GB_JUNIT_H

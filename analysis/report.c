@@ -100,8 +100,10 @@ static void text_gof(FILE *f, const struct gof_result *q)
         fprintf(f,
                 "    MODEL MISFIT: %s: the model does not describe the record; no term "
                 "passes (inconclusive)\n",
-                q->outside ? "an estimate lies outside its own interval"
-                           : "the fit's chi2 is beyond the replicas' (p <= 0.01)");
+                q->outside && q->by_chi2 ? "the fit's chi2 is beyond the replicas' and an "
+                                           "estimate lies outside its own interval"
+                : q->outside             ? "an estimate lies outside its own interval"
+                                         : "the fit's chi2 is beyond the replicas'");
 }
 
 static void text_stationarity(FILE *f, const struct analyze_result *ar)
@@ -330,6 +332,17 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
     return o;
 }
 
+/* "misfit_reason": why the flag is set, or null. */
+static json_t *json_misfit_reason(const struct gof_result *q)
+{
+    if (!q->misfit)
+        return json_null();
+    if (q->by_chi2 && q->outside)
+        return json_string("chi2 beyond the replicas; estimate outside its own interval");
+    return json_string(q->outside ? "estimate outside its own interval"
+                                  : "chi2 beyond the replicas");
+}
+
 /* "fit_quality": the goodness of fit and the misfit flag (report.h, gof.h). */
 static json_t *json_gof(const struct gof_result *q)
 {
@@ -482,10 +495,7 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "n_gain", json_real(g->ar->n_gain)); /* N_eff^2 / N^2 before rounding */
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
     json_object_set_new(o, "misfit", json_boolean(g->ar->gof.misfit));
-    json_object_set_new(o, "misfit_reason",
-                        !g->ar->gof.misfit   ? json_null()
-                        : g->ar->gof.outside ? json_string("estimate outside its own interval")
-                                             : json_string("chi2 beyond the replicas"));
+    json_object_set_new(o, "misfit_reason", json_misfit_reason(&g->ar->gof));
     json_object_set_new(o, "fit_quality", json_gof(&g->ar->gof));
     json_t *terms = json_object();
     for (int t = 0; t < TERM_COUNT; t++)
