@@ -15,9 +15,10 @@
  * is left out. dof = points used - parameters (the terms fitted, and G's Tc).
  *
  * Its reference. The AVAR points of one record overlap and are correlated, and the EDF is
- * an approximation, so chi2 is not a chi-square variate with dof degrees of freedom (on
- * the quick scene chi2/dof runs about 0.3-0.6 for a correct model): the chi-square
- * table is not used. The reference is the bootstrap's: each replica, simulated from the
+ * an approximation, so chi2 is not a chi-square variate with dof degrees of freedom
+ * (correct quick-scene records, 146 gyro-records: chi2/dof 0.13 / 0.53 / 1.35 at the 5 /
+ * 50 / 95 % points, where chi2(11)/11 has 0.42 / 0.94 / 1.79): the chi-square table is
+ * not used. The reference is the bootstrap's: each replica, simulated from the
  * fitted model and estimated the original way, gives its own chi2_b (bootstrap.h,
  * bootstrap_setup.rep_chi2); the p-value is the Monte-Carlo one
  *   p = (1 + #{b : chi2_b >= chi2}) / (R + 1)

@@ -21,6 +21,11 @@
  *     "duplicates": 0, "crc_errors": 0, "bad_frames": 0, "saturated": 0,
  *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326, "mean_dps": 0.0001,
  *     "verdict": "pass", "error": null | "message",
+ *     "misfit": false | true, "misfit_reason": null | "chi2 beyond the replicas" |
+ *               "estimate outside its own interval" | both, "; "-joined,
+ *     "fit_quality": null | {"chi2", "points", "params", "dof", "chi2_dof", "p",
+ *               "replicas", "level": 0.01, "testable", "worst_deviation": {"bands",
+ *               "tau_s"}} (gof.h; analyze.h "Misfit"),
  *     "terms": {"N": {"unit": "deg/sqrt(s)", "injected": 0.05, "effective": 0.05001,
  *                     "estimate": 0.0499, "ci": [0.0493, 0.0505], "verdict": "pass",
  *                     "verdict_interval": null (no verdict) | [0.0491, 0.0507] (at the
@@ -28,7 +33,8 @@
  *                     "tradeoff": null | {"with": "B", "corr": -0.61} (K/B/R: why the term
  *                     is unidentifiable, analyze.h),
  *                     "record_needed_s": null | 3600,
- *                     "reason": "estimate outside its own interval" (inconclusive only),
+ *                     "reason": "estimate outside its own interval" | "model misfit"
+ *                               (inconclusive only),
  *                     "typical": null | {"value": 0.056, "source": "..."}}, ...,
  *               "G": {... as N, "tc": {"unit": "s", "injected", "effective", "estimate",
  *                     "ci", "verdict", "record_needed_s", "inside": true}},
