@@ -5,10 +5,11 @@
 # scene analyzed as N + K, a SENS_AVG M = 3 record analyzed as unfiltered; and few false
 # flags on correct simulations.
 #
-# Binomial tolerance: on correct records the flag is Bin(n, p) with p <= 0.01 per gyro
-# (quick: 0 of 130 gyro-records, docs/analysis.md); 20 gyro-records may flag at most 2
-# (P(X >= 3) = 0.001 at p = 0.01). The known misfits were flagged in every seed measured
-# (G: 20 of 20, filter: 10 of 10), so each must be flagged here.
+# Binomial tolerance: on correct records the flag is Bin(n, p), p = 0.01 nominal per gyro
+# (quick measured 5 of 200 gyro-records, 2.5 %, docs/analysis.md); 20 gyro-records may
+# flag at most 2 (P(X >= 3) = 0.001 at p = 0.01, 0.013 at the measured 2.5 %). The known
+# misfits were flagged in every seed measured (G as N + K and M = 3 as M = 0: seeds 1-3,
+# p = 1/201 each), so each must be flagged here.
 set -u
 cd "$(dirname "$0")/../.." || exit 2
 . tests/integration/lib.sh
