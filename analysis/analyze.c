@@ -2,6 +2,7 @@
  * analyze.c - one gyro: AVAR, fit, bootstrap intervals, verdicts (analyze.h).
  */
 #include "analysis/analyze.h"
+#include "analysis/taugrid.h"
 
 #include <errno.h>
 #include <math.h>
@@ -10,8 +11,10 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "analysis/autofit.h"
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
+#include "analysis/gof.h"
 #include "analysis/model.h"
 #include "analysis/select.h"
 #include "analysis/slope.h"
@@ -189,6 +192,45 @@ static void judge_tc(struct analyze_result *res, const struct analyze_options *o
         res->verdict = VERDICT_UNIDENTIFIABLE;
 }
 
+/* Any fitted estimate (a judged term, a device-floor term, Tc) outside its own interval. */
+static bool any_outside(const struct analyze_result *res)
+{
+    for (int t = 0; t <= TERM_COUNT; t++) {
+        const struct analyze_term *a[2] = {t < TERM_COUNT ? &res->term[t] : &res->gm_tc,
+                                           t < TERM_COUNT ? &res->floor[t] : NULL};
+        for (int k = 0; k < 2; k++) {
+            double slack = a[k] ? 1e-9 * fabs(a[k]->estimate) : 0.0;
+            if (a[k] && a[k]->present &&
+                !(a[k]->estimate >= a[k]->lo - slack && a[k]->estimate <= a[k]->hi + slack))
+                return true;
+        }
+    }
+    return false;
+}
+
+/*
+ * The misfit flag (analyze.h): the goodness-of-fit p-value at or below GOF_MISFIT_LEVEL,
+ * or an estimate outside its own interval (gof.outside). A flagged gyro has no pass: each
+ * passing term (and Tc) becomes inconclusive (analyze_term.misfit), and the gyro's
+ * verdict, unless fail or none, inconclusive.
+ */
+static void judge_misfit(struct analyze_result *res)
+{
+    if (any_outside(res))
+        res->gof.misfit = res->gof.outside = true;
+    if (!res->gof.misfit)
+        return;
+    for (int t = 0; t <= TERM_COUNT; t++) {
+        struct analyze_term *at = t < TERM_COUNT ? &res->term[t] : &res->gm_tc;
+        if (at->present && at->verdict == VERDICT_PASS) {
+            at->verdict = VERDICT_INCONCLUSIVE;
+            at->misfit = true;
+        }
+    }
+    if (res->verdict == VERDICT_PASS || res->verdict == VERDICT_UNIDENTIFIABLE)
+        res->verdict = VERDICT_INCONCLUSIVE;
+}
+
 static int record_avar(const struct analyze_record *r, enum avar_estimator est, const uint64_t *m,
                        size_t nm, struct avar_point *pts)
 {
@@ -197,47 +239,49 @@ static int record_avar(const struct analyze_record *r, enum avar_estimator est, 
     return avar_rate(r->rate, r->n, r->tau0, est, m, nm, pts);
 }
 
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs);
+
+/* --fit auto (autofit.h): the calibrated selection with the device floor forced in (N for a
+ * record with a resolution, as the floor's N_q when N is no candidate) and the bounds of
+ * the dropped candidates. */
+static int auto_fit(const struct analyze_options *opt, const struct analyze_record *r,
+                    const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
+{
+    struct autofit_setup as = {.pts = res->pts,
+                               .n = res->npts,
+                               .tau0 = r->tau0,
+                               .base = *fo,
+                               .pre_alpha = ANALYZE_AUTO_ALPHA};
+    struct autofit_out ao;
+    bool resolved = r->counts || r->lsb > 0.0;
+
+    as.forced = resolved ? TERM_BIT(TERM_N) | res->floor_mask : 0;
+    boot_setup(r, opt, fo, m, res, &as.boot);
+    int err = autofit_select(&as, &ao);
+    if (err)
+        return err;
+    fo->mask = ao.mask;
+    res->fit = ao.fit;
+    res->dropped_mask = ao.dropped & ~res->floor_mask;
+    memcpy(res->drop_bound, ao.bound, sizeof res->drop_bound);
+    return fo->mask ? 0 : -EDOM;
+}
+
 /* The coefficients by the chosen method; fo->mask ends as the terms fitted. */
 static int fit_curve(const struct analyze_options *opt, const struct analyze_record *r,
-                     struct analyze_result *res, struct fit_options *fo)
+                     const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
 {
     unsigned found;
 
-    if (opt->fit == ANALYZE_FIT_AUTO) {
-        int err = select_terms(res->pts, res->npts, r->tau0, fo, ANALYZE_AUTO_ALPHA, &fo->mask,
-                               &res->fit);
-        if (err || fo->mask == 0)
-            return err ? err : -EDOM;
-        return 0; /* res->fit is already the NNLS fit of the selected terms */
-    }
+    if (opt->fit == ANALYZE_FIT_AUTO)
+        return auto_fit(opt, r, m, res, fo);
     if (opt->fit == ANALYZE_FIT_SLOPE) {
         memset(&res->fit, 0, sizeof res->fit);
         return slope_estimate(res->pts, res->npts, fo->mask, res->fit.coef, &found);
     }
     return fit_nnls(res->pts, res->npts, r->tau0, fo, &res->fit);
-}
-
-static int cmp_u64(const void *a, const void *b)
-{
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-    return (x > y) - (x < y);
-}
-
-/* An explicit tau list as cluster sizes: rounded, within [1, m_max], sorted, unique. */
-static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max, uint64_t *m)
-{
-    size_t k = 0;
-    for (size_t i = 0; i < nt && k < ANALYZE_MAX_POINTS; i++) {
-        double v = nearbyint(taus[i] / tau0);
-        if (v >= 1.0 && v <= (double)m_max)
-            m[k++] = (uint64_t)v;
-    }
-    qsort(m, k, sizeof *m, cmp_u64);
-    size_t u = 0;
-    for (size_t i = 0; i < k; i++)
-        if (u == 0 || m[i] != m[u - 1])
-            m[u++] = m[i];
-    return u;
 }
 
 /* Points left out below the filter's span: 4 * 2^M samples, in reads for a read record. */
@@ -250,12 +294,12 @@ static uint64_t filter_m_min(const struct analyze_options *opt, const struct mod
     return (uint64_t)ceil((double)(4u << opt->filter_m) * dm->read_hz / dm->int_hz);
 }
 
-/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a scene fit
- * without N of a record with a resolution. */
+/* The device floor's nuisance terms (analyze.h): N, and B when absent, for a fit (scene,
+ * auto or slope) without N of a record with a resolution. */
 static unsigned floor_terms(const struct analyze_record *r, const struct analyze_options *opt)
 {
     bool resolved = r->counts || r->lsb > 0.0;
-    if (opt->fit != ANALYZE_FIT_SCENE || !resolved || (opt->mask & TERM_BIT(TERM_N)))
+    if (!resolved || (opt->mask & TERM_BIT(TERM_N)))
         return 0;
     return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
 }
@@ -265,14 +309,12 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
                     struct fit_options *fo, uint64_t *m)
 {
     uint64_t m_max = avar_default_m_max(r->n, opt->est);
-    size_t nm = opt->ntaus ? explicit_grid(opt->taus_s, opt->ntaus, r->tau0, m_max, m)
-                           : avar_grid(opt->grid, opt->per_decade, m_max, m, ANALYZE_MAX_POINTS);
+    size_t nm = taugrid_build(opt->grid, opt->per_decade, opt->taus_s, opt->ntaus, r->tau0, m_max,
+                              m, ANALYZE_MAX_POINTS, &res->grid);
     int err;
 
     if (nm == 0)
         return -EDOM;
-    if (nm > ANALYZE_MAX_POINTS)
-        nm = ANALYZE_MAX_POINTS;
     err = record_avar(r, opt->est, m, nm, res->pts);
     if (err)
         return err;
@@ -287,7 +329,7 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
         .decim = dm,
     };
-    err = fit_curve(opt, r, res, fo);
+    err = fit_curve(opt, r, m, res, fo);
     res->mask = fo->mask;
     return err;
 }
@@ -318,11 +360,12 @@ static double verdict_level(const struct analyze_options *opt)
     return opt->family_m > 1 ? pow(opt->confidence, 1.0 / (double)opt->family_m) : opt->confidence;
 }
 
-static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
-                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
-                     struct bootstrap_out *bo)
+/* The bootstrap's description of the record and of the fit @fo. */
+static void boot_setup(const struct analyze_record *r, const struct analyze_options *opt,
+                       const struct fit_options *fo, const uint64_t *m,
+                       const struct analyze_result *res, struct bootstrap_setup *bs)
 {
-    struct bootstrap_setup bs = {
+    *bs = (struct bootstrap_setup){
         .pattern = r->counts,
         .rate_pattern = r->counts ? NULL : r->rate,
         .n = r->n,
@@ -343,7 +386,34 @@ static int intervals(const struct analyze_record *r, const struct analyze_option
         .floor_mask = res->floor_mask,
         .stop = opt->stop,
     };
+}
+
+/* The intervals of @res's fit by the parametric bootstrap; each replica's goodness of fit
+ * into @rep_chi2 (opt->bootstrap entries, or NULL). */
+static int intervals(const struct analyze_record *r, const struct analyze_options *opt,
+                     const struct fit_options *fo, const uint64_t *m, struct analyze_result *res,
+                     struct bootstrap_out *bo, double *rep_chi2)
+{
+    struct bootstrap_setup bs;
+    boot_setup(r, opt, fo, m, res, &bs);
+    bs.rep_chi2 = rep_chi2;
     return bootstrap_run(&bs, res->fit.coef, bo);
+}
+
+/* The intervals, and the fit's goodness of fit against the replicas' own (gof.h). */
+static int intervals_gof(const struct analyze_record *r, const struct analyze_options *opt,
+                         const struct fit_options *fo, const uint64_t *m,
+                         struct analyze_result *res, struct bootstrap_out *bo)
+{
+    double *rep = malloc((opt->bootstrap ? opt->bootstrap : 1) * sizeof *rep);
+    if (!rep)
+        return -ENOMEM;
+    int err = intervals(r, opt, fo, m, res, bo, rep);
+    if (!err) /* -EDOM (no point where the model is > 0): res->gof.has stays false */
+        gof_evaluate(res->pts, res->dev_lo, res->dev_hi, res->npts, r->tau0, fo, res->fit.coef,
+                     res->fit.gm_tc_s, rep, bo->replicas, GOF_MISFIT_LEVEL, &res->gof);
+    free(rep);
+    return err;
 }
 
 /* The terms' estimates and intervals from the bootstrap. */
@@ -436,6 +506,45 @@ static void stationarity_of(const struct analyze_record *r, const struct analyze
         stationarity_analyze(r->counts, r->n, r->lsb, r->tau0, &so, &res->stationarity) == 0;
 }
 
+/*
+ * A counts record that is constant (every sample the same count: no noise above one LSB)
+ * under --fit auto (characterization): not an error but N below the resolution. Its
+ * bound is the largest white N for which a record of n iid rounded Gaussian samples is
+ * constant with probability >= 5 % (offset at a count's centre, the most likely case):
+ * (2 Phi(0.5 / s) - 1)^n = 0.05, N = s lsb sqrt(tau0). N is reported with estimate 0 and
+ * interval [0, bound], unidentifiable when it has a truth. True when it took over.
+ */
+static bool constant_bound(const struct analyze_record *r, const struct analyze_options *opt,
+                           const double *injected, struct analyze_result *res)
+{
+    if (opt->fit != ANALYZE_FIT_AUTO || !r->counts || r->device_lsb != 0.0 || r->n < 2)
+        return false;
+    double p = (1.0 + pow(0.05, 1.0 / (double)(r->n - res->missing))) / 2.0;
+    double sd = 0.5 / gsl_cdf_ugaussian_Pinv(p) * r->lsb * sqrt(r->tau0);
+    struct analyze_term *n = &res->term[TERM_N];
+    memset(&res->fit, 0, sizeof res->fit);
+    res->mask = TERM_BIT(TERM_N);
+    res->floor_mask = 0;
+    res->dropped_mask = 0;
+    *n = (struct analyze_term){.present = true,
+                               .estimate = 0.0,
+                               .lo = 0.0,
+                               .hi = sd,
+                               .vlo = 0.0,
+                               .vhi = sd,
+                               .corr_with = -1,
+                               .record_needed_s = NAN};
+    n->has_injected = injected != NULL;
+    if (injected) {
+        n->injected = injected[TERM_N];
+        n->effective = effective_n(res, r, opt, injected[TERM_N]);
+    }
+    n->verdict = injected ? VERDICT_UNIDENTIFIABLE : VERDICT_NONE;
+    res->verdict = n->verdict;
+    stationarity_of(r, opt, res);
+    return true;
+}
+
 static bool record_valid(const struct analyze_record *r)
 {
     return r && (r->counts ? r->lsb > 0.0 && isfinite(r->lsb) : r->rate != NULL) &&
@@ -468,10 +577,12 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         return -EINVAL;
     res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
     err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
+    if (err == -ERANGE && constant_bound(r, opt, injected, res))
+        return 0;
     if (err)
         return err;
     curve_bars(r, opt, res);
-    err = intervals(r, opt, &fo, m, res, &bo);
+    err = intervals_gof(r, opt, &fo, m, res, &bo);
     if (err)
         return err;
     fill_terms(res, &bo);
@@ -479,6 +590,7 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
     judge(res, injected, r, opt);
     judge_tc(res, opt, injected, r);
+    judge_misfit(res);
     stationarity_of(r, opt, res);
     return 0;
 }

@@ -16,6 +16,7 @@
 #include "core/j1939.h"
 #include "sim/noise.h"
 #include "core/readout.h"
+#include "analysis/gof.h"
 #include "analysis/slope.h"
 
 #define BOOT_BLOCK 65536 /* samples generated at a time for a counts replica */
@@ -418,6 +419,8 @@ static int run_replicas(const struct bootstrap_setup *s, const struct noise_para
         for (int t = 0; t < TERM_COUNT; t++)
             est[t][*good] = fr.coef[t];
         est[TERM_COUNT][*good] = fr.gm_tc_s;
+        if (s->rep_chi2) /* the replica's misfit, the reference of gof.h's p-value */
+            s->rep_chi2[*good] = gof_chi2(pts, s->nm, s->tau0, &s->fit, fr.coef, fr.gm_tc_s, NULL);
         (*good)++;
     }
 out:
@@ -519,5 +522,33 @@ int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT]
 out:
     for (int t = 0; t <= TERM_COUNT + 1; t++)
         free(est[t]);
+    return err;
+}
+
+int bootstrap_curve(const struct bootstrap_setup *s, const double coef[TERM_COUNT], unsigned rep,
+                    struct avar_point *pts)
+{
+    struct noise_params np;
+    int err;
+
+    if (!s || !(!s->pattern != !s->rate_pattern) || s->n == 0 || !s->m || s->nm == 0 || !coef ||
+        !pts || ((s->fit.mask & TERM_BIT(TERM_G)) && !(s->gm_tc_s > 0.0)))
+        return -EINVAL;
+    int16_t *c = s->pattern ? malloc(s->n * sizeof *c) : NULL;
+    size_t nrate = s->pattern ? (s->n < BOOT_BLOCK ? s->n : BOOT_BLOCK) : s->n;
+    double *rate = malloc(nrate * sizeof *rate);
+    double *blk = s->fit.decim ? malloc(BOOT_BLOCK * sizeof *blk) : NULL;
+    struct noise *g = NULL;
+
+    err = (s->pattern && !c) || !rate || (s->fit.decim && !blk) ? -ENOMEM : 0;
+    if (!err) {
+        model_params(s, coef, &np);
+        g = noise_create(&np, s->seed, rep);
+        err = g ? replica_avar(s, g, c, rate, blk, pts) : -errno;
+    }
+    noise_destroy(g);
+    free(blk);
+    free(rate);
+    free(c);
     return err;
 }

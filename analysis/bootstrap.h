@@ -78,6 +78,10 @@ struct bootstrap_setup {
                             analyze.h): N simulated as the white noise beyond the rounding
                             only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
                             replica's own rounding makes the staircase) */
+    double *rep_chi2;    /* caller-owned, reps long, or NULL: each fitted replica's
+                            goodness-of-fit statistic gof_chi2() (gof.h) of its own fit,
+                            in the order of the replicas that fitted (bootstrap_out.
+                            replicas of them are set) */
     const volatile sig_atomic_t *stop; /* non-NULL and set (a signal): stop before the
                                           next replica, -EINTR (gyro-analyze's SIGINT) */
 };
@@ -125,5 +129,15 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coe
  */
 int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
                   struct bootstrap_out *out);
+
+/**
+ * bootstrap_curve() - the Allan-variance curve (s->nm points on the grid s->m) of replica
+ * @rep of the model @coef on s->fit.mask, simulated exactly as bootstrap_run()'s replica
+ * @rep (the same record pattern, rounding, filter, reads, device floor and seed), without
+ * fitting it: for tests calibrated on the record's own sampling (autofit.h).
+ * Return: 0; -EINVAL bad setup; -ENOMEM; the errors of the AVAR estimator.
+ */
+int bootstrap_curve(const struct bootstrap_setup *s, const double coef[TERM_COUNT], unsigned rep,
+                    struct avar_point *pts);
 
 #endif

@@ -71,11 +71,41 @@ static void text_term_row(FILE *f, const char *name, const char *unit,
                 ci, verdict_name(at->verdict), unit);
     if (at->verdict == VERDICT_UNIDENTIFIABLE)
         text_unidentifiable(f, name, at);
-    if (at->verdict == VERDICT_INCONCLUSIVE)
+    if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
+        fprintf(f, "       %s: would pass, but the model misfits the record (inconclusive)\n",
+                name);
+    else if (at->verdict == VERDICT_INCONCLUSIVE)
         fprintf(f,
                 "       %s: the estimate lies outside its own interval: the model does not "
                 "describe the record (inconclusive)\n",
                 name);
+}
+
+/* The fit's goodness of fit (analyze.h "Misfit", gof.h), and the misfit flag. */
+static void text_gof(FILE *f, const struct gof_result *q)
+{
+    if (!q->has) {
+        fprintf(f, "    fit: goodness of fit not known (no point where the model is > 0)\n");
+        return;
+    }
+    fprintf(f,
+            "    fit: chi2/dof %.3g (chi2 %.4g, %zu points - %u parameters), p = %.3g against "
+            "%zu replicas' own fits; largest deviation %+.3g band half-widths at tau %.4g s\n",
+            q->chi2_dof, q->chi2, q->points, q->params, q->p, q->replicas, q->worst,
+            q->worst_tau_s);
+    if (!q->testable)
+        fprintf(f,
+                "    fit: %zu replicas cannot reach p <= %g (at least %.0f needed): misfit "
+                "by chi2 untested\n",
+                q->replicas, GOF_MISFIT_LEVEL, ceil(1.0 / GOF_MISFIT_LEVEL - 1.0));
+    if (q->misfit)
+        fprintf(f,
+                "    MODEL MISFIT: %s: the model does not describe the record; no term "
+                "passes (inconclusive)\n",
+                q->outside && q->by_chi2 ? "the fit's chi2 is beyond the replicas' and an "
+                                           "estimate lies outside its own interval"
+                : q->outside             ? "an estimate lies outside its own interval"
+                                         : "the fit's chi2 is beyond the replicas'");
 }
 
 static void text_stationarity(FILE *f, const struct analyze_result *ar)
@@ -149,6 +179,23 @@ static void text_table_head(FILE *f, bool vcol)
                 "estimate", "interval", "verdict", "unit");
 }
 
+/* What became of the tau grid asked for (taugrid.h), when not used as asked. */
+static void text_grid(FILE *f, const struct report_gyro *g)
+{
+    char note[512];
+    if (taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
+        fprintf(f, "    tau grid: %s\n", note);
+}
+
+/* --fit auto's dropped candidates: "T < bound unit (dropped by --fit auto, ...)". */
+static void text_dropped(FILE *f, const struct analyze_result *ar)
+{
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (ar->dropped_mask & TERM_BIT(t))
+            fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
+                    term_name((enum term)t), ar->drop_bound[t], term_unit((enum term)t));
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -200,6 +247,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
                     g->ar->floor[t].hi, term_unit((enum term)t));
+    text_dropped(f, g->ar);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
         if (!g->ar->fit.gm_tc_inside)
@@ -208,7 +256,9 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     if (g->ar->term[TERM_V].present)
         fprintf(f, "       V: peak amplitude (RMS = V/sqrt(2)) at the known %.6g Hz\n",
                 g->ar->vib_hz);
+    text_gof(f, &g->ar->gof);
     text_stationarity(f, g->ar);
+    text_grid(f, g);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
 
@@ -297,7 +347,37 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
             : json_null());
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
     if (at->verdict == VERDICT_INCONCLUSIVE)
-        json_object_set_new(o, "reason", json_string("estimate outside its own interval"));
+        json_object_set_new(
+            o, "reason",
+            json_string(at->misfit ? "model misfit" : "estimate outside its own interval"));
+    return o;
+}
+
+/* "misfit_reason": why the flag is set, or null. */
+static json_t *json_misfit_reason(const struct gof_result *q)
+{
+    if (!q->misfit)
+        return json_null();
+    if (q->by_chi2 && q->outside)
+        return json_string("chi2 beyond the replicas; estimate outside its own interval");
+    return json_string(q->outside ? "estimate outside its own interval"
+                                  : "chi2 beyond the replicas");
+}
+
+/* "fit_quality": the goodness of fit and the misfit flag (report.h, gof.h). */
+static json_t *json_gof(const struct gof_result *q)
+{
+    if (!q->has)
+        return json_null();
+    json_t *o =
+        json_pack("{s:o,s:I,s:i,s:o,s:o,s:I,s:f,s:b}", "chi2", real_or_null(q->chi2), "points",
+                  (json_int_t)q->points, "params", (int)q->params, "chi2_dof",
+                  real_or_null(q->chi2_dof), "p", real_or_null(q->p), "replicas",
+                  (json_int_t)q->replicas, "level", GOF_MISFIT_LEVEL, "testable", q->testable);
+    json_object_set_new(o, "dof", json_integer((json_int_t)q->points - (json_int_t)q->params));
+    json_object_set_new(o, "worst_deviation",
+                        json_pack("{s:o,s:o}", "bands", real_or_null(q->worst), "tau_s",
+                                  real_or_null(q->worst_tau_s)));
     return o;
 }
 
@@ -382,6 +462,18 @@ static json_t *json_typical(enum term t, const struct analyze_term *at, const st
     return json_pack("{s:f,s:s}", "value", typ->coef[t], "source", typ->source);
 }
 
+/* "dropped": {"K": {"unit", "bound"}, ...}: --fit auto's dropped candidates, "< bound". */
+static json_t *json_dropped(const struct analyze_result *ar)
+{
+    json_t *o = json_object();
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (ar->dropped_mask & TERM_BIT(t))
+            json_object_set_new(o, term_name((enum term)t),
+                                json_pack("{s:s,s:o}", "unit", term_unit((enum term)t), "bound",
+                                          real_or_null(ar->drop_bound[t])));
+    return o;
+}
+
 /* "device_floor": {"N": {"unit", "estimate", "ci"}, "B": ...} of the nuisance terms. */
 static json_t *json_floor(const struct analyze_result *ar)
 {
@@ -394,6 +486,21 @@ static json_t *json_floor(const struct analyze_result *ar)
                                           "estimate", real_or_null(at->estimate), "ci",
                                           real_or_null(at->lo), real_or_null(at->hi)));
     }
+    return o;
+}
+
+/* The tau grid: points asked and analyzed, and what was left out (taugrid.h). */
+static json_t *json_grid(const struct report_gyro *g)
+{
+    const struct taugrid_note *n = &g->ar->grid;
+    char note[512];
+    json_t *o = json_pack("{s:I,s:I,s:I,s:I,s:I,s:I,s:I,s:f}", "asked", (json_int_t)n->asked,
+                          "used", (json_int_t)n->used, "thinned", (json_int_t)n->thinned, "below",
+                          (json_int_t)n->below, "beyond", (json_int_t)n->beyond, "merged",
+                          (json_int_t)n->merged, "rounded", (json_int_t)n->rounded, "stop_tau_s",
+                          n->stop_tau_s);
+    taugrid_note_text(n, g->tau0, note, sizeof note);
+    json_object_set_new(o, "note", note[0] ? json_string(note) : json_null());
     return o;
 }
 
@@ -435,6 +542,9 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
     json_object_set_new(o, "n_gain", json_real(g->ar->n_gain)); /* N_eff^2 / N^2 before rounding */
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
+    json_object_set_new(o, "misfit", json_boolean(g->ar->gof.misfit));
+    json_object_set_new(o, "misfit_reason", json_misfit_reason(&g->ar->gof));
+    json_object_set_new(o, "fit_quality", json_gof(&g->ar->gof));
     json_t *terms = json_object();
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
@@ -446,6 +556,9 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "terms", terms);
     if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
         json_object_set_new(o, "device_floor", json_floor(g->ar));
+    json_object_set_new(o, "tau_grid", json_grid(g));
+    if (g->ar->dropped_mask) /* --fit auto: upper bounds of the terms it dropped */
+        json_object_set_new(o, "dropped", json_dropped(g->ar));
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
     return o;

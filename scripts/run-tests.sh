@@ -76,10 +76,14 @@ if [ "$unit_only" -eq 0 ]; then
   run_script man tests/integration/test_man.sh
   run_script hostile tests/integration/test_hostile.sh
   run_script hostile-files tests/integration/test_hostile_files.sh
+  run_script hostile-cli tests/integration/test_hostile_cli.sh
   run_script hardening tests/integration/test_hardening.sh
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh
+  run_script autofit tests/integration/test_autofit.sh
   run_script familywise tests/integration/test_familywise.sh
+  run_script map tests/integration/test_map.sh
+  run_script misfit tests/integration/test_misfit.sh
   run_script dbc tests/integration/test_dbc.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
