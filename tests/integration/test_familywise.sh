@@ -11,7 +11,7 @@
 # at most Bin(20, 0.05): P(X >= 4) = 0.016. The test fails at X >= 4. Before the rule
 # (per-term 95 % verdicts, main at e33fe31) 18 of these 20 runs failed.
 # Not all unidentifiable: N and Q (pinned down in every run) must still be judged (pass
-# or fail), at least 6 terms per run pass on average; every trade-off names a partner that is itself not pinned down (an interval open
+# or fail; inconclusive only where the gyro's fit is flagged misfit), at least 6 terms per run pass on average; every trade-off names a partner that is itself not pinned down (an interval open
 # or wider than a factor 10, or trading off itself); and the verdict
 # interval contains the estimate's interval.
 set -u
@@ -37,6 +37,7 @@ fam_ok = all(f.get("rule") == "sidak" and f.get("m") == 15
              and abs(f.get("level", 0) - 0.95 ** (1 / 15)) < 1e-9 for f in fam)
 nq_pass = partner_ok = nested = True
 counts = {}
+misfit = 0
 for r in runs:
     for g in r["gyros"]:
         t = g["terms"]
@@ -55,16 +56,21 @@ for r in runs:
                 pinned = plo > 0 and phi is not None and phi / plo <= 10 and not p.get("tradeoff")
                 partner_ok = partner_ok and name in "KBR" and tr["with"] in "KBR" and not pinned \
                     and term["verdict"] == "unidentifiable"
-        nq_pass = nq_pass and all(t[k]["verdict"] in ("pass", "fail") for k in "NQ")
+        misfit += bool(g.get("misfit"))
+        nq_pass = nq_pass and all(t[k]["verdict"] in ("pass", "fail") or (
+            g.get("misfit") and t[k]["verdict"] == "inconclusive") for k in "NQ")
 print(len(runs), fails, int(fam_ok), int(nq_pass), int(partner_ok), int(nested),
-      counts.get("pass", 0), counts.get("unidentifiable", 0), counts.get("fail", 0))
+      counts.get("pass", 0), counts.get("unidentifiable", 0), counts.get("fail", 0), misfit)
 PY
-read -r n fails fam nq partner nested npass nunid nfail <"$T_DIR/tally.txt"
-echo "runs $n, failed $fails; terms: pass $npass, unidentifiable $nunid, fail $nfail"
+read -r n fails fam nq partner nested npass nunid nfail nmis <"$T_DIR/tally.txt"
+echo "runs $n, failed $fails; terms: pass $npass, unidentifiable $nunid, fail $nfail; misfit gyros $nmis of 60"
 check "20 reports written ($n)" [ "$n" -eq 20 ]
 check "false fails $fails of 20 runs < 4 (honest rule: P(X >= 4) = 0.016)" [ "$fails" -lt 4 ]
 check "every report says the rule: family {sidak, m = 15, level 0.95^(1/15)}" [ "$fam" -eq 1 ]
-check "N and Q of every gyro are judged (pass or fail), never unidentifiable" [ "$nq" -eq 1 ]
+check "N and Q of every gyro are judged (pass or fail; inconclusive only on a gyro flagged misfit), never unidentifiable" [ "$nq" -eq 1 ]
+# the misfit flag (analyze.h: p <= 0.01 against the replicas, or an estimate outside its
+# own interval) on correct records: X ~ Bin(60, ~0.01-0.03); P(X >= 8) < 0.001 at 0.03
+check "misfit flagged on at most 7 of 60 correct gyro records (got $nmis)" [ "$nmis" -le 7 ]
 check "a trade-off names a K/B/R partner not pinned down (wide, open or trading off)" [ "$partner" -eq 1 ]
 check "each verdict interval contains the estimate's interval" [ "$nested" -eq 1 ]
 check "at least 6 terms per run pass on average ($npass of 300)" [ "$npass" -ge 120 ]

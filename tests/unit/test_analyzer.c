@@ -19,6 +19,7 @@
 #include "sim/simrun.h"
 
 #include <errno.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <linux/can.h>
 #include <math.h>
@@ -202,11 +203,17 @@ static void test_analyzer_record_errors_and_characterization(void **state)
     assert_string_equal(rep.fit, "auto"); /* no scene gyro: "scene" becomes "auto" */
     assert_int_equal(rep.ngyros, 1);
     assert_string_equal(rep.g[0].name, "rec.csv");
-    assert_null(rep.g[0].ar);
-    assert_string_equal(rep.g[0].error,
-                        "the record is constant: no noise above one LSB (below resolution)");
-    assert_int_equal(rep.failed, 1);
-    assert_int_equal(analyzer_exit_code(&rep), 3);
+    /* characterized (analyze.c constant_bound): N 0 in [0, bound], the white N at which
+     * 4096 samples stay in one count with probability 5 %: 0.5 LSB sqrt(tau0) / z_p,
+     * p = (1 + 0.05^(1/4096)) / 2 */
+    assert_non_null(rep.g[0].ar);
+    assert_int_equal(rep.failed, 0);
+    assert_int_equal(rep.g[0].ar->mask, TERM_BIT(TERM_N));
+    assert_true(rep.g[0].ar->term[TERM_N].estimate == 0.0);
+    double z = gsl_cdf_ugaussian_Pinv((1.0 + pow(0.05, 1.0 / 4096.0)) / 2.0);
+    assert_rel(rep.g[0].ar->term[TERM_N].hi, 0.5 * 0.07326 * sqrt(0.01) / z, 1e-9);
+    assert_int_equal(rep.verdict, VERDICT_NONE);
+    assert_int_equal(analyzer_exit_code(&rep), 0);
 
     assert_int_equal(analyzer_run_record("tiny.csv", &tiny, NULL, NULL, &opts, &res, &rep), 0);
     assert_string_equal(rep.g[0].error, "too few samples or tau points for the scene's terms");
