@@ -384,6 +384,7 @@ static void boot_setup(const struct analyze_record *r, const struct analyze_opti
         .seed = opt->seed,
         .gm_tc_s = res->fit.gm_tc_s,
         .floor_mask = res->floor_mask,
+        .stop = opt->stop,
     };
 }
 

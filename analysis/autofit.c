@@ -28,10 +28,13 @@ static int fit_mask(struct autofit_ctx *cx, const struct avar_point *pts, size_t
     return fit_nnls(pts, n, cx->s->tau0, &cx->opt, r);
 }
 
-/* Replica @rep of the model @coef on @mask into cx->rp (seeded per test by @salt). */
+/* Replica @rep of the model @coef on @mask into cx->rp (seeded per test by @salt);
+ * -EINTR once boot.stop is set (a signal: the caller stops, it does not count a miss). */
 static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef, unsigned salt,
                       unsigned rep)
 {
+    if (cx->s->boot.stop && *cx->s->boot.stop)
+        return -EINTR;
     cx->boot.fit = cx->s->base;
     cx->boot.fit.mask = mask;
     /* the forced N is the device floor: only its white noise beyond the rounding is
@@ -56,7 +59,7 @@ static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_res
     unsigned allowed = (unsigned)floor(AUTOFIT_ALPHA * (AUTOFIT_REPS + 1) + 1e-9) - 1u, hits = 0;
     for (unsigned rep = 0; rep < AUTOFIT_REPS && hits <= allowed; rep++) {
         err = null_curve(cx, sub, r0.coef, (unsigned)t, rep);
-        if (err == -ENOMEM)
+        if (err == -ENOMEM || err == -EINTR)
             return err;
         bool ok = !err && !fit_mask(cx, cx->rp, cx->boot.nm, sub, &a) &&
                   !fit_mask(cx, cx->rp, cx->boot.nm, mask, &b);
@@ -107,7 +110,7 @@ static int drop_bounds(struct autofit_ctx *cx, struct autofit_out *out)
             obs[t] = r.coef[t];
     for (unsigned rep = 0; rep < AUTOFIT_REPS; rep++) {
         int err = null_curve(cx, out->mask, out->fit.coef, TERM_COUNT + 1u, rep);
-        if (err == -ENOMEM) {
+        if (err == -ENOMEM || err == -EINTR) {
             free(c2);
             return err;
         }

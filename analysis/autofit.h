@@ -76,7 +76,8 @@ struct autofit_out {
 /**
  * autofit_select() - the selection and bounds above.
  * Return: 0; -EINVAL (NULL arguments, empty candidates, bad alpha); the errors of
- * select_terms() and of the first fit_nnls(); -ENOMEM. A replica that fails to simulate
+ * select_terms() and of the first fit_nnls(); -ENOMEM; -EINTR once s->boot.stop was set
+ * (a signal: stopped before the next replica). A replica that fails to simulate
  * or fit counts as reaching the record's dchi2 (the term is then kept only on evidence).
  */
 int autofit_select(const struct autofit_setup *s, struct autofit_out *out);

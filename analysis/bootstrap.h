@@ -37,6 +37,7 @@
 #define GB_BOOTSTRAP_H
 
 #include <stddef.h>
+#include <signal.h>
 #include <stdint.h>
 
 #include "analysis/avar.h"
@@ -81,6 +82,8 @@ struct bootstrap_setup {
                             goodness-of-fit statistic gof_chi2() (gof.h) of its own fit,
                             in the order of the replicas that fitted (bootstrap_out.
                             replicas of them are set) */
+    const volatile sig_atomic_t *stop; /* non-NULL and set (a signal): stop before the
+                                          next replica, -EINTR (gyro-analyze's SIGINT) */
 };
 
 /** Everything one bootstrap gives (bootstrap_run()); entries of terms not fitted are 0. */
@@ -120,7 +123,8 @@ int bootstrap_intervals_tc(const struct bootstrap_setup *setup, const double coe
  * log scale, where the estimate's interval stops at the extreme replica), and the
  * correlations of the terms' estimates
  * over the replicas (the fit's trade-off between coefficients).
- * Return: as bootstrap_intervals_tc(); -EINVAL also for verdict_confidence outside
+ * Return: as bootstrap_intervals_tc(); -EINTR when s->stop was set; -EINVAL also for
+ * verdict_confidence outside
  * {0} and [confidence, 1), or @out NULL.
  */
 int bootstrap_run(const struct bootstrap_setup *s, const double coef[TERM_COUNT],
