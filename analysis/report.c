@@ -304,7 +304,12 @@ int report_text(FILE *f, const struct report *r)
                 "interval (the verdict interval): a correct run fails at most %.0f %%\n",
                 r->family_m, r->family_m == 1 ? "" : "s", 100.0 * r->family_level,
                 100.0 * (1.0 - r->confidence));
-    if (r->partial)
+    if (r->partial && strstr(r->partial, "during the analysis"))
+        fprintf(f,
+                "partial: the analysis was cut short (%s): gyros without intervals have "
+                "no verdict\n",
+                r->partial);
+    else if (r->partial)
         fprintf(f, "partial: the capture was cut short (%s): the record ends early\n", r->partial);
     if (r->st)
         text_bus(f, r);
