@@ -18,7 +18,8 @@ BIN=${GB_BIN:-bin}
 TMO=20
 D=$T_DIR
 
-# A 20 s version of quick.ini, its log, a CSV record, a 30 MB tail of blank lines.
+# A 20 s version of quick.ini, its log, a CSV record, a 120 MB tail of blank lines (about
+# 2 s of reading on an idle machine, 17 ns a byte: the signals at 0.4 s land while reading).
 sed 's/^duration *=.*/duration = 20 s/' config/quick.ini >"$D/s.ini"
 "$BIN/gyro-sim" "$D/s.ini" --out "$D/q.log" --quiet >/dev/null 2>&1 || not_ok "gyro-sim: the test log"
 python3 - "$D" <<'PY'
@@ -26,7 +27,7 @@ import random, sys
 d = sys.argv[1]
 random.seed(1)
 open(d + "/r.csv", "w").write("".join("%.6f\n" % random.gauss(0, 1) for _ in range(4096)))
-open(d + "/blank", "w").write("\n" * (30 << 20))
+open(d + "/blank", "w").write("\n" * (120 << 20))
 open(d + "/long.csv", "w").write("0," + "1" * (10 << 20) + "\n")
 PY
 cat "$D/q.log" "$D/blank" >"$D/slow.log"
@@ -181,13 +182,13 @@ run_sig() {
   el=$(($(date +%s) - t0))
 }
 partial() { [ "$(json "$1" "r['partial_reason']")" = "$2" ]; }
-run_sig TERM 1 --scene "$D/s.ini" --log "$D/slow.log" --report "$D/sig1.json"
+run_sig TERM 0.4 --scene "$D/s.ini" --log "$D/slow.log" --report "$D/sig1.json"
 case_ok "SIGTERM while reading a log: stops, partial report (${el} s)" 4 \
   both said "reading stopped by SIGTERM" "" partial "$D/sig1.json" "SIGTERM while reading the log"
 run_sig INT 1.5 --scene "$D/s.ini" --log "$D/q.log" --bootstrap 50000 --report "$D/sig2.json"
 case_ok "SIGINT during the bootstrap: stops between replicas, partial report (${el} s)" 4 \
   both said "analysis stopped by SIGINT" "" partial "$D/sig2.json" "SIGINT during the analysis"
-run_sig TERM 1 --csv "$D/slow.csv" --rate 100 --unit deg/s --report "$D/sig3.json"
+run_sig TERM 0.4 --csv "$D/slow.csv" --rate 100 --unit deg/s --report "$D/sig3.json"
 case_ok "SIGTERM while reading a CSV: stops, nothing that looks like a report (${el} s)" 4 \
   both said "stopped by a signal" "no report" fails test -e "$D/sig3.json"
 
