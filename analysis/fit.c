@@ -326,6 +326,8 @@ static int nnls(struct fit_work *wk, double *y)
     return 1;
 }
 
+/* The coefficients are the square roots of the fitted x_j: x_j is unbiased, sqrt(x_j)
+ * low by about -(sd/coef)^2 / 2 (Jensen; fit.h "Bias" says why it is kept). */
 static void fill_result(const struct fit_work *wk, const double *x, double chi2,
                         struct fit_result *res)
 {

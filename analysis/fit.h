@@ -10,6 +10,19 @@
  * 1e-12 to 1e3 in one fit neither underflow nor lose digits. NNLS by Lawson-Hanson active
  * sets, the passive subproblem by QR (GSL).
  *
+ * Bias. The fixed point of the reweighting is the score equation of a gamma (scaled
+ * chi-square) likelihood, sum_i (edf_i / 2) (avar_i - model_i) basis_t(m_i) / model_i^2
+ * = 0, which is unbiased: the squared coefficients x_t come out unbiased. The first
+ * pass alone (weights from the data, correlated with it) is not: K^2 -22 %, B^2 -28 % on
+ * short records (tests/unit/test_fit.c (i)), and the passes after it remove that. The
+ * coefficient sqrt(x_t) is then low by Jensen, E[sqrt(x)] = sqrt(x) (1 - v / 8 + ...),
+ * v = Var(x_hat) / x^2, i.e. about -(sd/coef)^2 / 2: quick.ini's K (sd 10 %) -0.6 %,
+ * calib-b.ini's B (sd 12 %) -0.7 %, K at sd 19 % -1.9 % (the "K and B lean 1-2 % low" of
+ * issue 12; measured, docs/analysis.md). Kept on purpose: a mean-unbiased coefficient
+ * would make its square, the fitted curve, high by v / 4; the intervals (bootstrap.h,
+ * on the log scale) do not depend on this bias. With few EDF the x_t >= 0 bound also
+ * raises the mean of x_t (long-haul.ini, 24 h: R^2 +25 % +- 11 %, 31 % of fits R = 0).
+ *
  * G and V. V's frequency is known (opt->shape.vib_hz): V is one more column (A^2). G is
  * linear in sigma^2 only for a given Tc: with opt->shape.gm_tc_s = 0 the fit profiles Tc,
  * i.e. minimises the chi2 of the fit at fixed Tc over u = ln Tc, first on a grid of

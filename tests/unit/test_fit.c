@@ -477,6 +477,65 @@ static void test_fit_b_excess_statistics(void **state)
     assert_true(fabs(mb - 1.0) <= 3.0 * seb + 0.003);
 }
 
+/* Mean and standard error of x_est / x (x = coef^2 of term t) and the mean of
+ * coef_est / coef over @runs seeded real-valued records of @n samples at 256 Hz (octave
+ * grid to n/4, a fit of the record's own terms). */
+static void square_bias(const double *coef, unsigned mask, enum term t, size_t n, size_t runs,
+                        double *mean_x, double *se_x, double *mean_c)
+{
+    const double tau0 = 1.0 / 256.0;
+    double *y = malloc(n * sizeof *y), sx = 0.0, sx2 = 0.0, sc = 0.0;
+    assert_non_null(y);
+    uint64_t m[MAXPTS];
+    size_t nm = avar_grid(AVAR_GRID_OCTAVE, 0, avar_default_m_max(n, AVAR_OVERLAPPING), m, MAXPTS);
+    for (size_t s = 0; s < runs; s++) {
+        struct noise_params p = {.tau0_s = tau0, .record_samples = n, .terms = mask};
+        memcpy(p.coef, coef, sizeof p.coef);
+        struct noise *g = noise_create(&p, 7001 + (uint64_t)s, 0);
+        assert_non_null(g);
+        noise_fill(g, y, n);
+        noise_destroy(g);
+        struct avar_point pts[MAXPTS];
+        assert_int_equal(avar_rate(y, n, tau0, AVAR_OVERLAPPING, m, nm, pts), 0);
+        struct fit_options o = opts(mask, n);
+        struct fit_result r;
+        assert_int_equal(fit_nnls(pts, nm, tau0, &o, &r), 0);
+        double q = r.coef[t] / coef[t];
+        sx += q * q;
+        sx2 += q * q * q * q;
+        sc += q;
+    }
+    free(y);
+    double k = (double)runs;
+    *mean_x = sx / k;
+    *se_x = sqrt((sx2 - k * *mean_x * *mean_x) / (k - 1.0) / k);
+    *mean_c = sc / k;
+}
+
+/* (i) The fit is unbiased in the squared coefficients, the parameters the AVAR is linear
+ * in (fit.h): 300 seeded N + K records (N 0.05, K 0.1, 8192 samples at 256 Hz: K's sd
+ * ~19 %) and 300 N + B ones (N 0.02, B 0.016, 16384 samples: B's sd ~22 %), mean
+ * K_est^2 / K^2 and B_est^2 / B^2 within 3 se of 1. Measured over 4000 (K) and 1000 (B)
+ * seeds: K^2 -0.02 % +- 0.60 %, B^2 +1.6 % +- 1.4 %; the first pass alone (weights from
+ * the data) gives K^2 -22 %, B^2 -28 % (9-11 se here): the reweighting is what this checks.
+ * K and B themselves come out low by Jensen's -(sd/coef)^2 / 2 (K -1.9 %, B -1.8 %). */
+static void test_fit_square_unbiased(void **state)
+{
+    (void)state;
+    const double ck[TERM_COUNT] = {[TERM_N] = 0.05, [TERM_K] = 0.1};
+    const double cb[TERM_COUNT] = {[TERM_N] = 0.02, [TERM_B] = 0.016};
+    double mx, se, mc;
+    square_bias(ck, BIT(N) | BIT(K), TERM_K, 8192, 300, &mx, &se, &mc);
+    print_message("K^2 bias %+.2f %% (se %.2f %%), K bias %+.2f %%\n", 100 * (mx - 1), 100 * se,
+                  100 * (mc - 1));
+    assert_true(se > 0.0 && se < 0.04 && fabs(mx - 1.0) <= 3.0 * se);
+    assert_true(mc < 1.0); /* Jensen, with sd ~19 % about -1.8 % */
+    square_bias(cb, BIT(N) | BIT(B), TERM_B, 16384, 300, &mx, &se, &mc);
+    print_message("B^2 bias %+.2f %% (se %.2f %%), B bias %+.2f %%\n", 100 * (mx - 1), 100 * se,
+                  100 * (mc - 1));
+    assert_true(se > 0.0 && se < 0.04 && fabs(mx - 1.0) <= 3.0 * se);
+}
+
 /* ---- G (profiled Tc) and V (known frequency) ----------------------------------------- */
 
 /* Octave curve of the exact model with shapes. */
@@ -616,6 +675,7 @@ int main(void)
         cmocka_unit_test(test_fit_white_statistics),
         cmocka_unit_test(test_fit_b_excess_exact),
         cmocka_unit_test(test_fit_b_excess_statistics),
+        cmocka_unit_test(test_fit_square_unbiased),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
