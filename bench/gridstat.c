@@ -32,7 +32,11 @@ static void term_stats(const struct grid_run *const *rr, size_t n, int t, struct
         s->inconc += v == VERDICT_INCONCLUSIVE || r->failed;
         if (r->failed || !isfinite(r->estimate) || !(r->effective > 0.0))
             continue;
-        double rel = (r->estimate - r->effective) / r->effective;
+        /* bias of the squared coefficient, the quantity the fit estimates without bias
+         * (fit.h, "Bias"): the coefficient itself leans low by Jensen, (sd/c)^2 / 2, which
+         * alone exceeds 2 SE in a 200-run cell once sd/c > 28 % */
+        double ratio = r->estimate / r->effective;
+        double rel = ratio * ratio - 1.0;
         sum += rel;
         sum2 += rel * rel;
         s->ok++;
@@ -186,12 +190,12 @@ static void table_head(FILE *f, bool md)
 {
     if (md)
         fputs("| cell | term | runs | pass/fail/unid/inc | false fail [CP 95 %] | covered "
-              "(Bin 95 %) | coverage [CP 95 %] | bias (SE) | --fit auto: absent kept | "
+              "(Bin 95 %) | coverage [CP 95 %] | bias of c² (SE) | --fit auto: absent kept | "
               "target |\n|---|---|---:|---|---|---|---|---|---|---|\n",
               f);
     else
         fprintf(f, "%-22s %-2s %4s %-15s %-18s %-12s %-21s %-18s %-28s %s\n", "cell", "t", "runs",
-                "p/f/u/i", "false fail [CP]", "cov (range)", "coverage [CP]", "bias (SE)",
+                "p/f/u/i", "false fail [CP]", "cov (range)", "coverage [CP]", "bias c^2 (SE)",
                 "auto: absent kept", "target");
 }
 

@@ -5,7 +5,8 @@
  * Per cell (struct gridstat): the run verdicts (pass, fail, unidentifiable, inconclusive,
  * error); per term: the runs whose 95 % interval holds the effective truth (analyze.h),
  * the binomial 95 % range of that count at p = 0.95 (calib_range()) and its
- * Clopper-Pearson interval, the mean relative bias and its SE, the term verdicts; per
+ * Clopper-Pearson interval, the mean relative bias of the squared coefficient (c^2, which
+ * the fit estimates without bias; fit.h) and its SE, the term verdicts; per
  * candidate the runs in which --fit auto kept it. N is never absent from a counts record
  * (the rounding is white noise of N_q = LSB sqrt(tau0 / 12) = 0.0013 deg/sqrt(s) here,
  * the device floor): its inclusion is reported, not counted as false.
@@ -37,7 +38,7 @@
 /** One term's summary in one cell. */
 struct gridstat_term {
     size_t covered, pass, fail, unid, inconc, ok; /* ok: analyses with an estimate */
-    double bias, se;                              /* relative to the effective truth */
+    double bias, se; /* of the squared coefficient, relative: mean (c/c_eff)^2 - 1 (fit.h) */
     unsigned range_lo, range_hi;                  /* calib_range(runs, 0.95, 0.95) */
     double cp_lo, cp_hi;                          /* Clopper-Pearson 95 % of covered/runs */
     bool resolved, cov_ok, bias_ok;
