@@ -260,6 +260,30 @@ static unsigned floor_terms(const struct analyze_record *r, const struct analyze
     return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
 }
 
+/* analyze_options.family: choose the family on the whole curve (family.h), then select
+ * the terms within it as --filter M would (the chosen M's points, G a candidate when the
+ * family has it). */
+static int choose_family(const struct analyze_record *r, struct analyze_result *res,
+                         struct fit_options *fo)
+{
+    struct family_options fam = {.base = *fo,
+                                 .max_filter_m = FAMILY_MAX_FILTER,
+                                 .gm = true,
+                                 .alpha = ANALYZE_AUTO_ALPHA,
+                                 .penalty = FAMILY_PENALTY_DEFAULT};
+    fam.base.mask &= ~TERM_BIT(TERM_G);
+    if (fam.base.mask == 0)
+        return -EINVAL;
+    int err = family_choose(res->pts, res->npts, r->tau0, &fam, &res->family);
+    if (err)
+        return err;
+    res->has_family = true;
+    fo->filter_m = res->family.filter_m;
+    fo->m_min = res->family.filter_m ? 4u << res->family.filter_m : 0;
+    fo->mask = fam.base.mask | (res->family.gm ? TERM_BIT(TERM_G) : 0u);
+    return 0;
+}
+
 static int estimate(const struct analyze_record *r, const struct analyze_options *opt,
                     const struct model_decim *dm, struct analyze_result *res,
                     struct fit_options *fo, uint64_t *m)
@@ -287,6 +311,11 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
         .decim = dm,
     };
+    if (opt->family && opt->fit == ANALYZE_FIT_AUTO && !dm) {
+        err = choose_family(r, res, fo);
+        if (err)
+            return err;
+    }
     err = fit_curve(opt, r, res, fo);
     res->mask = fo->mask;
     return err;

@@ -85,6 +85,7 @@
 #include <stdint.h>
 
 #include "analysis/avar.h"
+#include "analysis/family.h"
 #include "analysis/fit.h"
 #include "analysis/stationarity.h"
 #include "core/terms.h"
@@ -152,6 +153,11 @@ struct analyze_options {
                                 offset_dps besides the scene's noise (no gain, no drift):
                                 N_eff may be the exact rounded value (above) */
     double offset_dps;       /* deg/s, with offset_known */
+    bool family;             /* ANALYZE_FIT_AUTO of a record at its internal rate whose
+                                filter is not known (a characterization): the model family
+                                (filter M 0..7, a Gauss-Markov term G) is chosen first by
+                                family_choose() (family.h), then the terms within it are
+                                selected with filter_m = the chosen M (filter_m ignored) */
 };
 
 /** One term's outcome. */
@@ -196,7 +202,9 @@ struct analyze_result {
     struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */
-    bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
+    bool has_family;                       /* analyze_options.family: the chosen family */
+    struct family_result family;
+    bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 

@@ -77,6 +77,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .bootstrap = opt->bootstrap,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
         .filter_m = g ? g->filter_m : opt->filter_m,
+        .family = !g && !opt->filter_given, /* a characterization of an unknown part */
         .sat_counts = g ? g->sat_counts : ADIS_SAT_MAX,
         .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
     };

@@ -23,6 +23,9 @@ struct analyzer_options {
     unsigned bootstrap;
     uint64_t seed;      /* the run's seed (reported); the bootstrap derives its own */
     unsigned filter_m;  /* SENS_AVG M of a record without a scene gyro (--filter) */
+    bool filter_given;  /* --filter was given: a record without a scene gyro keeps that M;
+                           without it (and under --fit auto) its model family, M among
+                           them, is chosen (family.h) */
     const char *source; /* "vcan0", "log:FILE" */
     double vib_hz;      /* V's frequency, Hz, when there is no scene gyro (--vib-hz) */
 };

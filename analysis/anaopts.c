@@ -304,6 +304,7 @@ static int analysis_opt(int c, const char *arg, struct anaopts *cf)
         if (cli_ulong(arg, 7, &u))
             return -EINVAL;
         cf->ao.filter_m = (unsigned)u;
+        cf->ao.filter_given = true;
         return 0;
     case OPT_VIB_HZ:
         return cli_double(arg, 1e-300, 1e300, &cf->ao.vib_hz);

@@ -147,6 +147,20 @@ static void text_table_head(FILE *f, bool vcol)
                 "estimate", "interval", "verdict", "unit");
 }
 
+/* A characterization's chosen model family (family.h), one line. */
+static void text_family(FILE *f, const struct analyze_result *ar)
+{
+    char what[160];
+    if (!ar->has_family)
+        return;
+    family_describe(&ar->family, what, sizeof what);
+    fprintf(f,
+            "    model family: %s (chosen over M 0..%u%s by chi2 + %.3g x parameters, "
+            "margin %.3g)\n",
+            what, ar->family.max_filter_m, ar->family.tried_gm ? " with and without G" : "",
+            FAMILY_PENALTY_DEFAULT, ar->family.margin);
+}
+
 static void text_gyro(FILE *f, const struct report_gyro *g)
 {
     const struct stream_gyro *s = g->sg;
@@ -183,6 +197,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                 "    host reads: N at the read rate, effective N^2 = N^2 x %.5g + LSB^2 tau0/12 "
                 "(aliasing and filter overlap, analysis/model.h)\n",
                 g->ar->n_gain);
+    text_family(f, g->ar);
     bool vcol = g->ar->verdict != VERDICT_NONE;
     text_table_head(f, vcol);
     for (int t = 0; t < TERM_COUNT; t++)
@@ -395,6 +410,28 @@ static json_t *json_floor(const struct analyze_result *ar)
     return o;
 }
 
+/* "model_family" (family.h): the chosen family and every admissible candidate. */
+static json_t *json_family(const struct analyze_result *ar)
+{
+    const struct family_result *fr = &ar->family;
+    json_t *cands = json_array();
+    for (unsigned m = 0; m <= fr->max_filter_m; m++)
+        for (int g = 0; g < 2; g++) {
+            const struct family_fit *c = &fr->fam[m][g];
+            if (c->ok)
+                json_array_append_new(cands,
+                                      json_pack("{s:I,s:b,s:f,s:I,s:f}", "filter_m", (json_int_t)m,
+                                                "gm", g, "chi2", c->chi2, "parameters",
+                                                (json_int_t)c->k, "crit", c->crit));
+        }
+    json_t *o = json_pack("{s:I,s:b,s:f,s:I}", "filter_m", (json_int_t)fr->filter_m, "gm", fr->gm,
+                          "penalty", FAMILY_PENALTY_DEFAULT, "points", (json_int_t)fr->points);
+    json_object_set_new(o, "margin", real_or_null(fr->margin));
+    json_object_set_new(o, "gm_tc_s", fr->gm ? json_real(fr->gm_tc_s) : json_null());
+    json_object_set_new(o, "candidates", cands);
+    return o;
+}
+
 static json_t *json_gyro(const struct report_gyro *g)
 {
     json_t *o = json_counters(g);
@@ -444,6 +481,8 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "terms", terms);
     if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
         json_object_set_new(o, "device_floor", json_floor(g->ar));
+    if (g->ar->has_family) /* a characterization that chose its model family */
+        json_object_set_new(o, "model_family", json_family(g->ar));
     json_object_set_new(o, "avar", json_avar(g->ar));
     json_object_set_new(o, "stationarity", json_stationarity(g->ar));
     return o;

@@ -35,6 +35,11 @@
  *               "V": {... as N, "frequency_hz": 12.5, "amplitude": "peak"}},
  *     "device_floor": {"N": {"unit": "deg/sqrt(s)", "estimate", "ci": [lo, hi]}, "B": ...}
  *                     (only when the scene lacks N: the rounding floor's nuisance terms),
+ *     "model_family": {"filter_m": 3, "gm": false, "gm_tc_s": null | 12.5, "penalty": 25,
+ *                      "points": 17, "margin": 2.3e4 | null, "candidates": [{"filter_m": 0,
+ *                      "gm": false, "chi2": 5.4e5, "parameters": 1, "crit": 5.4e5}, ...]}
+ *                     (only for a characterization that chose its family, family.h; the
+ *                     candidates are the admissible families),
  *     "avar": [{"tau_s": 0.0039, "m": 1, "clusters": 30719, "avar": 0.64, "adev": 0.8,
  *               "edf": 20479.6, "ci": [0.79, 0.81]}, ...],
  *     "stationarity": null | {"mean_dps", "mean_ci": [lo, hi], "trend_dps2",
