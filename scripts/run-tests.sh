@@ -79,6 +79,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh
   run_script familywise tests/integration/test_familywise.sh
+  run_script family tests/integration/test_family.sh
   run_script dbc tests/integration/test_dbc.sh
   echo "== fuzzing (libFuzzer, 5 s per target; make fuzz for longer)"
   run_script fuzz make --no-print-directory fuzz FUZZ_TIME=5
