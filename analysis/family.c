@@ -29,6 +29,12 @@ static size_t usable_points(const struct avar_point *pts, size_t n)
     return k;
 }
 
+/* The shortest admissible Tc of family M: the filter's span, 2^(M+1) samples. */
+static double family_min_tc(unsigned m, double tau0)
+{
+    return (double)(2u << m) * tau0;
+}
+
 /* Family (M, gm): select_terms() on the exact filtered basis at every point. 0 (f->ok
  * says whether it is admissible), or < 0 an error other than too few points. */
 static int fit_family(const struct avar_point *pts, size_t n, double tau0,
@@ -52,8 +58,9 @@ static int fit_family(const struct avar_point *pts, size_t n, double tau0,
         return 0; /* not fittable: not admissible */
     if (rc)
         return rc;
-    if (gm && (!(mask & TERM_BIT(TERM_G)) || !r.gm_tc_inside))
-        return 0; /* G dropped (the non-G family) or a K/N in disguise */
+    if (gm && (!(mask & TERM_BIT(TERM_G)) || !r.gm_tc_inside ||
+               r.gm_tc_s < family_min_tc(m, tau0)))
+        return 0; /* G dropped (the non-G family), a K/N in disguise, or the filter's */
     f->ok = true;
     f->mask = mask;
     f->chi2 = r.chi2;

@@ -26,7 +26,10 @@
  * selection drops G is the non-G family again (not counted twice); one whose Tc lies
  * outside the tau range of the points (fit_result.gm_tc_inside false) is refused: G is
  * then a K (Tc >> tau) or an N (Tc << tau) on the whole curve, a term the family without
- * G has already. The family with the smallest crit is chosen (ties: the smaller M, no G).
+ * G has already. So is one with Tc below the filter's span, 2^(M+1) tau0: there the
+ * family's basis of B and K is not exact (above), and a G that short fits that error.
+ * Measured on calib-b.ini (N + B through M = 2, 3 min, 30 seeds) before this rule: G
+ * with Tc = 0.015-0.017 s (4 samples) in place of Q in 4 of 30; after it, 0 of 30. The family with the smallest crit is chosen (ties: the smaller M, no G).
  * Penalty: FAMILY_PENALTY_DEFAULT per parameter; the chi2 of a fit is not a chi-square
  * variate (correlated points, reweighting), so the penalty is set from measured
  * false-inclusion rates, not from BIC's ln(n): see the constant.
