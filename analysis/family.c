@@ -54,12 +54,12 @@ static int fit_family(const struct avar_point *pts, size_t n, double tau0,
     fo.shape.gm_tc_s = 0.0;    /* Tc profiled */
     fo.mask = opt->base.mask | (gm ? TERM_BIT(TERM_G) : 0u);
     int rc = select_terms(pts, n, tau0, &fo, opt->alpha, &mask, &r);
-    if (rc == -EDOM || rc == -ERANGE)
-        return 0; /* not fittable: not admissible */
+    if (rc == -EDOM)
+        return 0; /* more terms than points: not admissible (-ERANGE, a constant record,
+                     is the record's error and is returned) */
     if (rc)
         return rc;
-    if (gm && (!(mask & TERM_BIT(TERM_G)) || !r.gm_tc_inside ||
-               r.gm_tc_s < family_min_tc(m, tau0)))
+    if (gm && (!(mask & TERM_BIT(TERM_G)) || !r.gm_tc_inside || r.gm_tc_s < family_min_tc(m, tau0)))
         return 0; /* G dropped (the non-G family), a K/N in disguise, or the filter's */
     f->ok = true;
     f->mask = mask;

@@ -29,10 +29,10 @@
  * G has already. So is one with Tc below the filter's span, 2^(M+1) tau0: there the
  * family's basis of B and K is not exact (above), and a G that short fits that error.
  * Measured on calib-b.ini (N + B through M = 2, 3 min, 30 seeds) before this rule: G
- * with Tc = 0.015-0.017 s (4 samples) in place of Q in 4 of 30; after it, 0 of 30. The family with the smallest crit is chosen (ties: the smaller M, no G).
- * Penalty: FAMILY_PENALTY_DEFAULT per parameter; the chi2 of a fit is not a chi-square
- * variate (correlated points, reweighting), so the penalty is set from measured
- * false-inclusion rates, not from BIC's ln(n): see the constant.
+ * with Tc = 0.015-0.017 s (4 samples) in place of Q in 4 of 30; after it, 0 of 30. The family with
+ * the smallest crit is chosen (ties: the smaller M, no G). Penalty: FAMILY_PENALTY_DEFAULT per
+ * parameter; the chi2 of a fit is not a chi-square variate (correlated points, reweighting), so the
+ * penalty is set from measured false-inclusion rates, not from BIC's ln(n): see the constant.
  *
  * Limits. One G only (core/terms.h has one G term): a sum of two Gauss-Markov terms a
  * decade or more apart is described by one G and the IEEE term its other part looks
@@ -97,7 +97,7 @@ struct family_result {
  * by the criterion above.
  * Return: 0 with @res filled; -EINVAL (NULL pointers, max_filter_m > 7, alpha outside
  * (0, 1), penalty <= 0, tau0 not finite or <= 0, an empty mask or one with G); -EDOM no family
- * could be fitted (too few points); -ENOMEM.
+ * could be fitted (too few points); -ERANGE a constant record (select_terms()'); -ENOMEM.
  */
 int family_choose(const struct avar_point *pts, size_t n, double tau0,
                   const struct family_options *opt, struct family_result *res);

@@ -188,6 +188,9 @@ static void test_family_bad_arguments(void **state)
     assert_int_equal(family_choose(pts, n, tau0, &o, &r), -EINVAL);
     o = fam_opts();
     assert_int_equal(family_choose(pts, 1, tau0, &o, &r), -EDOM);
+    for (size_t i = 0; i < n; i++)
+        pts[i].avar = 0.0; /* a constant record: the record's error, not "no family" */
+    assert_int_equal(family_choose(pts, n, tau0, &o, &r), -ERANGE);
 }
 
 int main(void)
