@@ -97,6 +97,7 @@
 #include <stdint.h>
 
 #include "analysis/avar.h"
+#include "analysis/family.h"
 #include "analysis/fit.h"
 #include "analysis/gof.h"
 #include "analysis/stationarity.h"
@@ -167,6 +168,11 @@ struct analyze_options {
                                 N_eff may be the exact rounded value (above) */
     double offset_dps;       /* deg/s, with offset_known */
     const volatile sig_atomic_t *stop; /* set by a signal: the bootstrap stops, -EINTR */
+    bool family;                       /* ANALYZE_FIT_AUTO of a record at its internal rate whose
+                                          filter is not known (a characterization): the model family
+                                          (filter M 0..7, a Gauss-Markov term G) is chosen first by
+                                          family_choose() (family.h), then the terms within it are
+                                          selected with filter_m = the chosen M (filter_m ignored) */
 };
 
 /** One term's outcome. */
@@ -219,7 +225,9 @@ struct analyze_result {
                                               terms.h units; 0 for the others */
     struct gof_result gof;                 /* the fit's goodness of fit and the misfit flag
                                               (above, gof.h) */
-    bool has_stationarity;                 /* counts records: the paper's stationarity analysis */
+    bool has_family;                       /* analyze_options.family: the chosen family */
+    struct family_result family;
+    bool has_stationarity; /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 

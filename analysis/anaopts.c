@@ -42,7 +42,8 @@ void anaopts_usage(FILE *f)
             "                         one line per frame (analysis/decode.h), for DBC checks\n"
             "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
             "      --json             the JSON report on stdout instead of the table\n"
-            "      --filter M         characterization: the part ran SENS_AVG M (2^M taps)\n"
+            "      --filter M         characterization: the part ran SENS_AVG M (2^M taps);\n"
+            "                         without it M (and a Gauss-Markov term) is chosen\n"
             "      --typical S.ini[:G] characterization: typical values beside the estimates\n"
             "                         from scene S (gyro G); 'none'; default: the ADIS16250's\n"
             "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
@@ -340,6 +341,7 @@ static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_w
         if (cli_ulong(arg, 0, 7, &u, why))
             return -EINVAL;
         cf->ao.filter_m = (unsigned)u;
+        cf->ao.filter_given = true;
         return 0;
     case OPT_VIB_HZ:
         return cli_quantity(arg, UNIT_FREQ, 1e-300, 1e300, &cf->ao.vib_hz, why);
