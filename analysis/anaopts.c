@@ -20,11 +20,16 @@ void anaopts_usage(FILE *f)
     fprintf(f,
             "usage: gyro-analyze --scene SCENE.ini (--iface IFACE | --log FILE) [options]\n"
             "       gyro-analyze (--csv FILE | --raw FILE --format F) --rate HZ --unit U\n"
-            "                    [--lsb DPS] [--column K] [--scene SCENE.ini --gyro NAME]\n"
+            "                    [--lsb DPS] [--column K|NAME] [--scene SCENE.ini --gyro NAME]\n"
             "  -s, --scene FILE       the scene: gyros, CAN ids, injected terms\n"
             "  -i, --iface IFACE      capture live on a SocketCAN interface (e.g. vcan0)\n"
             "  -l, --log FILE         read a can-utils log (candump -L format) instead\n"
-            "      --csv FILE         one rate sample per line (or --column K), any logger\n"
+            "      --csv FILE         one rate sample per line, any logger; empty, nan, NA: lost\n"
+            "      --column K|NAME    the rate column by number or header name (needed when\n"
+            "                         the file has several numeric columns)\n"
+            "      --time-column K|NAME|none  the time column, s (default: a header field named\n"
+            "                         t, time or timestamp): its gaps become lost samples, a\n"
+            "                         --rate it contradicts is an error\n"
             "      --raw FILE         little-endian binary samples, --format s16|s32|f32|f64\n"
             "      --rate HZ          sample rate of a --csv/--raw record\n"
             "      --unit U           deg/s, rad/s, deg/h or LSB (with --lsb DPS: deg/s per LSB)\n"
@@ -178,7 +183,8 @@ enum {
     OPT_FAST,
     OPT_SAVE,
     OPT_PROGRESS,
-    OPT_DECODE_OUT
+    OPT_DECODE_OUT,
+    OPT_TIME_COLUMN
 };
 
 static int parse_terms(const char *s, unsigned *mask, struct cli_why *why)
@@ -231,17 +237,29 @@ static int input_opt(int c, const char *arg, struct anaopts *cf, struct cli_why 
                    ? cli_why_set(why, "'%s' is not one of s16, s32, f32, f64", arg)
                    : 0;
     case OPT_RATE:
-        return cli_quantity(arg, UNIT_FREQ, 1e-6, 1e7, &cf->rate_hz, why);
+        if (cli_quantity(arg, UNIT_FREQ, 1e-6, 1e7, &cf->rate_hz, why))
+            return -EINVAL;
+        cf->in.rate_hz = cf->rate_hz; /* checked against a time column */
+        return 0;
     case OPT_UNIT:
         return input_parse_unit(arg, &cf->in.unit)
                    ? cli_why_set(why, "'%s' is not one of deg/s, rad/s, deg/h, LSB", arg)
                    : 0;
     case OPT_LSB:
         return cli_double(arg, 1e-12, 1e6, &cf->in.lsb_dps, why);
-    case OPT_COLUMN:
+    case OPT_COLUMN: /* a number, or a header name */
+        if (arg[0] && !strchr("0123456789+-.", arg[0])) {
+            cf->in.column_name = arg;
+            return 0;
+        }
         if (cli_ulong(arg, 1, 1000, &u, why))
             return -EINVAL;
         cf->in.column = (unsigned)u;
+        return 0;
+    case OPT_TIME_COLUMN: /* a number, a header name, or none */
+        if (arg[0] && strchr("0123456789+-.", arg[0]) && cli_ulong(arg, 1, 1000, &u, why))
+            return -EINVAL;
+        cf->in.time_column = arg;
         return 0;
     case OPT_GYRO:
         cf->gyro = arg;
@@ -511,6 +529,7 @@ static const struct option anaopts_longopts[] = {
     {"unit", required_argument, 0, OPT_UNIT},
     {"lsb", required_argument, 0, OPT_LSB},
     {"column", required_argument, 0, OPT_COLUMN},
+    {"time-column", required_argument, 0, OPT_TIME_COLUMN},
     {"gyro", required_argument, 0, OPT_GYRO},
     {"fit", required_argument, 0, OPT_FIT},
     {"terms", required_argument, 0, OPT_TERMS},

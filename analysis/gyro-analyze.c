@@ -268,6 +268,25 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     return src_status && code < src_status ? src_status : code;
 }
 
+/* What the reader chose and found, when there is something to say: lost samples, a
+ * time column, a column chosen by the reader (input.h). */
+static void file_note(const struct anaopts *cf, const struct input_record *in)
+{
+    int chosen = !cf->in.column && !cf->in.column_name && in->column > 1;
+
+    if (cf->in.format != INPUT_CSV || !(in->missing || in->time_column || chosen))
+        return;
+    fprintf(stderr, "gyro-analyze: %s: rate column %u%s%s%s", cf->file, in->column,
+            in->column_name[0] ? " '" : "", in->column_name, in->column_name[0] ? "'" : "");
+    if (in->time_column)
+        fprintf(stderr, ", time column %u '%s'%s", in->time_column, in->time_name,
+                cf->rate_hz > 0.0 ? "" : " (not checked: no --rate)");
+    fprintf(stderr, "; %zu samples, %llu lost: %llu missing values, %llu in %llu time gaps\n",
+            in->n, (unsigned long long)in->missing, (unsigned long long)in->missing_values,
+            (unsigned long long)(in->missing - in->missing_values),
+            (unsigned long long)in->time_gaps);
+}
+
 /* A record from a CSV or raw file: read, analyze, report. */
 static int analyze_file(struct anaopts *cf, const struct scene *sc)
 {
@@ -299,6 +318,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EIO ? 3 : 2;
     }
+    file_note(cf, &in);
     struct analyze_record rec = {.counts = in.counts,
                                  .rate = in.rate,
                                  .n = in.n,
