@@ -115,18 +115,18 @@ enum input_format {
 struct input_options {
     enum input_format format;
     enum input_unit unit;
-    double lsb_dps;          /* deg/s per count: required (finite, > 0) for INPUT_LSB; for the
-                                other units optional (0 = unknown, else finite > 0): the data's
-                                resolution, only passed on to input_record.lsb_dps */
-    unsigned column;         /* 1-based CSV column, 0 = by column_name or the only numeric one;
-                                at most INPUT_COLUMN_MAX; raw: 0 or 1 */
-    const char *column_name; /* CSV: the column by its header name (column 0), or NULL */
-    const char *time_column; /* CSV: the time column, a 1-based number or a header name;
-                                "none": none; NULL: by header name (above) */
-    double rate_hz;          /* the rate the record is said to have, 0 = not given: with a
-                                time column, steps become gaps or contradictions */
-    uint64_t max_samples;    /* refuse more samples than this; 0 = INPUT_MAX_SAMPLES_DEFAULT */
+    double lsb_dps;       /* deg/s per count: required (finite, > 0) for INPUT_LSB; for the
+                             other units optional (0 = unknown, else finite > 0): the data's
+                             resolution, only passed on to input_record.lsb_dps */
+    unsigned column;      /* 1-based CSV column, 0 = by column_name or the only numeric one;
+                             at most INPUT_COLUMN_MAX; raw: 0 or 1 */
+    uint64_t max_samples; /* refuse more samples than this; 0 = INPUT_MAX_SAMPLES_DEFAULT */
     const volatile sig_atomic_t *stop; /* set (a signal): stop reading, -EINTR; NULL: never */
+    const char *column_name;           /* CSV: the column by its header name (column 0), or NULL */
+    const char *time_column;           /* CSV: the time column, a 1-based number or a header name;
+                                          "none": none; NULL: by header name (above) */
+    double rate_hz;                    /* the rate the record is said to have, 0 = not given: with a
+                                          time column, steps become gaps or contradictions */
 };
 
 /**

@@ -2,7 +2,9 @@
  * test_input.c - input_read(): CSV and raw little-endian records in every format and unit,
  * the exact counts path (LSB values kept as identical int16 counts) and its fall-back to
  * rates beyond the 14-bit range, column selection for each separator, headers, comments,
- * CRLF and byte-order marks, the sample bound, and a catalogue of hostile inputs that must
+ * CRLF and byte-order marks, the sample bound, columns by header name or asked for, missing
+ * values and time-column gaps as lost samples, decimal commas, a --rate the time column
+ * contradicts, absurd values and wrong raw formats, and a catalogue of hostile inputs that must
  * each fail with the right error and a message naming the file and the line (or the byte
  * offset or sample index).
  */
@@ -267,11 +269,19 @@ static void test_input_columns_every_separator(void **state)
         input_record_free(&rec);
     }
     {
-        /* column 0 means 1 */
+        /* column 0: the only numeric column (a time column by name is not a candidate) */
         struct input_options o = opts(INPUT_CSV, INPUT_DEG_S, 0.0, 0);
         struct input_record rec;
-        expect_ok("4,5\n", &o, &rec);
-        assert_true(rec.rate[0] == 4.0);
+        expect_ok("4\n", &o, &rec);
+        assert_true(rec.rate[0] == 4.0 && rec.column == 1);
+        input_record_free(&rec);
+        expect_ok("t;rate\n0;4\n1;5\n", &o, &rec);
+        assert_true(rec.rate[0] == 4.0 && rec.column == 2 && rec.time_column == 1);
+        assert_string_equal(rec.column_name, "rate");
+        assert_string_equal(rec.time_name, "t");
+        input_record_free(&rec);
+        expect_ok("2024-05-01T10:00:00 4\n", &o, &rec); /* one numeric field of two */
+        assert_true(rec.rate[0] == 4.0 && rec.column == 2);
         input_record_free(&rec);
     }
 }
@@ -291,8 +301,8 @@ static void test_input_header_comments_crlf_bom(void **state)
     assert_int_equal(rec.skipped, 5);
     assert_int_equal(rec.header_line, 3);
     input_record_free(&rec);
-    /* a header with fewer fields than the data lines */
-    expect_ok("rate\n1,2\n3,4\n", &o, &rec);
+    /* a header with fewer fields than the data lines (',' files: a decimal comma, refused) */
+    expect_ok("rate\n1;2\n3;4\n", &o, &rec);
     assert_int_equal(rec.header_line, 1);
     assert_true(rec.rate[0] == 2.0 && rec.rate[1] == 4.0);
     input_record_free(&rec);
@@ -346,9 +356,11 @@ static void test_input_raw_every_format_little_endian(void **state)
     assert_int_equal(rec.lines, 0);
     input_record_free(&rec);
 
-    o = opts(INPUT_S32, INPUT_DEG_S, 0.0, 1);
+    /* 2^31 deg/s would be absurd for a rate: LSB 2^-15 deg/s, exact products */
+    o = opts(INPUT_S32, INPUT_LSB, 0x1p-15, 1);
     assert_int_equal(read_bytes(s32, sizeof s32, "d.bin", &o, &rec, err, sizeof err), 0);
-    assert_true(rec.rate[0] == 2147483647.0 && rec.rate[1] == -2147483648.0 && rec.rate[2] == 16.0);
+    assert_true(rec.rate[0] == 2147483647.0 * 0x1p-15 && rec.rate[1] == -65536.0 &&
+                rec.rate[2] == 16.0 * 0x1p-15);
     input_record_free(&rec);
 
     o = opts(INPUT_F32, INPUT_RAD_S, 0.0, 1);
@@ -461,16 +473,20 @@ static void test_input_bad_options(void **state)
         struct input_options o;
         const char *word;
     } bad[] = {
-        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL}, "unit LSB"},
-        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL}, "unit LSB"},
-        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL}, "column"},
-        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL}, "CSV"},
-        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL}, "format"},
-        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL}, "unit"},
+        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
+        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL, NULL, NULL, 0.0}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL, NULL, NULL, 0.0}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL, NULL, NULL, 0.0}, "column"},
+        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL, NULL, NULL, 0.0}, "CSV"},
+        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "format"},
+        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "unit"},
+        {{INPUT_S16, INPUT_DEG_S, 0.0, 0, 0, NULL, "rate", NULL, 0.0}, "CSV"},
+        {{INPUT_F32, INPUT_DEG_S, 0.0, 0, 0, NULL, NULL, "t", 0.0}, "CSV"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, -1.0}, "rate_hz"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, NAN}, "rate_hz"},
     };
     struct input_record rec;
     char err[INPUT_ERR_MAX];
@@ -520,15 +536,15 @@ struct hostile {
 
 static const struct hostile hostile_csv[] = {
     {"1.0\n2.0\n1.5e", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "'1.5e' is not a number"}, /* cut */
-    {"0.1,0.2\n0.3,0.4\n0.5,", 0, INPUT_DEG_S, 2, -EINVAL, ":3: ", "column 2 is empty"},
+    {"0.1;0.2\n0.3;0.4\n0.5", 0, INPUT_DEG_S, 2, -EINVAL, ":3: ", "column 2 missing"},
     {"1\nabc\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'abc' is not a number"},
     {"1\n1.2.3\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'1.2.3' is not a number"},
     {"1\n--1\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a number"},
     {"1\n2deg\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'2deg' is not a number"},
     {"1\n\"2\"\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a number"}, /* no CSV quoting */
-    {"t,x\n0,1\n0,nan\n", 0, INPUT_DEG_S, 2, -EINVAL,
-     ":3: ", "column 2: 'nan' is not a finite number"},
-    {"nan\n1\n", 0, INPUT_DEG_S, 1, -EINVAL, ":1: ", "'nan' is not a finite number"}, /* no hdr */
+    {"t,x\n0,1\n0,-nan\n", 0, INPUT_DEG_S, 2, -EINVAL,
+     ":3: ", "column 2: '-nan' is not a finite number"}, /* nan is missing, -nan is not */
+    {"nan(1)\n1\n", 0, INPUT_DEG_S, 1, -EINVAL, ":1: ", "'nan(1)' is not a finite number"},
     {"1\nNAN(123)\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a finite number"},
     {"1\ninf\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'inf' is not a finite number"},
     {"1\n-inf\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'-inf' is not a finite number"},
@@ -550,7 +566,25 @@ static const struct hostile hostile_csv[] = {
     {"1\n1e20\n", 0, INPUT_LSB, 1, -EINVAL, ":2: ", "beyond 2^53"},
     {"1\n1e308\n", 0, INPUT_RAD_S, 1, -EINVAL, ":2: ", "overflows on conversion to deg/s"},
     {"time\n1\nrate\n", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "'rate' is not a number"},
-    {"a;b\n1;2,5\n", 0, INPUT_DEG_S, 2, -EINVAL, ":2: ", "'2,5' is not a number"}, /* dec. , */
+    {"a;b\n1;2,5,1\n", 0, INPUT_DEG_S, 2, -EINVAL, ":2: ", "'2,5,1' is not a number"},
+    /* several numeric columns and none given: asked, never the first */
+    {"time_s,rate_dps,temp\n3600,0.1,25\n", 0, INPUT_DEG_S, 0, -EINVAL, ":2: ",
+     "2 numeric columns and no --column: give --column K or a header name (1 'time_s', 2 "
+     "'rate_dps', 3 'temp')"},
+    {"3600.0,0.1\n", 0, INPUT_DEG_S, 0, -EINVAL, ":1: ", "(no header: columns 1 to 2)"},
+    {"0,05\n0,12\n", 0, INPUT_DEG_S, 0, -EINVAL, ":1: ", "if ',' is a decimal comma"},
+    /* decimal commas in a ','-separated file */
+    {"0,05\n0,12\n", 0, INPUT_DEG_S, 1, -EINVAL,
+     ":1: ", "'0,05' looks like a number with a decimal comma (columns 1 and 2)"},
+    {"rate\n0,5\n", 0, INPUT_DEG_S, 1, -EINVAL,
+     ":2: ", "2 fields but the header has 1: a decimal comma?"},
+    {"1,2\n3,4\n5,6,7\n", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "3 fields but line 1 has 2"},
+    /* only missing values; absurd values */
+    {"nan\nNA\n\"\"x\n", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "not a number"},
+    {"r\nnan\nNA\n", 0, INPUT_DEG_S, 1, -ENODATA, ": ", "no samples, only 2 missing values"},
+    {"1\n2e5\n3\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "1 of 3 values are absurd for a rate"},
+    {"1\n1e-300\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "wrong --unit or --column?"},
+    {"1\n1e9\n", 0, INPUT_DEG_H, 1, -EINVAL, ":2: ", "absurd"},
     {"1\n12345678901234567890123456789012345678901234567890x\n", 0, INPUT_DEG_S, 1, -EINVAL,
      ":2: ", "'12345678901234567890123456789012...'"}, /* quote cut */
     {"", 0, INPUT_DEG_S, 1, -ENODATA, ": ", "no samples (0 lines, 0 skipped)"},
@@ -745,6 +779,170 @@ static void test_input_stop_flag(void **state)
     fclose(f);
 }
 
+/* ---- columns by name, lost samples, the time column, wrong raw formats ---------------- */
+
+/* An error with @rc whose message contains @word. */
+static void expect_err(const char *text, const struct input_options *o, int rc, const char *word)
+{
+    struct input_record rec;
+    char err[INPUT_ERR_MAX] = "";
+    int r = read_text(text, o, &rec, err);
+
+    if (r != rc || !strstr(err, word)) {
+        print_error("rc %d \"%s\"; want %d and \"%s\"\n", r, err, rc, word);
+        fail();
+    }
+    assert_null(rec.rate);
+    assert_null(rec.counts);
+}
+
+static void test_input_column_by_header_name(void **state)
+{
+    static const char text[] = "time_s,rate_dps,temp\n0,1.5,20\n0.01,2.5,20\n";
+    struct input_options o = opts(INPUT_CSV, INPUT_DEG_S, 0.0, 0);
+    struct input_record rec;
+
+    (void)state;
+    o.column_name = "rate_dps";
+    expect_ok(text, &o, &rec);
+    assert_int_equal(rec.n, 2);
+    assert_true(rec.rate[0] == 1.5 && rec.rate[1] == 2.5);
+    assert_int_equal(rec.column, 2);
+    assert_string_equal(rec.column_name, "rate_dps");
+    assert_int_equal(rec.time_column, 1);
+    assert_string_equal(rec.time_name, "time_s");
+    input_record_free(&rec);
+    o.column_name = "temp";
+    expect_ok(text, &o, &rec);
+    assert_true(rec.rate[0] == 20.0);
+    input_record_free(&rec);
+    o.column_name = "rate";
+    expect_err(text, &o, -EINVAL,
+               "data.csv:1: --column 'rate' is not in the header (1 'time_s', 2 'rate_dps', 3 "
+               "'temp')");
+    o.column_name = "rate_dps";
+    expect_err("0,1.5\n", &o, -EINVAL,
+               "--column 'rate_dps' names a header field, and the file "
+               "has no header");
+    o.column_name = NULL;
+    o.time_column = "clock";
+    expect_err(text, &o, -EINVAL, "--time-column 'clock' is not in the header");
+}
+
+static void test_input_missing_values_are_lost_samples(void **state)
+{
+    struct input_options o = opts(INPUT_CSV, INPUT_DEG_S, 0.0, 1);
+    struct input_record rec;
+
+    (void)state;
+    expect_ok("1\nnan\nNA\nN/A\nnull\nNaN\n2\n", &o, &rec);
+    assert_int_equal(rec.n, 7);
+    assert_int_equal(rec.missing, 5);
+    assert_int_equal(rec.missing_values, 5);
+    assert_true(rec.rate[0] == 1.0 && isnan(rec.rate[1]) && isnan(rec.rate[5]) &&
+                rec.rate[6] == 2.0);
+    input_record_free(&rec);
+    o.column = 2; /* an empty field */
+    expect_ok("0;1\n1;\n2;3\n", &o, &rec);
+    assert_int_equal(rec.missing, 1);
+    assert_true(isnan(rec.rate[1]) && rec.rate[2] == 3.0);
+    input_record_free(&rec);
+    o = opts(INPUT_CSV, INPUT_LSB, LSB, 1); /* counts: AVAR_MISSING */
+    expect_ok("5\nnan\n-7\n", &o, &rec);
+    assert_non_null(rec.counts);
+    assert_true(rec.counts[0] == 5 && rec.counts[1] == INT16_MIN && rec.counts[2] == -7);
+    input_record_free(&rec);
+    expect_ok("5\nnan\n9000\n", &o, &rec); /* promoted to rates: NaN */
+    assert_non_null(rec.rate);
+    assert_true(rec.rate[0] == 5 * LSB && isnan(rec.rate[1]) && rec.rate[2] == 9000 * LSB);
+    input_record_free(&rec);
+}
+
+static void test_input_time_column_gaps_and_rate(void **state)
+{
+    static const char gap[] = "time,rate\n0,1\n0.01,2\n0.04,3\n0.05,4\n";
+    struct input_options o = opts(INPUT_CSV, INPUT_DEG_S, 0.0, 0);
+    struct input_record rec;
+
+    (void)state;
+    o.rate_hz = 100.0;
+    expect_ok(gap, &o, &rec); /* a deleted pair of lines: two lost samples */
+    assert_int_equal(rec.n, 6);
+    assert_int_equal(rec.missing, 2);
+    assert_int_equal(rec.missing_values, 0);
+    assert_int_equal(rec.time_gaps, 1);
+    assert_true(rec.rate[1] == 2.0 && isnan(rec.rate[2]) && isnan(rec.rate[3]) &&
+                rec.rate[4] == 3.0);
+    input_record_free(&rec);
+    expect_ok("t_ms;r\n0;1\n10;2\n30;3\n", &o, &rec); /* milliseconds by the name */
+    assert_int_equal(rec.n, 4);
+    assert_int_equal(rec.missing, 1);
+    input_record_free(&rec);
+    expect_ok("t;r\n0,00;0,5\n0,01;-1,25\n", &o, &rec); /* decimal commas with ';' */
+    assert_true(rec.n == 2 && rec.rate[0] == 0.5 && rec.rate[1] == -1.25);
+    input_record_free(&rec);
+    o.time_column = "none"; /* no time column: the lines as they are */
+    o.column = 2;
+    expect_ok(gap, &o, &rec);
+    assert_true(rec.n == 4 && rec.missing == 0 && rec.time_column == 0);
+    input_record_free(&rec);
+    o.time_column = NULL;
+    o.column = 0;
+    o.rate_hz = 0.0; /* no rate: nothing to check against */
+    expect_ok(gap, &o, &rec);
+    assert_true(rec.n == 4 && rec.time_column == 1);
+    input_record_free(&rec);
+    o.rate_hz = 50.0;
+    expect_err(gap, &o, -EINVAL,
+               "data.csv:3: time column 1 'time': a step of 0.01 s is 0.5 periods of --rate 50 Hz");
+    o.rate_hz = 200.0;
+    expect_err("t,r\n0,1\n0.01,2\n0.02,3\n0.03,4\n", &o, -EINVAL,
+               "data.csv: --rate 200 Hz contradicts time column 1 't': 0 of 3 time steps are one "
+               "period (0.005 s), most are 2 periods (about 100 Hz)");
+    o.rate_hz = 100.0;
+    expect_err("t,r\n0,1\n0.01,2\n0.005,3\n", &o, -EINVAL,
+               ":4: time column 1 't': 0.005 s after "
+               "0.01 s: time does not increase");
+    expect_err("t,r\n0,1\n0,2\n", &o, -EINVAL, "time does not increase");
+    expect_err("t,r\n0,1\n3e7,2\n", &o, -EINVAL, ":3: time column 1 't': time jumps by 3e+07 s");
+    expect_err("t,r\n0,1\n0.01,2\n0.025,3\n", &o, -EINVAL, "1.5 periods");
+    expect_err("t,r\n0,1\n,2\n", &o, -EINVAL, ":3: time column 1 't' is empty");
+}
+
+/* Little-endian bytes of binary32 @v. */
+static void put_f32(unsigned char *p, float v)
+{
+    uint32_t w;
+
+    memcpy(&w, &v, sizeof w);
+    for (int i = 0; i < 4; i++)
+        p[i] = (unsigned char)(w >> (8 * i));
+}
+
+/* f32 samples read as f64 (and the reverse): said, with the likely cause. */
+static void test_input_raw_wrong_format(void **state)
+{
+    static const float v[] = {0.1f, 0.001f, -0.2f, 0.3f, 0.02f, -0.004f, 0.5f, 0.0f};
+    unsigned char b[sizeof v / sizeof v[0] * 4];
+    struct input_options o = opts(INPUT_F64, INPUT_DEG_S, 0.0, 1);
+    struct input_record rec;
+    char err[INPUT_ERR_MAX] = "";
+
+    (void)state;
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        put_f32(b + 4 * i, v[i]);
+    assert_int_equal(read_bytes(b, sizeof b, "d.bin", &o, &rec, err, sizeof err), -EINVAL);
+    assert_non_null(strstr(err, "of 4 samples are absurd for a rate"));
+    assert_non_null(strstr(err, "wrong --format or --unit?"));
+    assert_int_equal(read_bytes(b, sizeof b - 4, "d.bin", &o, &rec, err, sizeof err), -EINVAL);
+    assert_non_null(
+        strstr(err, "the size, 28 bytes, is not a multiple of f64's 8: wrong --format?"));
+    o.format = INPUT_F32; /* the right format reads */
+    assert_int_equal(read_bytes(b, sizeof b, "d.bin", &o, &rec, err, sizeof err), 0);
+    assert_int_equal(rec.n, 8);
+    input_record_free(&rec);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -765,6 +963,10 @@ int main(void)
         cmocka_unit_test(test_input_hostile_raw_catalogue),
         cmocka_unit_test(test_input_named_file),
         cmocka_unit_test(test_input_stop_flag),
+        cmocka_unit_test(test_input_column_by_header_name),
+        cmocka_unit_test(test_input_missing_values_are_lost_samples),
+        cmocka_unit_test(test_input_time_column_gaps_and_rate),
+        cmocka_unit_test(test_input_raw_wrong_format),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
