@@ -2,6 +2,7 @@
 # test_hostile_cli.sh - the command-line part of the hostile-input catalogue (issue 13):
 # tests/hostile/cli/cases.txt, one misuse per line with its expected exit and message
 # (numbers read whole or refused with the option and its range, words with their list,
+# records read as they are or refused: columns, decimal commas, gaps, wrong raw formats,
 # units accepted, conflicting or repeated options refused naming both, the tau grid's
 # thinning, dropping and rounding said, a scene's unknown key with every known key).
 # Each runs under a timeout on the host (no bus: live cases are refused before opening
@@ -25,6 +26,21 @@ open(d + "/x.csv", "w").write("rate_dps\n" + "".join("%.6f\n" % v for v in x))
 open(d + "/other.csv", "w").write("rate_dps\n" + "".join("%.6f\n" % v for v in x))
 open(d + "/x.s16", "wb").write(b"".join(struct.pack("<h", int(round(v / 0.07326))) for v in x))
 open(d + "/noterms.ini", "w").write("[scene]\nrate = 100 Hz\nduration = 30 s\n[gyro X]\n")
+# records read silently wrong on main: several columns, decimal commas, gaps, wrong formats
+t = [3599.99 + i * 0.01 for i in range(3000)]
+open(d + "/multi.csv", "w").write("time_s,rate_dps,temp_c\n" + "".join(
+    "%.2f,%.6f,25.0\n" % (a, v) for a, v in zip(t, x)))
+open(d + "/comma.csv", "w").write("".join(("%.6f\n" % v).replace(".", ",") for v in x))
+open(d + "/semi.csv", "w").write("t;rate\n" + "".join(
+    ("%.2f;%.6f\n" % (i * 0.01, v)).replace(".", ",") for i, v in enumerate(x)))
+g = ["time,rate_dps"]
+for i, v in enumerate(x):
+    if 1000 <= i < 1010:  # ten deleted lines: one time gap
+        continue
+    g.append("%.2f,%s" % (i * 0.01, ["", "nan", "NA"][i % 3] if i % 500 == 7 else "%.6f" % v))
+open(d + "/gaps.csv", "w").write("\n".join(g) + "\n")
+open(d + "/f32.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x))
+open(d + "/f32odd.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x[:2999]))
 PY
 
 # one EXIT MESSAGE COMMAND: run COMMAND (placeholders replaced) and judge it.
