@@ -15,6 +15,7 @@
 #define QUOTE_MAX 32u  /* bytes of a bad field quoted in a message */
 #define STEP_TOL  0.35 /* a time step within this many periods of a whole number */
 #define NAMES_MAX 200u /* bytes of the header's name list in a message */
+#define RATE_TOL  0.01 /* the time column's mean period within 1 % of 1 / rate */
 #define HIST_K    8u   /* time steps of 1..HIST_K periods counted apart */
 
 struct csv {
@@ -29,6 +30,8 @@ struct csv {
     unsigned nfields;                 /* fields of the first data line */
     bool have_t;                      /* t_prev holds the previous line's time */
     double t_prev;                    /* s */
+    double t_first;                   /* s, the first line's */
+    uint64_t periods;                 /* whole periods the steps span (gaps included) */
     uint64_t steps, hist[HIST_K + 1]; /* time steps, by periods 1..HIST_K and more */
     char names[NAMES_MAX];            /* the header's names for messages */
     char *hdr;                        /* a copy of the header line, NULL without one */
@@ -500,13 +503,14 @@ static int csv_time(struct input_reader *rd, struct csv *cs, char *ts, size_t tl
     t *= cs->tscale;
     if (!cs->have_t) {
         cs->have_t = true;
-        cs->t_prev = t;
+        cs->t_prev = cs->t_first = t;
         return 0;
     }
     k = (t - cs->t_prev) * rd->opt->rate_hz;
     if ((r = step_check(rd, cs, t, t - cs->t_prev, k)) != 0)
         return r;
     cs->steps++;
+    cs->periods += (uint64_t)llround(k);
     cs->hist[k < HIST_K + 0.5 ? (size_t)llround(k) - 1 : HIST_K]++;
     rd->rec->time_gaps += k > 1.5;
     for (long long j = llround(k); j > 1; j--)
@@ -604,6 +608,17 @@ static int csv_end(struct input_reader *rd, const struct csv *cs)
                      1.0 / rd->opt->rate_hz, mode == HIST_K ? "more than " : "", mode + 1,
                      rd->opt->rate_hz / (double)(mode + 1));
         return -EINVAL;
+    }
+    if (cs->periods > 0) { /* the mean period: the rate within RATE_TOL */
+        double mean = (cs->t_prev - cs->t_first) / (double)cs->periods;
+        if (fabs(mean * rd->opt->rate_hz - 1.0) > RATE_TOL) {
+            input_seterr(rd->err, rd->errsz,
+                         "%s: --rate %g Hz contradicts %s: its %llu steps average %.9g s (%.9g "
+                         "Hz), more than 1 %% from 1 / rate",
+                         rd->name, rd->opt->rate_hz, tlabel(rd, cs, lb, sizeof lb),
+                         (unsigned long long)cs->steps, mean, 1.0 / mean);
+            return -EINVAL;
+        }
     }
     if (rd->rec->n > 0 && rd->rec->missing == rd->rec->n) {
         input_seterr(rd->err, rd->errsz, "%s: no samples, only %llu missing values", rd->name,

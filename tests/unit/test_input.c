@@ -907,6 +907,13 @@ static void test_input_time_column_gaps_and_rate(void **state)
     expect_err("t,r\n0,1\n3e7,2\n", &o, -EINVAL, ":3: time column 1 't': time jumps by 3e+07 s");
     expect_err("t,r\n0,1\n0.01,2\n0.025,3\n", &o, -EINVAL, "1.5 periods");
     expect_err("t,r\n0,1\n,2\n", &o, -EINVAL, ":3: time column 1 't' is empty");
+    o.rate_hz = 110.0; /* within 0.35 of a period each step, 10 % off on average */
+    expect_err("t,r\n0,1\n0.01,2\n0.02,3\n", &o, -EINVAL,
+               "data.csv: --rate 110 Hz contradicts time column 1 't': its 2 steps average 0.01 s "
+               "(100 Hz), more than 1 % from 1 / rate");
+    o.rate_hz = 100.5; /* within 1 %: a clock's error, accepted */
+    expect_ok("t,r\n0,1\n0.01,2\n0.02,3\n", &o, &rec);
+    input_record_free(&rec);
 }
 
 /* Little-endian bytes of binary32 @v. */
