@@ -21,8 +21,8 @@ static bool same(const char *s, size_t len, const char *word)
 
 bool csvfield_missing(const char *s, size_t len)
 {
-    return len == 0 || same(s, len, "nan") || same(s, len, "na") || same(s, len, "n/a") ||
-           same(s, len, "null");
+    return len == 0 || same(s, len, "nan") || same(s, len, "-nan") || same(s, len, "na") ||
+           same(s, len, "n/a") || same(s, len, "null");
 }
 
 double csvfield_time_scale(const char *s, size_t len)

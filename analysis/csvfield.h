@@ -11,7 +11,7 @@
 
 /**
  * csvfield_missing() - is the field @s (@len bytes, trimmed) a missing value: empty,
- * "nan", "NA", "N/A", "null" (any case)?
+ * "nan", "-nan", "NA", "N/A", "null" (any case)?
  */
 bool csvfield_missing(const char *s, size_t len);
 

@@ -38,7 +38,7 @@
  *     the header's names ("ambiguous"), never a guess of the first;
  *   - every other line must have the chosen column, holding a finite decimal number
  *     (strtod syntax in the C locale, without hex, NaN or infinity) or a missing value:
- *     an empty field, "nan", "NaN", "NA", "N/A", "null" (any case) is a lost sample
+ *     an empty field, "nan", "-nan", "NaN", "NA", "N/A", "null" (any case) is a lost sample
  *     (AVAR_MISSING in counts, NaN in rates), counted in input_record.missing;
  *   - decimal commas: with ';', a tab or blanks as the separator, a field of digits, one
  *     ',' and digits ("0,05", "-12,5") is the decimal 0.05, -12.5 (the European CSV

@@ -88,7 +88,8 @@ scene $H/scenes/nul.ini                 2 5
 scene $H/scenes/escape_seq.ini          2 4
 scene $H/scenes/empty.ini               2 0
 scene @/long_line.ini                   2 0
-csv   $H/csv/nan.csv                    2 2
+# nan.csv holds only missing values (nan, NaN, -nan: lost samples): no samples
+csv   $H/csv/nan.csv                    2 0
 csv   $H/csv/inf.csv                    2 2
 csv   $H/csv/garbage.csv                2 2
 csv   $H/csv/non_utf8.csv               2 2

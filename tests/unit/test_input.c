@@ -542,8 +542,6 @@ static const struct hostile hostile_csv[] = {
     {"1\n--1\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a number"},
     {"1\n2deg\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'2deg' is not a number"},
     {"1\n\"2\"\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a number"}, /* no CSV quoting */
-    {"t,x\n0,1\n0,-nan\n", 0, INPUT_DEG_S, 2, -EINVAL,
-     ":3: ", "column 2: '-nan' is not a finite number"}, /* nan is missing, -nan is not */
     {"nan(1)\n1\n", 0, INPUT_DEG_S, 1, -EINVAL, ":1: ", "'nan(1)' is not a finite number"},
     {"1\nNAN(123)\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "not a finite number"},
     {"1\ninf\n", 0, INPUT_DEG_S, 1, -EINVAL, ":2: ", "'inf' is not a finite number"},
@@ -835,12 +833,12 @@ static void test_input_missing_values_are_lost_samples(void **state)
     struct input_record rec;
 
     (void)state;
-    expect_ok("1\nnan\nNA\nN/A\nnull\nNaN\n2\n", &o, &rec);
-    assert_int_equal(rec.n, 7);
-    assert_int_equal(rec.missing, 5);
-    assert_int_equal(rec.missing_values, 5);
+    expect_ok("1\nnan\nNA\nN/A\nnull\nNaN\n-nan\n2\n", &o, &rec);
+    assert_int_equal(rec.n, 8);
+    assert_int_equal(rec.missing, 6);
+    assert_int_equal(rec.missing_values, 6);
     assert_true(rec.rate[0] == 1.0 && isnan(rec.rate[1]) && isnan(rec.rate[5]) &&
-                rec.rate[6] == 2.0);
+                rec.rate[7] == 2.0);
     input_record_free(&rec);
     o.column = 2; /* an empty field */
     expect_ok("0;1\n1;\n2;3\n", &o, &rec);
