@@ -45,7 +45,9 @@
  *     export). With ',' as the separator a decimal comma cannot be told from two fields,
  *     so what it looks like is refused, naming the line: a data line with more fields
  *     than the header or than the first data line, or a field of digits followed by a
- *     field of two or more digits that begins with 0 ("0,05" read as 0 and 05);
+ *     field of two or more digits that begins with 0 ("0,05" read as 0 and 05), and a
+ *     file whose every data line has an integer then a field of always the same number
+ *     (two or more) of digits in the chosen column and the next ("1,25", "-2,50");
  *   - the time column: opt.time_column (a number or a header name, "none" for none), else
  *     the header field named t, time, timestamp, optionally with a unit s, sec, ms or us
  *     ("time_s", "t [ms]", "time (s)"). With opt.rate_hz > 0 each time step must be a

@@ -37,6 +37,10 @@ struct csv {
     char *hdr;                        /* a copy of the header line, NULL without one */
     char hsep;                        /* its separator */
     uint64_t first_line;              /* the first data line's number */
+    uint64_t data_lines;              /* data lines read */
+    uint64_t comma_lines;             /* of them, integer then digits: "1,5" split */
+    size_t frac_len;                  /* the digits' length on all of them, 0 not yet,
+                                         SIZE_MAX when it varies */
 };
 
 /* One field after another of a line (see input.h for the separator rules). */
@@ -410,7 +414,7 @@ static int csv_fail(struct input_reader *rd, const struct csv *cs, int r, const 
 }
 
 /* ',' files: what a decimal comma read as two fields looks like (input.h). */
-static int comma_check(struct input_reader *rd, const struct csv *cs, unsigned nf, const char *s,
+static int comma_check(struct input_reader *rd, struct csv *cs, unsigned nf, const char *s,
                        size_t len, const char *ns, size_t nlen)
 {
     static const char fix[] = "write '.' for the decimal point or separate the fields with ';'";
@@ -419,6 +423,11 @@ static int comma_check(struct input_reader *rd, const struct csv *cs, unsigned n
 
     if (cs->sep != ',')
         return 0;
+    cs->data_lines++;
+    if (csvfield_digits(s + sign, len - sign) && ns && csvfield_digits(ns, nlen)) {
+        cs->comma_lines++;
+        cs->frac_len = !cs->frac_len || cs->frac_len == nlen ? nlen : SIZE_MAX;
+    }
     if (cs->hfields && nf > cs->hfields)
         input_seterr(rd->err, rd->errsz,
                      "%s:%llu: %u fields but the header has %u: a decimal comma? %s", rd->name, no,
@@ -607,6 +616,15 @@ static int csv_end(struct input_reader *rd, const struct csv *cs)
                      (unsigned long long)cs->hist[0], (unsigned long long)cs->steps,
                      1.0 / rd->opt->rate_hz, mode == HIST_K ? "more than " : "", mode + 1,
                      rd->opt->rate_hz / (double)(mode + 1));
+        return -EINVAL;
+    }
+    if (cs->data_lines >= 2 && cs->comma_lines == cs->data_lines && cs->frac_len >= 2 &&
+        cs->frac_len != SIZE_MAX) {
+        input_seterr(rd->err, rd->errsz,
+                     "%s: every line's columns %u and %u read like one number with a decimal "
+                     "comma (an integer, then always %zu digits): write '.' for the decimal "
+                     "point or separate the fields with ';'",
+                     rd->name, cs->column, cs->column + 1, cs->frac_len);
         return -EINVAL;
     }
     if (cs->periods > 0) { /* the mean period: the rate within RATE_TOL */

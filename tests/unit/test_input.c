@@ -577,6 +577,9 @@ static const struct hostile hostile_csv[] = {
     {"rate\n0,5\n", 0, INPUT_DEG_S, 1, -EINVAL,
      ":2: ", "2 fields but the header has 1: a decimal comma?"},
     {"1,2\n3,4\n5,6,7\n", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "3 fields but line 1 has 2"},
+    {"1,25\n-2,50\n3,75\n", 0, INPUT_DEG_S, 1, -EINVAL, ": ",
+     "every line's columns 1 and 2 read like one number with a decimal comma (an integer, then "
+     "always 2 digits)"},
     /* only missing values; absurd values */
     {"nan\nNA\n\"\"x\n", 0, INPUT_DEG_S, 1, -EINVAL, ":3: ", "not a number"},
     {"r\nnan\nNA\n", 0, INPUT_DEG_S, 1, -ENODATA, ": ", "no samples, only 2 missing values"},
