@@ -32,10 +32,18 @@ static void one(const uint8_t *data, size_t size, enum input_format fmt, enum in
     fclose(f);
     if (r == -EINVAL && strncmp(err, "fuzz.csv", 8) != 0)
         abort();
-    if (r == 0)
-        for (size_t i = 0; rec.rate && i < rec.n; i++)
-            if (!isfinite(rec.rate[i]))
+    if (r == 0) { /* never infinite; NaN only for a lost sample, and every one counted */
+        uint64_t lost = 0;
+        for (size_t i = 0; rec.rate && i < rec.n; i++) {
+            if (isinf(rec.rate[i]))
                 abort();
+            lost += isnan(rec.rate[i]);
+        }
+        for (size_t i = 0; rec.counts && i < rec.n; i++)
+            lost += rec.counts[i] == INT16_MIN;
+        if (lost != rec.missing || lost >= rec.n)
+            abort();
+    }
     input_record_free(&rec);
 }
 
