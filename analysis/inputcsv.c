@@ -505,8 +505,10 @@ static int csv_time(struct input_reader *rd, struct csv *cs, char *ts, size_t tl
     txt = number_text(ts, tlen, cs->sep, tmp);
     if (!txt || parse_number(txt, false, &t, &why)) {
         quote(q, sizeof q, ts, tlen);
-        input_seterr(rd->err, rd->errsz, "%s:%llu: %s: '%s' %s (seconds expected)", rd->name, no,
-                     lb, q, why);
+        input_seterr(rd->err, rd->errsz,
+                     "%s:%llu: %s: '%s' %s (seconds expected; --time-column none reads the lines "
+                     "as they are)",
+                     rd->name, no, lb, q, why);
         return -EINVAL;
     }
     t *= cs->tscale;
