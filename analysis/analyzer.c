@@ -164,6 +164,32 @@ static int analyze_scene_gyro(const struct scene *sc, const struct scene_gyro *g
     return err;
 }
 
+/*
+ * Saturation (the stream's over-range samples, stored as missing): with @err (-EDOM or
+ * -ERANGE) the reason the gyro could not be analyzed, "saturated: X of Y samples ...";
+ * without, the warning that the estimates describe only the in-range samples. Return:
+ * whether @buf was set (some samples were saturated).
+ */
+static bool saturation_text(const struct scene_gyro *g, const struct stream_gyro *sg, int err,
+                            char *buf, size_t sz)
+{
+    if (!sg->saturated || sg->n == 0)
+        return false;
+    double share = 100.0 * (double)sg->saturated / (double)sg->n;
+    double fs = g->sat_counts * g->lsb_dps;
+    if (err)
+        snprintf(buf, sz,
+                 "saturated: %llu of %zu samples (%.3g %%) over range (|rate| beyond %.6g deg/s): "
+                 "%s",
+                 (unsigned long long)sg->saturated, sg->n, share, fs, analyze_error(err));
+    else
+        snprintf(buf, sz,
+                 "%llu of %zu samples (%.3g %%) saturated (|rate| beyond %.6g deg/s) and left "
+                 "out: the estimates describe only the in-range samples",
+                 (unsigned long long)sg->saturated, sg->n, share, fs);
+    return true;
+}
+
 static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
                      const struct analyzer_options *opt, struct analyzer_results *res,
                      struct report *rep)
@@ -190,11 +216,15 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
         return;
     }
     if (err) {
-        snprintf(res->error[i], sizeof res->error[i], "%s", analyze_error(err));
+        if ((err != -EDOM && err != -ERANGE) ||
+            !saturation_text(g, sg, err, res->error[i], sizeof res->error[i]))
+            snprintf(res->error[i], sizeof res->error[i], "%s", analyze_error(err));
         rg->error = res->error[i];
         return;
     }
     rg->ar = &res->r[i];
+    if (saturation_text(g, sg, 0, res->warning[i], sizeof res->warning[i]))
+        rg->warning = res->warning[i];
 }
 
 static enum verdict combine(const struct report *rep)
@@ -272,6 +302,31 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
             rep->failed = 1;
     }
     rep->verdict = combine(rep);
+    return 0;
+}
+
+int analyzer_record_check(const struct analyze_record *rec, const struct scene_gyro *g, char *err,
+                          size_t errsz)
+{
+    double hi = g ? (g->sat_counts + 0.5) * g->lsb_dps : ANALYZER_RATE_MAX_DPS;
+
+    for (size_t k = 0; rec->rate && k < rec->n; k++) {
+        double a = fabs(rec->rate[k]);
+        if (!isfinite(a) || a == 0.0 || (a >= ANALYZER_RATE_MIN_DPS && a <= hi))
+            continue;
+        if (a > hi)
+            snprintf(err, errsz,
+                     "sample %zu: %.6g deg/s is beyond %s (|rate| <= %.6g deg/s): a unit or "
+                     "format error?",
+                     k, rec->rate[k], g ? "the scene gyro's range" : "any gyro's range", hi);
+        else
+            snprintf(err, errsz,
+                     "sample %zu: %.6g deg/s is %s, below %.3g deg/s: no gyro resolves that (a "
+                     "unit or format error?)",
+                     k, rec->rate[k], fpclassify(a) == FP_SUBNORMAL ? "a subnormal number" : "tiny",
+                     ANALYZER_RATE_MIN_DPS);
+        return -ERANGE;
+    }
     return 0;
 }
 

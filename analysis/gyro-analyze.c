@@ -196,6 +196,9 @@ static void report_errors(const char *source, const struct report *rep)
         const struct report_gyro *g = &rep->g[i];
         if (g->error)
             fprintf(stderr, "gyro-analyze: %s: gyro %s: %s\n", source, g->name, g->error);
+        if (g->warning)
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: %s\n", source, g->name,
+                    g->warning);
         if (g->ar && taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: --taus: %s\n", source, g->name,
                     note);
@@ -304,6 +307,11 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
                                  .n = in.n,
                                  .lsb = in.lsb_dps,
                                  .tau0 = 1.0 / cf->rate_hz};
+    if (analyzer_record_check(&rec, g, err, sizeof err)) { /* absurd values: no report */
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err);
+        input_record_free(&in);
+        return 2;
+    }
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc ? sc->seed : 1;

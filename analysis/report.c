@@ -235,6 +235,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
         fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
         return;
     }
+    if (g->warning)
+        fprintf(f, "    warning: %s\n", g->warning);
     fprintf(f, "    samples %llu (%llu missing), mean %.6g deg/s, tau0 %.6g s",
             (unsigned long long)g->ar->samples, (unsigned long long)g->ar->missing, g->ar->mean_dps,
             g->tau0);
@@ -573,8 +575,10 @@ static json_t *json_gyro(const struct report_gyro *g)
         json_object_set_new(o, "housekeeping", hk);
     }
     json_object_set_new(o, "tau0_s", json_real(g->tau0));
-    json_object_set_new(o, "lsb_dps", json_real(g->lsb));
+    /* a rate record (CSV/raw in deg/s) has no resolution: null, not 0 */
+    json_object_set_new(o, "lsb_dps", g->lsb > 0.0 ? json_real(g->lsb) : json_null());
     json_object_set_new(o, "error", g->error ? json_string(g->error) : json_null());
+    json_object_set_new(o, "warning", g->warning ? json_string(g->warning) : json_null());
     if (!g->ar) {
         json_object_set_new(o, "verdict", json_string("error"));
         return o;

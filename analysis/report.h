@@ -19,8 +19,11 @@
  *     "name": "X", "can_id": 592, "id_format": "standard" | "extended",
  *     "frames": 30720, "lost_samples": 0,
  *     "duplicates": 0, "crc_errors": 0, "bad_frames": 0, "saturated": 0,
- *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326, "mean_dps": 0.0001,
- *     "verdict": "pass", "error": null | "message",
+ *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326 | null (a rate record
+ *     of unknown resolution), "mean_dps": 0.0001,
+ *     "verdict": "pass", "error": null | "message" (saturation: "saturated: X of Y
+ *     samples ..."), "warning": null | "message" (an analyzed record with saturated
+ *     samples left out),
  *     "misfit": false | true, "misfit_reason": null | "chi2 beyond the replicas" |
  *               "estimate outside its own interval" | both, "; "-joined,
  *     "fit_quality": null | {"chi2", "points", "params", "dof", "chi2_dof", "p",
@@ -83,6 +86,9 @@ struct report_gyro {
     const struct stream_gyro *sg;    /* counters, or NULL for a record from a file */
     const struct analyze_result *ar; /* NULL when the analysis failed */
     const char *error;               /* why it failed, or NULL */
+    const char *warning;             /* a caveat on an analyzed record (saturated samples
+                                        left out), or NULL: text "warning:" line, JSON
+                                        "warning" (null when none) */
     double tau0, lsb;
     const struct typical *typical; /* characterization: typical values beside the
                                       estimates, or NULL */

@@ -282,6 +282,26 @@ static void summarize(const struct simopts *cf, const struct simrun *r, const st
 }
 
 /*
+ * Every gyro whose device clipped samples, on stderr (also with --quiet: the analyzer
+ * drops them as missing, and a record mostly clipped says nothing about the noise).
+ */
+static void warn_saturation(const struct scene *sc, const struct simrun *r)
+{
+    uint64_t n = simrun_index(r);
+
+    for (size_t i = 0; i < sc->ngyros && n > 0; i++) {
+        uint64_t s = simrun_saturated(r, i);
+        if (s)
+            fprintf(stderr,
+                    "gyro-sim: warning: gyro %s: %" PRIu64 " of %" PRIu64
+                    " samples (%.3g %%) saturated (over range, |rate| beyond %.6g deg/s): "
+                    "the analyzer leaves them out\n",
+                    sc->gyro[i].name, s, n, 100.0 * (double)s / (double)n,
+                    sc->gyro[i].sat_counts * sc->gyro[i].lsb_dps);
+    }
+}
+
+/*
  * Send the run of @r to the sink (a socket or a log, and the --truth file), then say what
  * was sent. Return: the exit status: 0, or 3 (I/O or bus error, or stopped by a signal).
  */
@@ -304,6 +324,7 @@ static int simulate(const struct simopts *cf, const struct scene *sc, struct sim
     if (cf->truth && (terr = outfile_commit(&tf)) != 0)
         fprintf(stderr, "gyro-sim: %s: %s\n", cf->truth, outfile_strerror(terr));
     summarize(cf, r, &s, &pc, fi);
+    warn_saturation(sc, r);
     if (err || cerr) {
         fprintf(stderr, "gyro-sim: %s: %s\n", cf->iface ? cf->iface : cf->out,
                 outfile_strerror(err ? err : cerr));

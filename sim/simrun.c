@@ -24,6 +24,7 @@ struct simrun_gyro {
     struct simrun_truth last;
     struct frame_raw cur;     /* the device's output registers after the last internal sample */
     struct frame_batch batch; /* format = fd-batch: the samples of the frame being filled */
+    uint64_t saturated;       /* internal samples over range (STATUS over-range bit) */
 };
 
 struct simrun {
@@ -175,6 +176,7 @@ static void sample_step(struct simrun *r)
             keep_truth(g, &r->sc->gyro[i], true_dps, input);
         g->used++;
         adis_step(g->dev, input, &g->cur);
+        g->saturated += (g->cur.status & FRAME_ST_OVER_RANGE) != 0;
         g->last.counts = frame_gyro_counts(g->cur.gyro_out);
     }
     r->index++;
@@ -354,4 +356,9 @@ void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC])
         .samples = r->reads > UINT32_MAX ? UINT32_MAX : (uint32_t)r->reads, /* reads */
     };
     (void)frame_end_encode(r->sc->end_id, &e, out);
+}
+
+uint64_t simrun_saturated(const struct simrun *r, size_t i)
+{
+    return r && i < r->sc->ngyros ? r->g[i].saturated : 0;
 }

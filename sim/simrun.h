@@ -62,6 +62,12 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
  */
 int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 
+/**
+ * simrun_saturated() - gyro @i's internal samples so far whose STATUS has the over-range
+ * bit (the device clipped them: the analyzer drops them as missing); 0 for a bad @i.
+ */
+uint64_t simrun_saturated(const struct simrun *r, size_t i);
+
 /** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 
