@@ -264,6 +264,8 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
 {
     report_head(rep, sc->name, opt);
     rep->st = st;
+    rep->scene_reads = sc->reads;
+    rep->scene_len = scene_record_len(sc);
     rep->ngyros = sc->ngyros;
     family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {

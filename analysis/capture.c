@@ -55,9 +55,9 @@ static int should_end(const struct stream *st, const struct capture_options *opt
         cs->end = CAPTURE_END_FRAME;
     else if (done_ms >= 0 && t - done_ms >= CAPTURE_GRACE_MS)
         cs->end = CAPTURE_COMPLETE;
-    else if (cs->frames && t - last_ms >= opt->idle_ms)
+    else if (cs->scene_frames && t - last_ms >= opt->idle_ms)
         cs->end = CAPTURE_IDLE;
-    else if (!cs->frames && t - start_ms >= opt->start_ms)
+    else if (!cs->scene_frames && t - start_ms >= opt->start_ms)
         cs->end = CAPTURE_NO_START;
     else
         return 0;
@@ -90,7 +90,10 @@ int capture_run(int fd, struct stream *st, const struct capture_options *opt,
                 return err;
             cs->frames += (uint64_t)n;
             cs->batches++;
-            last = now_ms();
+            if (stream_scene_frames(st) > cs->scene_frames) { /* foreign traffic keeps no timer */
+                cs->scene_frames = stream_scene_frames(st);
+                last = now_ms();
+            }
             if (done < 0 && opt->samples && stream_complete(st, opt->samples))
                 done = last;
             if (hook) {

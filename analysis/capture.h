@@ -3,13 +3,14 @@
  *
  * Receives in recvmmsg batches with kernel timestamps and feeds every frame to the
  * stream. Stops when the end-of-run frame arrives, when every gyro has @samples samples,
- * when no frame came for @idle_ms after the first one, when none came at all within
- * @start_ms, when *@stop becomes non-zero (a signal handler's flag), or when the batch
- * hook fails. The descriptor is the caller's (injectable: a test can hand in any socket).
- * Hooks (optional, NULL: none), called with @arg: on_batch with every received batch
- * before it is fed to the stream (the --save log; a non-zero return, a negative errno,
- * stops the capture after that batch is fed: end CAPTURE_HOOK_FAILED); on_tick after
- * every pass of the loop (each batch, or each CAPTURE_POLL_MS without one: progress).
+ * when no frame of the scene came for @idle_ms after the first one, when none came at all
+ * within @start_ms (both timers count the scene's frames only, stream_scene_frames():
+ * other traffic on the bus neither starts nor extends the capture), when *@stop becomes non-zero (a
+ * signal handler's flag), or when the batch hook fails. The descriptor is the caller's (injectable:
+ * a test can hand in any socket). Hooks (optional, NULL: none), called with @arg: on_batch with
+ * every received batch before it is fed to the stream (the --save log; a non-zero return, a
+ * negative errno, stops the capture after that batch is fed: end CAPTURE_HOOK_FAILED); on_tick
+ * after every pass of the loop (each batch, or each CAPTURE_POLL_MS without one: progress).
  *
  * capture_live() is gyro-analyze's live capture around that loop: it opens the socket
  * (and the --save log), signals the ready descriptor, shows the progress line, watches
@@ -50,9 +51,10 @@ struct capture_options {
 
 /** Capture figures. */
 struct capture_stats {
-    uint64_t frames;  /* all frames received */
-    uint64_t batches; /* recvmmsg calls that returned frames */
-    uint64_t odd;     /* messages that were not classic CAN frames */
+    uint64_t frames;       /* all frames received */
+    uint64_t scene_frames; /* of them, the scene's (stream_scene_frames()) */
+    uint64_t batches;      /* recvmmsg calls that returned frames */
+    uint64_t odd;          /* messages that were not classic CAN frames */
     enum capture_end end;
 };
 

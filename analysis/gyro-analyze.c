@@ -61,7 +61,8 @@ static const char *signal_name(int sig)
 
 /* The --log into @st; *@partial set when a signal stopped the reading. Return: 0, 2, 3,
  * CAPTURE_UNREADABLE, or CAPTURE_PARTIAL (stopped: what was read is analyzed). */
-static int read_log(struct anaopts *cf, struct stream *st, const char **partial)
+static int read_log(struct anaopts *cf, struct stream *st, const char **partial, char *note,
+                    size_t notesz)
 {
     char err[512] = "";
     struct logread_stats ls;
@@ -89,6 +90,8 @@ static int read_log(struct anaopts *cf, struct stream *st, const char **partial)
                 "gyro-analyze: %s:%llu: warning: the last line is cut (a write interrupted): "
                 "left out\n",
                 cf->log, (unsigned long long)ls.lines);
+    if (logread_ts_note(cf->log, &ls, note, notesz))
+        fprintf(stderr, "gyro-analyze: warning: %s\n", note);
     if (r) {
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EINVAL ? 2 : 3;
@@ -228,7 +231,8 @@ static const char *analysis_end(void)
  * Return: the exit status, at least @src_status's.
  */
 static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
-                  const struct capture_result *cr, const char *partial, int src_status)
+                  const struct capture_result *cr, const char *partial, const char *note,
+                  int src_status)
 {
     static struct analyzer_results res;
     struct report rep;
@@ -254,6 +258,9 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     rep.drops = cr ? cr->drops : -1;
     rep.controller = cr ? &cr->ctrl : NULL;
     rep.partial = cr ? cr->partial : partial;
+    rep.log_note = note;
+    if (!rep.partial && st->ended && st->end.stopped) /* the end-of-run frame says so */
+        rep.partial = "the simulator was stopped";
     if (cut) { /* the latest cut is named */
         rep.partial = cut;
         src_status = CAPTURE_PARTIAL;
@@ -371,6 +378,7 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
     static struct stream st;
     struct capture_result cr = {.drops = -1, .ctrl = {.state = CANIF_STATE_NA}};
     const char *partial = NULL;
+    static char note[512];
     int status;
 
     if (open_stream(cf, sc, &st)) {
@@ -385,12 +393,12 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
         struct capture_live_options lo = live_options(cf);
         status = capture_live(&lo, sc, &st, &stop_flag, &cr);
     } else {
-        status = read_log(cf, &st, &partial);
+        status = read_log(cf, &st, &partial, note, sizeof note);
     }
     if (status == CAPTURE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)
-        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, partial, status);
+        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, partial, note, status);
 out_free_stream:
     stream_free(&st);
     return status;

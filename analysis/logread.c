@@ -4,6 +4,7 @@
 #include "analysis/logread.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <linux/can.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +37,12 @@ static int feed_line(const char *line, struct stream *st, struct logread_stats *
     }
     if (r < 0)
         return r;
+    double t = (double)f.sec + 1e-9 * (double)f.nsec;
+    if (ls->frames && t < ls->last_ts && !ls->ts_backwards++)
+        ls->first_backwards_line = ls->lines;
+    if (ls->frames && t - ls->last_ts > LOGREAD_JUMP_S && !ls->ts_jumps++)
+        ls->first_jump_line = ls->lines;
+    ls->last_ts = t;
     ls->frames++;
     struct timespec ts = {.tv_sec = (time_t)f.sec, .tv_nsec = (long)f.nsec};
     if (f.kind == CANLOG_FD) {
@@ -53,6 +60,24 @@ static int check_line(const char *line, size_t len, const char *name, uint64_t n
         return -EINVAL;
     }
     return 0;
+}
+
+/* A Vector ASC header line ("date Mon ...", "base hex  timestamps absolute", ...). */
+static bool asc_line(const char *line)
+{
+    while (*line == ' ' || *line == '\t')
+        line++;
+    return !strncmp(line, "date ", 5) || !strncmp(line, "base hex", 8) ||
+           !strncmp(line, "base dec", 8) || !strncmp(line, "internal events logged", 22) ||
+           !strncmp(line, "Begin Triggerblock", 18) || !strncmp(line, "// version", 10);
+}
+
+static void asc_message(const char *name, uint64_t no, char *err, size_t errsz)
+{
+    snprintf(err, errsz,
+             "%s:%llu: a Vector ASC log (its \"date\" / \"base hex timestamps\" header), not a "
+             "candump -L log: convert it first, e.g. with can-utils: asc2log -I %s -O FILE.log",
+             name, (unsigned long long)no, name);
 }
 
 int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
@@ -85,7 +110,9 @@ int logread_stream_until(FILE *f, const char *name, struct stream *st, struct lo
             r = 0;
             break;
         }
-        if (r == -EINVAL)
+        if (r == -EINVAL && asc_line(line))
+            asc_message(name, ls->lines, err, errsz);
+        else if (r == -EINVAL)
             snprintf(err, errsz, "%s:%llu: %s", name, (unsigned long long)ls->lines, why);
         if (r)
             break;
@@ -100,4 +127,27 @@ int logread_stream_until(FILE *f, const char *name, struct stream *st, struct lo
         r = -EIO;
     }
     return r;
+}
+
+bool logread_ts_note(const char *name, const struct logread_stats *ls, char *buf, size_t size)
+{
+    char back[160] = "", jump[160] = "";
+
+    buf[0] = '\0';
+    if (!ls->ts_backwards && !ls->ts_jumps)
+        return false;
+    if (ls->ts_backwards)
+        snprintf(back, sizeof back, "go backwards %llu time%s (first at %s:%llu)",
+                 (unsigned long long)ls->ts_backwards, ls->ts_backwards == 1 ? "" : "s", name,
+                 (unsigned long long)ls->first_backwards_line);
+    if (ls->ts_jumps)
+        snprintf(jump, sizeof jump,
+                 "jump forward by more than a day %llu time%s (first at %s:%llu)",
+                 (unsigned long long)ls->ts_jumps, ls->ts_jumps == 1 ? "" : "s", name,
+                 (unsigned long long)ls->first_jump_line);
+    snprintf(buf, size,
+             "%s: the timestamps %s%s%s: receive times across them are not the sender's (ARI "
+             "losses by time, rates)",
+             name, back, back[0] && jump[0] ? ", " : "", jump);
+    return true;
 }

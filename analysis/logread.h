@@ -18,6 +18,7 @@
 
 #include <signal.h>
 #include <stdint.h>
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "analysis/stream.h"
@@ -31,10 +32,20 @@ struct logread_stats {
     uint64_t skipped; /* comments, blank lines, DROPCOUNT */
     uint64_t fd_frames;
     uint64_t truncated; /* 1: the last line was cut (no '\n', malformed) and left out */
+    /* timestamps: a frame stamped before the one before it (backwards), or more than
+       LOGREAD_JUMP_S after it (a jump); the line of the first of each, 0: none */
+    uint64_t ts_backwards, ts_jumps;
+    uint64_t first_backwards_line, first_jump_line;
+    double last_ts; /* the last frame's, s */
 };
+
+#define LOGREAD_JUMP_S 86400.0 /* a step forward beyond a day is a timestamp jump */
 
 /**
  * logread_stream() - read every line of @f (named @name in messages) into @st.
+ * Timestamps going backwards or jumping forward are counted (ls->ts_*), not refused.
+ * A Vector ASC log (its "date ..." / "base hex timestamps ..." header) is refused with
+ * -EINVAL and a message naming it and the conversion (can-utils asc2log).
  * Return: 0; -EINVAL a malformed line (@err: "NAME:LINE: why"); -EIO a read error;
  * -ENOMEM.
  */
@@ -48,5 +59,13 @@ int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_
  */
 int logread_stream_until(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
                          const volatile sig_atomic_t *stop, char *err, size_t errsz);
+
+/**
+ * logread_ts_note() - the timestamp warning of @ls in words into @buf ("NAME: timestamps
+ * go backwards 3 times (first at NAME:17), jump forward by more than a day 1 time (first at
+ * NAME:40): times between them are not the sender's"), or "" when there is none.
+ * Return: true when there is one.
+ */
+bool logread_ts_note(const char *name, const struct logread_stats *ls, char *buf, size_t size);
 
 #endif

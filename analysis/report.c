@@ -4,6 +4,8 @@
  */
 #include "analysis/report.h"
 
+#include "analysis/busnote.h"
+
 #include <errno.h>
 #include <jansson.h>
 #include <linux/can.h>
@@ -286,6 +288,24 @@ static uint64_t total_samples(const struct report *r)
     return n;
 }
 
+/* The stream's notes (busnote.h), collected for the text and the JSON report. */
+static void report_notes(const struct report *r, struct busnote *bn)
+{
+    const char *names[STREAM_MAX_GYROS];
+    for (size_t i = 0; i < r->st->ngyros; i++)
+        names[i] = i < r->ngyros && r->g[i].name ? r->g[i].name : "?";
+    busnote_collect(r->st, names, r->scene_reads, r->scene_len, r->log_note, bn);
+}
+
+static void text_notes(FILE *f, const struct report *r)
+{
+    static struct busnote bn;
+    busnote_foreign_text(f, r->st);
+    report_notes(r, &bn);
+    for (size_t i = 0; i < bn.n; i++)
+        fprintf(f, "note: %s\n", bn.text[i]);
+}
+
 static void text_bus(FILE *f, const struct report *r)
 {
     fprintf(f, "bus: foreign frames %llu, error frames %llu, remote frames %llu, socket drops ",
@@ -303,6 +323,7 @@ static void text_bus(FILE *f, const struct report *r)
     if (r->controller && r->controller->has_berr)
         fprintf(f, " (tx errors %u, rx errors %u)", r->controller->txerr, r->controller->rxerr);
     fprintf(f, "\n");
+    text_notes(f, r);
 }
 
 int report_text(FILE *f, const struct report *r)
@@ -608,6 +629,19 @@ static json_t *json_gyro(const struct report_gyro *g)
     return o;
 }
 
+static void json_notes(json_t *bus, const struct report *r)
+{
+    static struct busnote bn;
+    json_t *a = json_array();
+    report_notes(r, &bn);
+    for (size_t i = 0; a && i < bn.n; i++)
+        json_array_append_new(a, json_string(bn.text[i]));
+    json_object_set_new(bus, "end_stopped", json_boolean(r->st->ended && r->st->end.stopped));
+    json_object_set_new(bus, "foreign_ids", busnote_foreign_json(r->st));
+    json_object_set_new(bus, "foreign_other", json_integer((json_int_t)r->st->foreign_other));
+    json_object_set_new(bus, "notes", a);
+}
+
 static json_t *json_bus(const struct report *r)
 {
     if (!r->st)
@@ -624,6 +658,7 @@ static json_t *json_bus(const struct report *r)
     const struct canif_status *c = r->controller;
     json_object_set_new(bus, "tx_errors", c && c->has_berr ? json_integer(c->txerr) : json_null());
     json_object_set_new(bus, "rx_errors", c && c->has_berr ? json_integer(c->rxerr) : json_null());
+    json_notes(bus, r);
     return bus;
 }
 

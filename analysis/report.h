@@ -14,7 +14,13 @@
  *   "resources": null | {"peak_rss_kib": 10240 (getrusage ru_maxrss, the whole process),
  *                        "bytes_per_sample": 4.2 (peak RSS bytes / samples of all gyros)},
  *   "bus": {"foreign_frames": 0, "error_frames": 0, "remote_frames": 0,
- *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720},
+ *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720,
+ *           "end_stopped": false (the end-of-run frame's flag: the simulator was stopped),
+ *           "foreign_ids": [{"id", "id_hex", "extended", "fd", "frames", "rate_hz"}, ...]
+ *           (the first 16 ids, busnote.h), "foreign_other": 0 (frames of further ids),
+ *           "notes": ["gyro X: end of run not seen, 758 short (...)", ...] (busnote.h:
+ *           counts beyond the scene, end of run not seen, simulator stopped, the ARI
+ *           period used, log timestamps)},
  *   "gyros": [{
  *     "name": "X", "can_id": 592, "id_format": "standard" | "extended",
  *     "frames": 30720, "lost_samples": 0,
@@ -110,6 +116,10 @@ struct report {
                             failed"), or NULL (complete) */
     long peak_rss_kib;   /* the analyzer's peak resident set (getrusage), KiB; 0: not
                             reported */
+    uint64_t scene_reads, scene_len; /* frames the scene sends per gyro, and the timeline
+                                        positions it holds (0: no scene; busnote.h) */
+    const char *log_note;            /* the log's timestamps going backwards or jumping, or
+                                        NULL */
 };
 
 /** report_overall() - the run's verdict name: "error" when failed, else verdict_name(). */

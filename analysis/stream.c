@@ -224,9 +224,83 @@ static int feed_sample(struct stream *s, struct stream_gyro *g, const struct fra
     return timeline_push(s, g, v, 1);
 }
 
+/* A frame of an id that is not ours: counted, and by id in the first STREAM_FOREIGN_IDS. */
+static void count_foreign(struct stream *s, uint32_t id, const struct timespec *ts, bool fd)
+{
+    struct stream_foreign *f = NULL;
+
+    s->foreign++;
+    id &= CAN_EFF_FLAG | CAN_EFF_MASK;
+    for (size_t i = 0; i < s->nforeign_ids && !f; i++)
+        if (s->foreign_ids[i].id == id)
+            f = &s->foreign_ids[i];
+    if (!f && s->nforeign_ids == STREAM_FOREIGN_IDS) {
+        s->foreign_other++;
+        return;
+    }
+    if (!f) {
+        f = &s->foreign_ids[s->nforeign_ids++];
+        *f = (struct stream_foreign){.id = id};
+    }
+    f->frames++;
+    f->fd |= fd;
+    if (ts) {
+        if (!f->has_ts)
+            f->first_ts = *ts;
+        f->last_ts = *ts;
+        f->has_ts = true;
+    }
+}
+
 static double ts_diff(const struct timespec *a, const struct timespec *b)
 {
     return (double)(a->tv_sec - b->tv_sec) + 1e-9 * (double)(a->tv_nsec - b->tv_nsec);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The gap slots placed so far removed (a wrong period assumed placed them). */
+static void ari_drop_gaps(struct stream_gyro *g)
+{
+    size_t w = 0;
+
+    for (size_t r = 0; r < g->n; r++)
+        if (g->counts[r] != STREAM_GAP)
+            g->counts[w++] = g->counts[r];
+    g->lost -= g->n - w;
+    g->lost_by_time -= g->n - w < g->lost_by_time ? g->n - w : g->lost_by_time;
+    g->n = w;
+    g->pending = 0;
+}
+
+/*
+ * One receive interval @dt of ARI gyro @g: after STREAM_ARI_LEARN of them, their median
+ * is the frames' period; the assumed one is replaced by it when 25 % off (stream.h).
+ */
+static void ari_learn(const struct stream *s, struct stream_gyro *g, double dt)
+{
+    double sorted[STREAM_ARI_LEARN], p = s->ari_period_s;
+
+    if (g->period_seen_s > 0.0 || g->nlearn >= STREAM_ARI_LEARN || !(dt >= 0.0))
+        return;
+    g->learn_dt[g->nlearn++] = dt;
+    if (g->nlearn < STREAM_ARI_LEARN)
+        return;
+    memcpy(sorted, g->learn_dt, sizeof sorted);
+    qsort(sorted, STREAM_ARI_LEARN, sizeof sorted[0], cmp_double);
+    double med = 0.5 * (sorted[STREAM_ARI_LEARN / 2 - 1] + sorted[STREAM_ARI_LEARN / 2]);
+    if (!(med > 0.0))
+        return; /* frames back to back: the times say nothing, the assumed period stays */
+    g->period_seen_s = med;
+    if (p <= 1.25 * med && p >= 0.8 * med)
+        return;
+    g->period_s = med;
+    g->period_from_frames = true;
+    ari_drop_gaps(g);
 }
 
 /*
@@ -261,6 +335,8 @@ static int ari_sample(struct stream *s, struct stream_gyro *g, const struct j193
 
     if (ts && p > 0.0 && g->frames > 0) {
         double dt = ts_diff(ts, &g->last_ts);
+        ari_learn(s, g, dt);
+        p = g->period_s > 0.0 ? g->period_s : p;
         if (dt < 0.5 * p && g->pending) {
             g->last_ts = *ts;
             g->fom_seen |= 1u << a->fom[ax];
@@ -313,7 +389,7 @@ static int feed_ari(struct stream *s, uint32_t can_id, const uint8_t *data, uint
     int bad = 1, err = 0;
 
     if (!ari_id(can_id, &sa)) {
-        s->foreign++;
+        count_foreign(s, can_id, ts, false);
         return 0;
     }
     if (data)
@@ -328,18 +404,20 @@ static int feed_ari(struct stream *s, uint32_t can_id, const uint8_t *data, uint
         else
             err = ari_sample(s, g, &a, data, ts);
     }
-    s->foreign += !ours;
+    if (!ours)
+        count_foreign(s, can_id, ts, false);
     return err;
 }
 
-static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t len)
+static void feed_end(struct stream *s, uint32_t id, const uint8_t *data, uint8_t len,
+                     const struct timespec *ts)
 {
     struct frame_end e;
     if (frame_end_decode(id, data, len, &e) == 0) {
         s->ended = true;
         s->end = e;
     } else {
-        s->foreign++;
+        count_foreign(s, id, ts, false);
     }
 }
 
@@ -464,6 +542,7 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
     struct stream_gyro *g;
     int i, r;
 
+    s->fed++;
     if (can_id & CAN_ERR_FLAG) {
         s->error_frames++;
         return 0;
@@ -473,7 +552,7 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
         return 0;
     }
     if (can_id == s->end_id) {
-        feed_end(s, can_id, data, len);
+        feed_end(s, can_id, data, len, ts);
         return 0;
     }
     i = stream_gyro_index(s, can_id);
@@ -484,7 +563,7 @@ int stream_feed(struct stream *s, uint32_t can_id, const uint8_t *data, uint8_t 
     if (i < 0 && (can_id & CAN_EFF_FLAG))
         return feed_ari(s, can_id, data, len, ts);
     if (i < 0) {
-        s->foreign++;
+        count_foreign(s, can_id, ts, false);
         return 0;
     }
     g = &s->g[i];
@@ -519,7 +598,13 @@ int stream_feed_fd(struct stream *s, uint32_t can_id, const uint8_t *data, uint8
     int i = (can_id & (CAN_ERR_FLAG | CAN_RTR_FLAG)) ? -1 : stream_gyro_index(s, can_id);
 
     if (i < 0 || !s->g[i].batch) {
-        s->foreign++; /* only fd-batch gyros send CAN FD frames */
+        s->fed++;
+        if (can_id & CAN_ERR_FLAG)
+            s->error_frames++;
+        else if (can_id & CAN_RTR_FLAG)
+            s->remote_frames++;
+        else
+            count_foreign(s, can_id, ts, true); /* only fd-batch gyros send CAN FD frames */
         return 0;
     }
     return stream_feed(s, can_id, data, len, ts);
@@ -569,6 +654,12 @@ int stream_finish(struct stream *s)
         }
     }
     return 0;
+}
+
+uint64_t stream_scene_frames(const struct stream *s)
+{
+    uint64_t other = s->foreign + s->error_frames + s->remote_frames;
+    return s->fed > other ? s->fed - other : 0;
 }
 
 bool stream_complete(const struct stream *s, uint64_t samples)

@@ -25,7 +25,9 @@
  *     FOM 2 (error, over-range) or an error indicator: saturated, stored as missing;
  *     not available (FOM 3): bad_frames, stored as missing (the position is known);
  *     FOM 1: kept (fom_seen says so); a length other than 8: bad_frames, no position.
- *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored.
+ *   - error frames (CAN_ERR_FLAG), remote frames, and every other id: counted, ignored;
+ *     the first STREAM_FOREIGN_IDS foreign ids are also counted one by one, with their
+ *     first and last receive times (foreign_ids; the rest in foreign_other).
  * Host reads (core/readout.h; stream_set_readout()): a host that reads the device at
  * f_read != f_int. Decimated (f_read < f_int): one timeline position per read, at
  * tau0 = 1 / f_read; read j is expected to carry internal sample K(j) = floor(j r), so a
@@ -37,8 +39,13 @@
  * sample read again: counted in stale and dropped (with ND = 1 it is a duplicate). The
  * end-of-run frame counts reads; stream_expected_len() turns that into positions.
  *
- * ARI losses by receive time, when ari_period_s > 0 (the sender's period: tau0 / speed;
- * 0 for an unpaced sender, whose times say nothing): a receive-time gap dt > 1.5
+ * ARI losses by receive time, when ari_period_s > 0 (the sender's period assumed: tau0 /
+ * speed; 0 for an unpaced sender, whose times say nothing). The frames' own timing is
+ * checked against it: the median of a gyro's first STREAM_ARI_LEARN (32) receive
+ * intervals is period_seen_s; when the assumed period is not within 25 % of it (a capture
+ * analyzed with a --speed it was not sent at), the gap slots placed so far are removed
+ * and period_seen_s is used from then on (period_from_frames; the report says so), so a
+ * wrong --speed never turns every frame into a gap. A receive-time gap dt > 1.5
  * periods puts round(dt / period) - 1 missing samples before the frame (lost,
  * lost_by_time). A paced sender with absolute deadlines (gyro-sim) catches up after a
  * stall with frames back to back: each frame that follows such a gap within 0.5 period
@@ -71,6 +78,8 @@
 
 #define STREAM_MAX_GYROS   16
 #define STREAM_LATE_WINDOW 16 /* counter steps back of a late (reordered) frame */
+#define STREAM_FOREIGN_IDS 16 /* foreign ids counted one by one (stream.foreign_ids) */
+#define STREAM_ARI_LEARN   32 /* ARI receive intervals whose median is the sender's period */
 
 /** One gyro's counters and timeline. */
 struct stream_gyro {
@@ -96,8 +105,15 @@ struct stream_gyro {
     uint64_t late;                 /* ARI: late frames that took a missing slot back */
     uint64_t gaps_undone;          /* ARI: gap slots removed by stream_finish() */
     uint64_t pending;              /* ARI: missing slots of the last gap, reclaimable */
-    size_t gap_at;                 /* ARI: timeline index of that gap's first slot */
-    uint64_t gap_late;             /* ARI: late frames placed in it so far */
+    double period_s;               /* ARI: the period the gaps are judged by (0: none yet) */
+    double period_seen_s;          /* ARI: the median of the first STREAM_ARI_LEARN receive
+                                      intervals; 0 until they are in */
+    bool period_from_frames;       /* ARI: period_s is period_seen_s, as the assumed one
+                                      (ari_period_s) disagreed with it by more than 25 % */
+    double learn_dt[STREAM_ARI_LEARN];
+    unsigned nlearn;
+    size_t gap_at;     /* ARI: timeline index of that gap's first slot */
+    uint64_t gap_late; /* ARI: late frames placed in it so far */
     struct timespec first_ts, last_ts;
     int64_t count_sum; /* raw: sum of the GYRO_OUT counts of the samples accepted (clipped
                           ones included), for the ANGL_OUT check */
@@ -120,6 +136,15 @@ struct stream_gyro {
     size_t n, cap;
 };
 
+/** A foreign id seen (stream.foreign_ids). */
+struct stream_foreign {
+    uint32_t id; /* with CAN_EFF_FLAG for 29-bit */
+    bool fd;     /* seen as a CAN FD frame */
+    uint64_t frames;
+    bool has_ts;
+    struct timespec first_ts, last_ts;
+};
+
 /** The whole stream. */
 struct stream {
     size_t ngyros;
@@ -130,7 +155,11 @@ struct stream {
     bool seq_starts_at_zero; /* the sender's first counter value is 0 (gyro-sim): a first
                                 frame with counter c means c samples lost before it */
     uint64_t foreign;        /* data frames with an id that is not ours */
-    uint64_t error_frames;   /* CAN error frames */
+    struct stream_foreign foreign_ids[STREAM_FOREIGN_IDS]; /* the first ones seen, by id */
+    size_t nforeign_ids;
+    uint64_t foreign_other; /* foreign frames of ids beyond the table */
+    uint64_t fed;           /* every frame fed (stream_feed(), stream_feed_fd()) */
+    uint64_t error_frames;  /* CAN error frames */
     uint64_t remote_frames;
     uint64_t overflow;   /* samples refused because max_samples was reached */
     double int_rate_hz;  /* device internal rate, Hz; 0: reads = samples (the default) */
@@ -239,6 +268,13 @@ uint64_t stream_expected_len(const struct stream *s, uint64_t reads);
  * gyros: @samples frames received, as their positions may hold gaps still to be undone).
  */
 bool stream_complete(const struct stream *s, uint64_t samples);
+
+/**
+ * stream_scene_frames() - the frames fed that belong to the scene (its gyros' ids, valid
+ * or not, their housekeeping and the end-of-run id): every frame but the foreign, error and
+ * remote ones. A capture's timers count these, so other traffic cannot keep it alive.
+ */
+uint64_t stream_scene_frames(const struct stream *s);
 
 /**
  * stream_gyro_index() - the index of the raw gyro with this id (11-bit, or CAN_EFF_FLAG |

@@ -128,7 +128,7 @@ int frame_end_encode(uint32_t can_id, const struct frame_end *e, uint8_t out[FRA
     out[1] = e->ngyros;
     for (unsigned i = 0; i < 4; i++)
         out[2 + i] = (uint8_t)((e->samples >> (8 * i)) & 0xFFu);
-    out[6] = 0;
+    out[6] = e->stopped ? (uint8_t)FRAME_END_STOPPED : 0;
     out[7] = frame_crc(can_id, out);
     return 0;
 }
@@ -142,13 +142,14 @@ int frame_end_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct 
         return rc;
     if (!e)
         return -EINVAL;
-    if (data[0] != FRAME_END_TYPE || data[6] != 0)
+    if (data[0] != FRAME_END_TYPE || (data[6] & ~FRAME_END_STOPPED) != 0)
         return -EPROTO;
 
     for (unsigned i = 0; i < 4; i++)
         samples |= (uint32_t)data[2 + i] << (8 * i);
     e->ngyros = data[1];
     e->samples = samples;
+    e->stopped = (data[6] & FRAME_END_STOPPED) != 0;
     return 0;
 }
 

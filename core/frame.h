@@ -75,7 +75,10 @@
  *   0     0x45 ('E'), frame type "end of run"
  *   1     number of gyros in the run
  *   2-5   samples sent per gyro, uint32 LE
- *   6     0 (reserved)
+ *   6     flags: bit 0 = 1 the run was stopped before the scene's end (gyro-sim stopped by
+ *         SIGINT/SIGTERM: fewer samples sent than the scene holds), 0 complete; bits 1-7
+ *         reserved (0). Logs written before the flag existed have 0 here (read as
+ *         complete; the analyzer also compares the count with the scene's).
  *   7     CRC-8/SAE-J1850 over the CAN id as 2 bytes LE, then bytes 0-6
  */
 #ifndef GB_FRAME_H
@@ -148,7 +151,10 @@ struct frame_batch {
 struct frame_end {
     uint8_t ngyros;
     uint32_t samples; /* per gyro */
+    bool stopped;     /* byte 6 bit 0: the run was cut short (FRAME_END_STOPPED) */
 };
+
+#define FRAME_END_STOPPED 0x01u /* byte 6 of the end-of-run frame: the run was stopped */
 
 /**
  * frame_raw_encode() - write the 8 payload bytes of a raw-mirror frame, CRC included.
@@ -178,7 +184,7 @@ int frame_end_encode(uint32_t can_id, const struct frame_end *e, uint8_t out[FRA
 /**
  * frame_end_decode() - parse an end-of-run payload.
  * Return: 0; -EMSGSIZE (len != 8); -EBADMSG (CRC, or id out of range); -EPROTO (byte 0 is not
- * FRAME_END_TYPE, or reserved byte 6 is not 0); -EINVAL (NULL pointer). @e is written
+ * FRAME_END_TYPE, or a reserved bit 1-7 of byte 6 is set); -EINVAL (NULL pointer). @e is written
  * only when 0 is returned.
  */
 int frame_end_decode(uint32_t can_id, const uint8_t *data, unsigned len, struct frame_end *e);

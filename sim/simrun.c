@@ -352,6 +352,7 @@ void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC])
     struct frame_end e = {
         .ngyros = (uint8_t)r->sc->ngyros,
         .samples = r->reads > UINT32_MAX ? UINT32_MAX : (uint32_t)r->reads, /* reads */
+        .stopped = r->reads < r->sc->reads, /* stopped before the scene's end */
     };
     (void)frame_end_encode(r->sc->end_id, &e, out);
 }

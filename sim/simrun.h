@@ -105,7 +105,8 @@ uint64_t simrun_reads(const struct simrun *r);
 /**
  * simrun_end_frame() - the end-of-run payload (id sc->end_id): its count is the number of
  * reads made (frames sent per gyro), which equals the internal samples when read_rate =
- * rate.
+ * rate; its stopped flag is set when fewer reads were made than the scene holds (a run
+ * stopped by a signal).
  */
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC]);
 

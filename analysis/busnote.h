@@ -1,0 +1,48 @@
+/*
+ * busnote.h - what a frame stream's counters mean, said in words: the foreign ids seen
+ * (with counts and rates), and the notes a report must not leave out (the loss count
+ * beyond what the scene holds, the end of run not seen and how many samples short, a
+ * simulator stopped before the scene's end, the ARI period the losses were judged by,
+ * timestamps of a log going backwards or jumping). Shared by the text and JSON reports.
+ */
+#ifndef GB_BUSNOTE_H
+#define GB_BUSNOTE_H
+
+#include <jansson.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "analysis/stream.h"
+
+#define BUSNOTE_MAX     (2 * STREAM_MAX_GYROS + 4) /* notes at most */
+#define BUSNOTE_LEN     320
+#define BUSNOTE_NAMELEN 64
+
+/** The notes of one stream. */
+struct busnote {
+    size_t n;
+    char text[BUSNOTE_MAX][BUSNOTE_LEN];
+};
+
+/**
+ * busnote_collect() - the notes of @st into @bn. @names: the gyros' names (st->ngyros of
+ * them); @reads: frames the scene sends per gyro, @len: timeline positions it holds (0:
+ * unknown, no count comparisons); @extra: one more note (the log's timestamps), or NULL.
+ */
+void busnote_collect(const struct stream *st, const char *const *names, uint64_t reads,
+                     uint64_t len, const char *extra, struct busnote *bn);
+
+/**
+ * busnote_foreign_text() - the foreign ids of @st on one line to @f ("foreign ids: 0x123
+ * 1000 frames (100 /s), ..."); nothing when there are none.
+ */
+void busnote_foreign_text(FILE *f, const struct stream *st);
+
+/**
+ * busnote_foreign_json() - the foreign ids as [{"id": 291, "id_hex": "0x123", "extended":
+ * false, "fd": false, "frames": 1000, "rate_hz": 100.0 | null}, ...] (rate: frames over
+ * the time from the first to the last, null with fewer than 2 or no times). NULL: no memory.
+ */
+json_t *busnote_foreign_json(const struct stream *st);
+
+#endif
