@@ -80,6 +80,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script hardening tests/integration/test_hardening.sh
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh
+  echo "== what a log cannot say: a wrong --speed, a cut capture, bad timestamps, ASC"
+  run_script unseen tests/integration/test_unseen.sh
   run_script autofit tests/integration/test_autofit.sh
   run_script familywise tests/integration/test_familywise.sh
   run_script map tests/integration/test_map.sh
@@ -106,6 +108,8 @@ if [ "$unit_only" -eq 0 ]; then
   run_script soak env GB_SOAK_S=60 ./vcan-setup --auto vcan0 -- tests/integration/test_soak.sh
   echo "== J1939 ARI over vcan"
   run_script j1939 ./vcan-setup --auto vcan0 -- tests/integration/test_j1939.sh
+  echo "== foreign traffic only (cangen), gyro-sim stopped by SIGINT"
+  run_script unseen-bus ./vcan-setup --auto vcan0 -- tests/integration/test_unseen_bus.sh
   echo "== CAN FD batch frames over vcan"
   run_script fdbatch ./vcan-setup --auto vcan0 -- tests/integration/test_fdbatch.sh
   echo "== the DBC in python3-can and canmatrix over vcan"
