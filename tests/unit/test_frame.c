@@ -513,6 +513,25 @@ static void test_frame_end_round_trip(void **state)
     }
 }
 
+/* byte 6 bit 0: the run was stopped; an old frame (0) reads as complete */
+static void test_frame_end_stopped_flag(void **state)
+{
+    struct frame_end e = {.ngyros = 2, .samples = 1234, .stopped = true}, d;
+    uint8_t b[FRAME_DLC];
+
+    (void)state;
+    assert_int_equal(frame_end_encode(FRAME_DEFAULT_END_ID, &e, b), 0);
+    assert_int_equal(b[6], FRAME_END_STOPPED);
+    assert_int_equal(frame_end_decode(FRAME_DEFAULT_END_ID, b, FRAME_DLC, &d), 0);
+    assert_true(d.stopped);
+    assert_int_equal(d.samples, 1234);
+    e.stopped = false;
+    assert_int_equal(frame_end_encode(FRAME_DEFAULT_END_ID, &e, b), 0);
+    assert_int_equal(b[6], 0);
+    assert_int_equal(frame_end_decode(FRAME_DEFAULT_END_ID, b, FRAME_DLC, &d), 0);
+    assert_false(d.stopped);
+}
+
 static void test_frame_end_type_checked(void **state)
 {
     struct frame_end e = {.ngyros = 3, .samples = 4096};
@@ -526,7 +545,7 @@ static void test_frame_end_type_checked(void **state)
     recrc(FRAME_DEFAULT_END_ID, b);
     assert_int_equal(frame_end_decode(FRAME_DEFAULT_END_ID, b, FRAME_DLC, &e), -EPROTO);
     b[0] = FRAME_END_TYPE;
-    b[6] = 1; /* reserved */
+    b[6] = 2; /* reserved (bit 0 is the stopped flag) */
     recrc(FRAME_DEFAULT_END_ID, b);
     assert_int_equal(frame_end_decode(FRAME_DEFAULT_END_ID, b, FRAME_DLC, &e), -EPROTO);
     /* a raw-mirror frame, re-CRC'd at the end id, is not an end frame */
@@ -560,6 +579,7 @@ int main(void)
         cmocka_unit_test(test_frame_wrong_len),
         cmocka_unit_test(test_frame_bad_range_code_is_eproto),
         cmocka_unit_test(test_frame_reserved_bits_are_eproto),
+        cmocka_unit_test(test_frame_end_stopped_flag),
         cmocka_unit_test(test_frame_extended_id),
         cmocka_unit_test(test_frame_housekeeping),
         cmocka_unit_test(test_frame_batch),
