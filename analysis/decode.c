@@ -202,6 +202,7 @@ int decode_frame(const struct scene *sc, uint32_t can_id, const uint8_t *data, u
             sig(&o, "END_TYPE", data[0]);
             sig(&o, "END_NGYROS", e.ngyros);
             sig(&o, "END_SAMPLES", e.samples);
+            sig(&o, "END_STOPPED", e.stopped);
             sig(&o, "END_CRC", data[7]);
         }
     } else {
