@@ -61,7 +61,8 @@ static const char *signal_name(int sig)
 
 /* The --log into @st; *@partial set when a signal stopped the reading. Return: 0, 2, 3,
  * CAPTURE_UNREADABLE, or CAPTURE_PARTIAL (stopped: what was read is analyzed). */
-static int read_log(struct anaopts *cf, struct stream *st, const char **partial)
+static int read_log(struct anaopts *cf, struct stream *st, const char **partial, char *note,
+                    size_t notesz)
 {
     char err[512] = "";
     struct logread_stats ls;
@@ -89,6 +90,8 @@ static int read_log(struct anaopts *cf, struct stream *st, const char **partial)
                 "gyro-analyze: %s:%llu: warning: the last line is cut (a write interrupted): "
                 "left out\n",
                 cf->log, (unsigned long long)ls.lines);
+    if (logread_ts_note(cf->log, &ls, note, notesz))
+        fprintf(stderr, "gyro-analyze: warning: %s\n", note);
     if (r) {
         fprintf(stderr, "gyro-analyze: %s\n", err[0] ? err : strerror(-r));
         return r == -EINVAL ? 2 : 3;
@@ -196,6 +199,9 @@ static void report_errors(const char *source, const struct report *rep)
         const struct report_gyro *g = &rep->g[i];
         if (g->error)
             fprintf(stderr, "gyro-analyze: %s: gyro %s: %s\n", source, g->name, g->error);
+        if (g->warning)
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: %s\n", source, g->name,
+                    g->warning);
         if (g->ar && taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: --taus: %s\n", source, g->name,
                     note);
@@ -228,7 +234,8 @@ static const char *analysis_end(void)
  * Return: the exit status, at least @src_status's.
  */
 static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
-                  const struct capture_result *cr, const char *partial, int src_status)
+                  const struct capture_result *cr, const char *partial, const char *note,
+                  int src_status)
 {
     static struct analyzer_results res;
     struct report rep;
@@ -254,6 +261,9 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     rep.drops = cr ? cr->drops : -1;
     rep.controller = cr ? &cr->ctrl : NULL;
     rep.partial = cr ? cr->partial : partial;
+    rep.log_note = note;
+    if (!rep.partial && st->ended && st->end.stopped) /* the end-of-run frame says so */
+        rep.partial = "the simulator was stopped";
     if (cut) { /* the latest cut is named */
         rep.partial = cut;
         src_status = CAPTURE_PARTIAL;
@@ -324,6 +334,11 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
                                  .n = in.n,
                                  .lsb = in.lsb_dps,
                                  .tau0 = 1.0 / cf->rate_hz};
+    if (analyzer_record_check(&rec, g, err, sizeof err)) { /* absurd values: no report */
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err);
+        input_record_free(&in);
+        return 2;
+    }
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc ? sc->seed : 1;
@@ -391,6 +406,7 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
     static struct stream st;
     struct capture_result cr = {.drops = -1, .ctrl = {.state = CANIF_STATE_NA}};
     const char *partial = NULL;
+    static char note[512];
     int status;
 
     if (open_stream(cf, sc, &st)) {
@@ -405,12 +421,12 @@ static int analyze_bus(struct anaopts *cf, const struct scene *sc)
         struct capture_live_options lo = live_options(cf);
         status = capture_live(&lo, sc, &st, &stop_flag, &cr);
     } else {
-        status = read_log(cf, &st, &partial);
+        status = read_log(cf, &st, &partial, note, sizeof note);
     }
     if (status == CAPTURE_UNREADABLE)
         status = 3; /* nothing was read: nothing to analyze */
     else if (status != 2)
-        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, partial, status);
+        status = finish(cf, sc, &st, cf->iface ? &cr : NULL, partial, note, status);
 out_free_stream:
     stream_free(&st);
     return status;

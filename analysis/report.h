@@ -14,13 +14,22 @@
  *   "resources": null | {"peak_rss_kib": 10240 (getrusage ru_maxrss, the whole process),
  *                        "bytes_per_sample": 4.2 (peak RSS bytes / samples of all gyros)},
  *   "bus": {"foreign_frames": 0, "error_frames": 0, "remote_frames": 0,
- *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720},
+ *           "socket_drops": 0 | null, "end_of_run": true, "end_samples": 30720,
+ *           "end_stopped": false (the end-of-run frame's flag: the simulator was stopped),
+ *           "foreign_ids": [{"id", "id_hex", "extended", "fd", "frames", "rate_hz"}, ...]
+ *           (the first 16 ids, busnote.h), "foreign_other": 0 (frames of further ids),
+ *           "notes": ["gyro X: end of run not seen, 758 short (...)", ...] (busnote.h:
+ *           counts beyond the scene, end of run not seen, simulator stopped, the ARI
+ *           period used, log timestamps)},
  *   "gyros": [{
  *     "name": "X", "can_id": 592, "id_format": "standard" | "extended",
  *     "frames": 30720, "lost_samples": 0,
  *     "duplicates": 0, "crc_errors": 0, "bad_frames": 0, "saturated": 0,
- *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326, "mean_dps": 0.0001,
- *     "verdict": "pass", "error": null | "message",
+ *     "samples": 30720, "tau0_s": 0.00390625, "lsb_dps": 0.07326 | null (a rate record
+ *     of unknown resolution), "mean_dps": 0.0001,
+ *     "verdict": "pass", "error": null | "message" (saturation: "saturated: X of Y
+ *     samples ..."), "warning": null | "message" (an analyzed record with saturated
+ *     samples left out),
  *     "misfit": false | true, "misfit_reason": null | "chi2 beyond the replicas" |
  *               "estimate outside its own interval" | both, "; "-joined,
  *     "fit_quality": null | {"chi2", "points", "params", "dof", "chi2_dof", "p",
@@ -83,6 +92,9 @@ struct report_gyro {
     const struct stream_gyro *sg;    /* counters, or NULL for a record from a file */
     const struct analyze_result *ar; /* NULL when the analysis failed */
     const char *error;               /* why it failed, or NULL */
+    const char *warning;             /* a caveat on an analyzed record (saturated samples
+                                        left out), or NULL: text "warning:" line, JSON
+                                        "warning" (null when none) */
     double tau0, lsb;
     const struct typical *typical; /* characterization: typical values beside the
                                       estimates, or NULL */
@@ -110,6 +122,10 @@ struct report {
                             failed"), or NULL (complete) */
     long peak_rss_kib;   /* the analyzer's peak resident set (getrusage), KiB; 0: not
                             reported */
+    uint64_t scene_reads, scene_len; /* frames the scene sends per gyro, and the timeline
+                                        positions it holds (0: no scene; busnote.h) */
+    const char *log_note;            /* the log's timestamps going backwards or jumping, or
+                                        NULL */
 };
 
 /** report_overall() - the run's verdict name: "error" when failed, else verdict_name(). */

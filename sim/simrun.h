@@ -62,6 +62,12 @@ int simrun_step(struct simrun *r, uint8_t out[][FRAME_DLC], struct frame_raw *ra
  */
 int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
 
+/**
+ * simrun_saturated() - gyro @i's internal samples so far whose STATUS has the over-range
+ * bit (the device clipped them: the analyzer drops them as missing); 0 for a bad @i.
+ */
+uint64_t simrun_saturated(const struct simrun *r, size_t i);
+
 /** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 
@@ -105,7 +111,8 @@ uint64_t simrun_reads(const struct simrun *r);
 /**
  * simrun_end_frame() - the end-of-run payload (id sc->end_id): its count is the number of
  * reads made (frames sent per gyro), which equals the internal samples when read_rate =
- * rate.
+ * rate; its stopped flag is set when fewer reads were made than the scene holds (a run
+ * stopped by a signal).
  */
 void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC]);
 
