@@ -317,6 +317,8 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return 3;
     }
     cf->in.stop = &stop_flag;
+    if (g) /* a rate beyond the scene gyro's saturation is absurd for it */
+        cf->in.max_dps = (g->sat_counts + 0.5) * g->lsb_dps;
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
     fclose(f);
     if (r == -EINTR) { /* nothing is kept of a record cut short: no report */

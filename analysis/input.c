@@ -134,6 +134,8 @@ static int check_options(const FILE *f, const struct input_options *opt,
         why = "a column applies to CSV input only";
     else if (!(isfinite(opt->rate_hz) && opt->rate_hz >= 0.0))
         why = "rate_hz must be 0 (not given) or finite > 0";
+    else if (!(isfinite(opt->max_dps) && opt->max_dps >= 0.0))
+        why = "max_dps must be 0 (the default) or finite > 0";
     if (!why)
         return 0;
     input_seterr(err, errsz, "%s: %s", name, why);
@@ -153,6 +155,7 @@ static void reader_init(struct input_reader *rd, const char *name, const struct 
     rd->errsz = errsz;
     rd->max = max < SIZE_MAX / sizeof(double) ? (size_t)max : SIZE_MAX / sizeof(double);
     rd->counts_mode = opt->unit == INPUT_LSB;
+    rd->max_dps = opt->max_dps > 0.0 ? opt->max_dps : INPUT_ABSURD_DPS;
     rd->mul = 1.0;
     rd->div = 1.0;
     if (opt->unit == INPUT_LSB)
@@ -246,8 +249,7 @@ int input_put_value(struct input_reader *rd, double v, const char **why)
         *why = "overflows on conversion to deg/s";
         return -EINVAL;
     }
-    if ((fabs(y) > INPUT_ABSURD_DPS || (y != 0.0 && fabs(y) < INPUT_TINY_DPS)) &&
-        rd->absurd++ == 0) {
+    if ((fabs(y) > rd->max_dps || (y != 0.0 && fabs(y) < INPUT_TINY_DPS)) && rd->absurd++ == 0) {
         rd->absurd_at = rd->opt->format == INPUT_CSV ? rd->rec->lines : rd->rec->n;
         rd->absurd_dps = y;
     }
@@ -272,28 +274,41 @@ int input_put_missing(struct input_reader *rd)
     return 0;
 }
 
+/* What makes @y absurd for a rate, for a message. */
+static const char *absurd_why(const struct input_reader *rd, double y, char *buf, size_t size)
+{
+    if (fabs(y) > rd->max_dps && rd->max_dps < INPUT_ABSURD_DPS) {
+        snprintf(buf, size, "is beyond the scene gyro's range (|rate| <= %.6g deg/s)", rd->max_dps);
+        return buf;
+    }
+    if (fabs(y) > rd->max_dps)
+        return "is beyond any gyro's range (|rate| > 1e5 deg/s)";
+    return fpclassify(y) == FP_SUBNORMAL ? "is a subnormal number (non-zero below 1e-15 deg/s)"
+                                         : "is tiny (non-zero below 1e-15 deg/s)";
+}
+
 /* Absurd values (input.h) after the whole input: -EINVAL with the message, else 0. */
 static int check_absurd(const struct input_reader *rd)
 {
     const struct input_record *rec = rd->rec;
     unsigned long long a = (unsigned long long)rd->absurd, at = (unsigned long long)rd->absurd_at;
     unsigned long long n = (unsigned long long)(rec->n - rec->missing);
-    const char *bounds = "|rate| > 1e5 deg/s or non-zero below 1e-15 deg/s";
+    char b[96];
 
     if (!rd->absurd)
         return 0;
     if (rd->opt->format == INPUT_CSV)
-        input_seterr(
-            rd->err, rd->errsz,
-            "%s:%llu: %llu of %llu values are absurd for a rate (%s), this one %.9g deg/s: "
-            "wrong --unit or --column?",
-            rd->name, at, a, n, bounds, rd->absurd_dps);
+        input_seterr(rd->err, rd->errsz,
+                     "%s:%llu: %llu of %llu values are absurd for a rate: this one, %.9g deg/s, "
+                     "%s: wrong --unit or --column?",
+                     rd->name, at, a, n, rd->absurd_dps,
+                     absurd_why(rd, rd->absurd_dps, b, sizeof b));
     else
         input_seterr(rd->err, rd->errsz,
-                     "%s: %llu of %llu samples are absurd for a rate (%s), the first sample %llu "
-                     "(byte %llu) %.9g deg/s: wrong --format or --unit?",
-                     rd->name, a, n, bounds, at,
-                     at * (unsigned long long)sample_size(rd->opt->format), rd->absurd_dps);
+                     "%s: %llu of %llu samples are absurd for a rate: the first, sample %llu (byte "
+                     "%llu), %.9g deg/s, %s: wrong --format or --unit?",
+                     rd->name, a, n, at, at * (unsigned long long)sample_size(rd->opt->format),
+                     rd->absurd_dps, absurd_why(rd, rd->absurd_dps, b, sizeof b));
     return -EINVAL;
 }
 

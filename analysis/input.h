@@ -127,8 +127,10 @@ struct input_options {
     const char *column_name;           /* CSV: the column by its header name (column 0), or NULL */
     const char *time_column;           /* CSV: the time column, a 1-based number or a header name;
                                           "none": none; NULL: by header name (above) */
-    double rate_hz;                    /* the rate the record is said to have, 0 = not given: with a
-                                          time column, steps become gaps or contradictions */
+    double rate_hz; /* the rate the record is said to have, 0 = not given: with a time column,
+                       steps become gaps or contradictions */
+    double max_dps; /* |rate| above it is absurd (a scene gyro's saturation, deg/s); 0 =
+                       INPUT_ABSURD_DPS */
 };
 
 /**

@@ -25,6 +25,7 @@ struct input_reader {
     uint64_t absurd;    /* values absurd for a rate (input.h), the first at: */
     uint64_t absurd_at; /* its sample index (raw) or line (CSV) */
     double absurd_dps;  /* and its value, deg/s */
+    double max_dps;     /* |rate| above it is absurd (options' max_dps or the default) */
 };
 
 /** input_seterr() - a printf-style message into @err (@errsz bytes; NULL or 0: none). */

@@ -473,20 +473,22 @@ static void test_input_bad_options(void **state)
         struct input_options o;
         const char *word;
     } bad[] = {
-        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
-        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL, NULL, NULL, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL, NULL, NULL, 0.0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL, NULL, NULL, 0.0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL, NULL, NULL, 0.0}, "column"},
-        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL, NULL, NULL, 0.0}, "CSV"},
-        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "format"},
-        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL, NULL, NULL, 0.0}, "unit"},
-        {{INPUT_S16, INPUT_DEG_S, 0.0, 0, 0, NULL, "rate", NULL, 0.0}, "CSV"},
-        {{INPUT_F32, INPUT_DEG_S, 0.0, 0, 0, NULL, NULL, "t", 0.0}, "CSV"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, -1.0}, "rate_hz"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, NAN}, "rate_hz"},
+        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
+        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
+        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL, NULL, NULL, 0.0, 0.0},
+         "column"},
+        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL, NULL, NULL, 0.0, 0.0}, "CSV"},
+        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "format"},
+        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit"},
+        {{INPUT_S16, INPUT_DEG_S, 0.0, 0, 0, NULL, "rate", NULL, 0.0, 0.0}, "CSV"},
+        {{INPUT_F32, INPUT_DEG_S, 0.0, 0, 0, NULL, NULL, "t", 0.0, 0.0}, "CSV"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, -1.0, 0.0}, "rate_hz"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, NAN, 0.0}, "rate_hz"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, -1.0}, "max_dps"},
     };
     struct input_record rec;
     char err[INPUT_ERR_MAX];
@@ -945,6 +947,15 @@ static void test_input_raw_wrong_format(void **state)
     assert_int_equal(read_bytes(b, sizeof b - 4, "d.bin", &o, &rec, err, sizeof err), -EINVAL);
     assert_non_null(
         strstr(err, "the size, 28 bytes, is not a multiple of f64's 8: wrong --format?"));
+    {
+        /* a scene gyro's range instead of 1e5 deg/s */
+        struct input_options c = opts(INPUT_CSV, INPUT_DEG_S, 0.0, 1);
+        c.max_dps = 600.0;
+        assert_int_equal(read_bytes("1\n700\n", 6, "g.csv", &c, &rec, err, sizeof err), -EINVAL);
+        assert_non_null(strstr(err,
+                               "g.csv:2: 1 of 2 values are absurd for a rate: this one, 700 "
+                               "deg/s, is beyond the scene gyro's range (|rate| <= 600 deg/s)"));
+    }
     o.format = INPUT_F32; /* the right format reads */
     assert_int_equal(read_bytes(b, sizeof b, "d.bin", &o, &rec, err, sizeof err), 0);
     assert_int_equal(rec.n, 8);
