@@ -1,13 +1,17 @@
 /*
  * input.c - rate records from CSV text and little-endian binary samples (see input.h).
  *
- * One reader serves both encodings: every value goes through put_value(), which keeps
+ * One reader serves both encodings: every value goes through input_put_value(), which keeps
  * exact int16 counts while the unit is LSB and every value fits the 14-bit range, and
  * converts the whole record to deg/s rates (promote()) at the first value that does not.
- * CSV lines are read byte by byte into one fixed buffer of INPUT_LINE_MAX bytes, so a
- * hostile line costs no memory; raw samples are decoded from bytes, never by casting.
+ * CSV text is read by inputcsv.c (through inputrd.h); raw samples are decoded here from
+ * bytes, never by casting. Lost samples (CSV missing values, time gaps) go through
+ * input_put_missing(); values absurd for a rate are counted and refused at the end.
  */
 #include "analysis/input.h"
+
+#include "analysis/avar.h"
+#include "analysis/inputrd.h"
 
 #include <errno.h>
 #include <math.h>
@@ -17,7 +21,6 @@
 #include <string.h>
 
 #define FIRST_CAP    4096u  /* samples in the first allocation */
-#define QUOTE_MAX    32u    /* bytes of a bad field quoted in a message */
 #define INTEGER_MAX  0x1p53 /* |value| with unit LSB: every integer up to it is exact */
 #define LSB_DPS_MAX  1e100  /* an LSB beyond it would overflow value * lsb */
 #define RAW_BUF      8192u  /* bytes per fread, a multiple of every sample size */
@@ -26,40 +29,10 @@
 
 _Static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE 754 binary32/binary64 needed");
 
-struct reader {
-    const char *name;
-    const struct input_options *opt;
-    struct input_record *rec;
-    char *err;
-    size_t errsz;
-    size_t cap;       /* entries allocated in the active array */
-    size_t max;       /* bound on rec->n */
-    bool counts_mode; /* values still go to rec->counts */
-    double mul, div;  /* deg/s = value * mul / div */
-};
-
-struct csv {
-    char *buf;       /* INPUT_LINE_MAX + 2 bytes */
-    size_t len;      /* of the current line, line end removed */
-    char sep;        /* ';' ',' '\t', ' ' for runs of blanks, 0 not chosen yet */
-    bool seen;       /* a line other than a comment or blank line was seen */
-    unsigned column; /* 1-based */
-};
-
-/* One field after another of a line (see input.h for the separator rules). */
-struct fields {
-    char *p;
-    char sep;
-    bool done;
-};
-
 static const char *const unit_names[] = {"deg/s", "rad/s", "deg/h", "LSB"};
 static const char *const format_names[] = {"csv", "s16", "s32", "f32", "f64"};
 
-static void seterr(char *err, size_t errsz, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void seterr(char *err, size_t errsz, const char *fmt, ...)
+void input_seterr(char *err, size_t errsz, const char *fmt, ...)
 {
     va_list ap;
 
@@ -75,7 +48,7 @@ void input_options_default(struct input_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->format = INPUT_CSV;
     opt->unit = INPUT_DEG_S;
-    opt->column = 1;
+    opt->column = 0; /* the only numeric column, or ask */
 }
 
 int input_parse_unit(const char *s, enum input_unit *u)
@@ -157,15 +130,19 @@ static int check_options(const FILE *f, const struct input_options *opt,
         why = "lsb_dps must be 0 (unknown) or 0 < lsb_dps <= 1e100 deg/s";
     else if (opt->column > INPUT_COLUMN_MAX)
         why = "column beyond 32768";
-    else if (opt->format != INPUT_CSV && opt->column > 1)
+    else if (opt->format != INPUT_CSV && (opt->column > 1 || opt->column_name || opt->time_column))
         why = "a column applies to CSV input only";
+    else if (!(isfinite(opt->rate_hz) && opt->rate_hz >= 0.0))
+        why = "rate_hz must be 0 (not given) or finite > 0";
+    else if (!(isfinite(opt->max_dps) && opt->max_dps >= 0.0))
+        why = "max_dps must be 0 (the default) or finite > 0";
     if (!why)
         return 0;
-    seterr(err, errsz, "%s: %s", name, why);
+    input_seterr(err, errsz, "%s: %s", name, why);
     return -EINVAL;
 }
 
-static void reader_init(struct reader *rd, const char *name, const struct input_options *opt,
+static void reader_init(struct input_reader *rd, const char *name, const struct input_options *opt,
                         struct input_record *rec, char *err, size_t errsz)
 {
     uint64_t max = opt->max_samples ? opt->max_samples : INPUT_MAX_SAMPLES_DEFAULT;
@@ -178,6 +155,7 @@ static void reader_init(struct reader *rd, const char *name, const struct input_
     rd->errsz = errsz;
     rd->max = max < SIZE_MAX / sizeof(double) ? (size_t)max : SIZE_MAX / sizeof(double);
     rd->counts_mode = opt->unit == INPUT_LSB;
+    rd->max_dps = opt->max_dps > 0.0 ? opt->max_dps : INPUT_ABSURD_DPS;
     rd->mul = 1.0;
     rd->div = 1.0;
     if (opt->unit == INPUT_LSB)
@@ -192,7 +170,7 @@ static void reader_init(struct reader *rd, const char *name, const struct input_
 /* ---- the sample array ----------------------------------------------------------------- */
 
 /* Room for one more sample: -EFBIG at the bound, -ENOMEM. */
-static int grow(struct reader *rd)
+static int grow(struct input_reader *rd)
 {
     struct input_record *rec = rd->rec;
     size_t cap;
@@ -219,8 +197,8 @@ static int grow(struct reader *rd)
     return 0;
 }
 
-/* Counts so far into rates (value * lsb, exactly as put_value() converts a rate). */
-static int promote(struct reader *rd)
+/* Counts so far into rates (value * lsb, exactly as input_put_value() converts a rate). */
+static int promote(struct input_reader *rd)
 {
     struct input_record *rec = rd->rec;
     double *y;
@@ -232,7 +210,7 @@ static int promote(struct reader *rd)
     if (!y)
         return -ENOMEM;
     for (size_t i = 0; i < rec->n; i++)
-        y[i] = (double)rec->counts[i] * rd->mul / rd->div;
+        y[i] = rec->counts[i] == AVAR_MISSING ? NAN : (double)rec->counts[i] * rd->mul / rd->div;
     free(rec->counts);
     rec->counts = NULL;
     rec->rate = y;
@@ -243,7 +221,7 @@ static int promote(struct reader *rd)
  * One finite value in the file's unit. -EINVAL with *why (a static phrase that follows the
  * quoted value), -EFBIG, -ENOMEM.
  */
-static int put_value(struct reader *rd, double v, const char **why)
+int input_put_value(struct input_reader *rd, double v, const char **why)
 {
     double y;
     int r;
@@ -271,12 +249,71 @@ static int put_value(struct reader *rd, double v, const char **why)
         *why = "overflows on conversion to deg/s";
         return -EINVAL;
     }
+    if ((fabs(y) > rd->max_dps || (y != 0.0 && fabs(y) < INPUT_TINY_DPS)) && rd->absurd++ == 0) {
+        rd->absurd_at = rd->opt->format == INPUT_CSV ? rd->rec->lines : rd->rec->n;
+        rd->absurd_dps = y;
+    }
     rd->rec->rate[rd->rec->n++] = y;
     return 0;
 }
 
+static size_t sample_size(enum input_format fmt);
+
+/* One lost sample (a missing value, a time gap): AVAR_MISSING or NaN. -EFBIG, -ENOMEM. */
+int input_put_missing(struct input_reader *rd)
+{
+    int r = grow(rd);
+
+    if (r)
+        return r;
+    if (rd->counts_mode)
+        rd->rec->counts[rd->rec->n++] = AVAR_MISSING;
+    else
+        rd->rec->rate[rd->rec->n++] = NAN;
+    rd->rec->missing++;
+    return 0;
+}
+
+/* What makes @y absurd for a rate, for a message. */
+static const char *absurd_why(const struct input_reader *rd, double y, char *buf, size_t size)
+{
+    if (fabs(y) > rd->max_dps && rd->max_dps < INPUT_ABSURD_DPS) {
+        snprintf(buf, size, "is beyond the scene gyro's range (|rate| <= %.6g deg/s)", rd->max_dps);
+        return buf;
+    }
+    if (fabs(y) > rd->max_dps)
+        return "is beyond any gyro's range (|rate| > 1e5 deg/s)";
+    return fpclassify(y) == FP_SUBNORMAL ? "is a subnormal number (non-zero below 1e-15 deg/s)"
+                                         : "is tiny (non-zero below 1e-15 deg/s)";
+}
+
+/* Absurd values (input.h) after the whole input: -EINVAL with the message, else 0. */
+static int check_absurd(const struct input_reader *rd)
+{
+    const struct input_record *rec = rd->rec;
+    unsigned long long a = (unsigned long long)rd->absurd, at = (unsigned long long)rd->absurd_at;
+    unsigned long long n = (unsigned long long)(rec->n - rec->missing);
+    char b[96];
+
+    if (!rd->absurd)
+        return 0;
+    if (rd->opt->format == INPUT_CSV)
+        input_seterr(rd->err, rd->errsz,
+                     "%s:%llu: %llu of %llu values are absurd for a rate: this one, %.9g deg/s, "
+                     "%s: wrong --unit or --column?",
+                     rd->name, at, a, n, rd->absurd_dps,
+                     absurd_why(rd, rd->absurd_dps, b, sizeof b));
+    else
+        input_seterr(rd->err, rd->errsz,
+                     "%s: %llu of %llu samples are absurd for a rate: the first, sample %llu (byte "
+                     "%llu), %.9g deg/s, %s: wrong --format or --unit?",
+                     rd->name, a, n, at, at * (unsigned long long)sample_size(rd->opt->format),
+                     rd->absurd_dps, absurd_why(rd, rd->absurd_dps, b, sizeof b));
+    return -EINVAL;
+}
+
 /* Release the unused tail of the array (a failed shrink keeps the larger block). */
-static void shrink(struct reader *rd)
+static void shrink(struct input_reader *rd)
 {
     struct input_record *rec = rd->rec;
 
@@ -293,265 +330,14 @@ static void shrink(struct reader *rd)
     }
 }
 
-/* ---- CSV ---------------------------------------------------------------------------- */
-
-/* @s quoted for a message: printable ASCII as is, other bytes \xHH, cut after QUOTE_MAX. */
-static void quote(char *out, size_t outsz, const char *s, size_t len)
-{
-    size_t o = 0;
-
-    for (size_t i = 0; i < len && i < QUOTE_MAX && o + 5 < outsz; i++) {
-        unsigned char c = (unsigned char)s[i];
-        if (c >= 0x20 && c < 0x7f && c != '\'' && c != '\\')
-            out[o++] = (char)c;
-        else
-            o += (size_t)snprintf(out + o, outsz - o, "\\x%02x", c);
-    }
-    if (len > QUOTE_MAX && o + 4 < outsz)
-        o += (size_t)snprintf(out + o, outsz - o, "...");
-    out[o] = '\0';
-}
-
-/* 1 a line in cs->buf (NUL-terminated, CR LF or LF removed), 0 end of file, -E2BIG, -EIO. */
-static int read_line(FILE *f, struct csv *cs, uint64_t *bytes, bool *nul)
-{
-    size_t n = 0;
-    int c;
-
-    *nul = false;
-    while ((c = getc_unlocked(f)) != EOF && c != '\n') {
-        if (n > INPUT_LINE_MAX) /* room for INPUT_LINE_MAX bytes and a CR */
-            return -E2BIG;
-        *nul |= c == 0;
-        cs->buf[n++] = (char)c;
-    }
-    *bytes += n + (c == '\n');
-    if (c == EOF && ferror(f))
-        return -EIO;
-    if (c == EOF && n == 0)
-        return 0;
-    if (n > 0 && cs->buf[n - 1] == '\r')
-        n--;
-    if (n > INPUT_LINE_MAX)
-        return -E2BIG;
-    cs->buf[n] = '\0';
-    cs->len = n;
-    return 1;
-}
-
-/* The next line: 1, 0 at the end, or an error with its message. */
-static int next_line(struct reader *rd, struct csv *cs, FILE *f)
-{
-    struct input_record *rec = rd->rec;
-    unsigned long long no = (unsigned long long)rec->lines + 1;
-    bool nul;
-    int r = read_line(f, cs, &rec->bytes, &nul);
-
-    if (r == 0)
-        return 0;
-    rec->lines++;
-    if (r == -EIO) {
-        int e = errno ? errno : EIO;
-        seterr(rd->err, rd->errsz, "%s:%llu: read error: %s", rd->name, no, strerror(e));
-        return -EIO;
-    }
-    if (r == -E2BIG || nul) {
-        seterr(rd->err, rd->errsz, "%s:%llu: %s", rd->name, no,
-               nul ? "NUL byte in line" : "line longer than 65536 bytes");
-        return -EINVAL;
-    }
-    if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) /* UTF-8 byte-order mark */
-        memmove(cs->buf, cs->buf + 3, (cs->len -= 3) + 1);
-    return 1;
-}
-
-static char pick_sep(const char *line)
-{
-    if (strchr(line, ';'))
-        return ';';
-    if (strchr(line, ','))
-        return ',';
-    if (strchr(line, '\t'))
-        return '\t';
-    return ' ';
-}
-
-/* The next field into @s, @len (trimmed of blanks); false after the last one. */
-static bool next_field(struct fields *it, char **s, size_t *len)
-{
-    char set[2] = {it->sep, '\0'};
-    size_t w, lead;
-
-    if (it->done)
-        return false;
-    if (it->sep == ' ') {
-        it->p += strspn(it->p, " \t");
-        it->done = *it->p == '\0';
-        *s = it->p;
-        *len = strcspn(it->p, " \t");
-        it->p += *len;
-        return !it->done;
-    }
-    w = strcspn(it->p, set);
-    lead = strspn(it->p, " \t");
-    if (lead > w)
-        lead = w;
-    *s = it->p + lead;
-    *len = w - lead;
-    while (*len > 0 && ((*s)[*len - 1] == ' ' || (*s)[*len - 1] == '\t'))
-        (*len)--;
-    if (it->p[w] == '\0')
-        it->done = true;
-    else
-        it->p += w + 1;
-    return true;
-}
-
-/* Does the (non-blank-led) field begin with something strtod reads? */
-static bool starts_number(const char *s, size_t len)
-{
-    char *end;
-
-    if (len == 0)
-        return false;
-    (void)strtod(s, &end);
-    return end > s;
-}
-
-static bool is_header(char *line, char sep, unsigned column)
-{
-    struct fields it = {line, sep, false};
-    bool text = false, col_num = false;
-    unsigned i = 0;
-    char *s;
-    size_t len;
-
-    while (next_field(&it, &s, &len)) {
-        bool num = starts_number(s, len);
-        text |= !num;
-        if (++i == column)
-            col_num = num;
-    }
-    return text && !col_num;
-}
-
-/* A whole field as a finite decimal number. -EINVAL with *why. */
-static int parse_number(const char *s, bool integer, double *v, const char **why)
-{
-    char *end;
-
-    errno = 0;
-    *v = strtod(s, &end);
-    if (end == s || *end != '\0')
-        *why = "is not a number";
-    else if (!isfinite(*v))
-        *why = errno == ERANGE ? "is out of range" : "is not a finite number";
-    else if (strpbrk(s, "xX"))
-        *why = "is not a decimal number";
-    else if (errno == ERANGE && integer) /* underflow: a tiny fraction, not 0 */
-        *why = "is not an integer (unit LSB)";
-    else
-        return 0;
-    return -EINVAL;
-}
-
-static int csv_fail(struct reader *rd, const struct csv *cs, int r, const char *s, size_t len,
-                    const char *why)
-{
-    unsigned long long no = (unsigned long long)rd->rec->lines;
-    char q[QUOTE_MAX * 4 + 8];
-
-    if (r == -EFBIG) {
-        seterr(rd->err, rd->errsz, "%s:%llu: more than %zu samples", rd->name, no, rd->max);
-    } else if (r == -ENOMEM) {
-        seterr(rd->err, rd->errsz, "%s:%llu: out of memory after %zu samples", rd->name, no,
-               rd->rec->n);
-    } else {
-        quote(q, sizeof q, s, len);
-        seterr(rd->err, rd->errsz, "%s:%llu: column %u: '%s' %s", rd->name, no, cs->column, q, why);
-    }
-    return r;
-}
-
-/* The chosen column of a data line into the record. */
-static int csv_value(struct reader *rd, const struct csv *cs, char *line)
-{
-    struct fields it = {line, cs->sep, false};
-    unsigned i = 0;
-    char *s = NULL;
-    size_t len = 0;
-    const char *why = "";
-    double v;
-    int r;
-
-    while (i < cs->column && next_field(&it, &s, &len))
-        i++;
-    if (i < cs->column) {
-        seterr(rd->err, rd->errsz, "%s:%llu: column %u missing (the line has %u field%s)", rd->name,
-               (unsigned long long)rd->rec->lines, cs->column, i, i == 1 ? "" : "s");
-        return -EINVAL;
-    }
-    if (len == 0) {
-        seterr(rd->err, rd->errsz, "%s:%llu: column %u is empty", rd->name,
-               (unsigned long long)rd->rec->lines, cs->column);
-        return -EINVAL;
-    }
-    s[len] = '\0';
-    r = parse_number(s, rd->opt->unit == INPUT_LSB, &v, &why);
-    if (r == 0)
-        r = put_value(rd, v, &why);
-    return r ? csv_fail(rd, cs, r, s, len, why) : 0;
-}
-
-static int csv_line(struct reader *rd, struct csv *cs)
-{
-    char *p = cs->buf + strspn(cs->buf, " \t");
-
-    if (*p == '\0' || *p == '#') {
-        rd->rec->skipped++;
-        return 0;
-    }
-    if (!cs->seen) {
-        cs->seen = true;
-        if (is_header(p, pick_sep(p), cs->column)) {
-            rd->rec->skipped++;
-            rd->rec->header_line = rd->rec->lines;
-            return 0;
-        }
-    }
-    if (!cs->sep) /* fixed by the first data line */
-        cs->sep = pick_sep(p);
-    return csv_value(rd, cs, p);
-}
-
 /* 0, or -EINTR with its message once the options' stop flag is set (a signal). */
-static int stopped(const struct reader *rd)
+int input_stopped(const struct input_reader *rd)
 {
     if (!rd->opt->stop || !*rd->opt->stop)
         return 0;
-    seterr(rd->err, rd->errsz, "%s: byte %llu: reading stopped by a signal", rd->name,
-           (unsigned long long)rd->rec->bytes);
+    input_seterr(rd->err, rd->errsz, "%s: byte %llu: reading stopped by a signal", rd->name,
+                 (unsigned long long)rd->rec->bytes);
     return -EINTR;
-}
-
-static int read_csv(struct reader *rd, FILE *f)
-{
-    struct csv cs = {.column = rd->opt->column ? rd->opt->column : 1};
-    int r;
-
-    cs.buf = malloc(INPUT_LINE_MAX + 2);
-    if (!cs.buf) {
-        seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
-        return -ENOMEM;
-    }
-    flockfile(f);
-    while ((r = next_line(rd, &cs, f)) > 0) {
-        if ((r = stopped(rd)) != 0 || (r = csv_line(rd, &cs)) != 0)
-            break;
-    }
-    funlockfile(f);
-    free(cs.buf);
-    return r;
 }
 
 /* ---- raw ---------------------------------------------------------------------------- */
@@ -587,44 +373,50 @@ static double decode(enum input_format fmt, const unsigned char *p)
     }
 }
 
-static int raw_sample(struct reader *rd, const unsigned char *p, uint64_t index)
+static int raw_sample(struct input_reader *rd, const unsigned char *p, uint64_t index)
 {
     enum input_format fmt = rd->opt->format;
     unsigned long long i = (unsigned long long)index;
     unsigned long long byte = i * sample_size(fmt);
     const char *why = "is not a finite number";
     double v = decode(fmt, p);
-    int r = isfinite(v) ? put_value(rd, v, &why) : -EINVAL;
+    int r = isfinite(v) ? input_put_value(rd, v, &why) : -EINVAL;
 
     if (r == -EINVAL)
-        seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): %.*g %s", rd->name, i, byte,
-               fmt == INPUT_F32 ? 9 : 17, v, why);
+        input_seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): %.*g %s%s", rd->name, i,
+                     byte, fmt == INPUT_F32 ? 9 : 17, v, why,
+                     fmt == INPUT_F32 || fmt == INPUT_F64 ? ": wrong --format?" : "");
     else if (r == -EFBIG)
-        seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): more than %zu samples", rd->name,
-               i, byte, rd->max);
+        input_seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): more than %zu samples",
+                     rd->name, i, byte, rd->max);
     else if (r == -ENOMEM)
-        seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): out of memory", rd->name, i, byte);
+        input_seterr(rd->err, rd->errsz, "%s: sample %llu (byte %llu): out of memory", rd->name, i,
+                     byte);
     return r;
 }
 
-static int raw_tail(struct reader *rd, FILE *f, size_t have)
+static int raw_tail(struct input_reader *rd, FILE *f, size_t have)
 {
     size_t size = sample_size(rd->opt->format);
 
     if (ferror(f)) {
         int e = errno ? errno : EIO;
-        seterr(rd->err, rd->errsz, "%s: byte %llu: read error: %s", rd->name,
-               (unsigned long long)rd->rec->bytes, strerror(e));
+        input_seterr(rd->err, rd->errsz, "%s: byte %llu: read error: %s", rd->name,
+                     (unsigned long long)rd->rec->bytes, strerror(e));
         return -EIO;
     }
     if (have == 0)
         return 0;
-    seterr(rd->err, rd->errsz, "%s: byte %llu: trailing partial sample (%zu of %zu bytes)",
-           rd->name, (unsigned long long)(rd->rec->bytes - have), have, size);
+    input_seterr(
+        rd->err, rd->errsz,
+        "%s: byte %llu: trailing partial sample (%zu of %zu bytes): the size, %llu bytes, is "
+        "not a multiple of %s's %zu: wrong --format?",
+        rd->name, (unsigned long long)(rd->rec->bytes - have), have, size,
+        (unsigned long long)rd->rec->bytes, input_format_name(rd->opt->format), size);
     return -EINVAL;
 }
 
-static int read_raw(struct reader *rd, FILE *f)
+static int read_raw(struct input_reader *rd, FILE *f)
 {
     unsigned char buf[RAW_BUF];
     size_t size = sample_size(rd->opt->format), have = 0, got;
@@ -641,7 +433,7 @@ static int read_raw(struct reader *rd, FILE *f)
         for (off = 0; off < whole && r == 0; off += size)
             r = raw_sample(rd, buf + off, index++);
         if (!r)
-            r = stopped(rd);
+            r = input_stopped(rd);
         if (r)
             return r;
         memmove(buf, buf + whole, have - whole);
@@ -655,7 +447,7 @@ static int read_raw(struct reader *rd, FILE *f)
 int input_read(FILE *f, const char *name, const struct input_options *opt, struct input_record *rec,
                char *err, size_t errsz)
 {
-    struct reader rd;
+    struct input_reader rd;
     int r;
 
     if (err && errsz)
@@ -668,13 +460,15 @@ int input_read(FILE *f, const char *name, const struct input_options *opt, struc
     if (r)
         return r;
     reader_init(&rd, name, opt, rec, err, errsz);
-    r = opt->format == INPUT_CSV ? read_csv(&rd, f) : read_raw(&rd, f);
+    r = opt->format == INPUT_CSV ? inputcsv_read(&rd, f) : read_raw(&rd, f);
+    if (r == 0 && rec->n > 0)
+        r = check_absurd(&rd);
     if (r == 0 && rec->n == 0) {
         if (opt->format == INPUT_CSV)
-            seterr(err, errsz, "%s: no samples (%llu lines, %llu skipped)", name,
-                   (unsigned long long)rec->lines, (unsigned long long)rec->skipped);
+            input_seterr(err, errsz, "%s: no samples (%llu lines, %llu skipped)", name,
+                         (unsigned long long)rec->lines, (unsigned long long)rec->skipped);
         else
-            seterr(err, errsz, "%s: no samples (empty file)", name);
+            input_seterr(err, errsz, "%s: no samples (empty file)", name);
         r = -ENODATA;
     }
     if (r) {
