@@ -114,7 +114,7 @@ static void test_decode_end_foreign_invalid(void **state)
     parse(SCENE, &sc);
     assert_int_equal(frame_end_encode(0x24F, &e, b), 0);
     assert_int_equal(decode_frame(&sc, 0x24F, b, 8, buf, sizeof buf), 1);
-    assert_string_equal(buf, "24F end END_TYPE=69 END_NGYROS=3 END_SAMPLES=1000 END_CRC=3");
+    assert_string_equal(buf, "24F end END_TYPE=69 END_NGYROS=3 END_SAMPLES=1000 END_STOPPED=0 END_CRC=3");
     /* not the scene's: 0x251 (no gyro), 0x250 as a 29-bit id, 0x1F000260 (E has no hk) */
     assert_int_equal(decode_frame(&sc, 0x251, b, 8, buf, sizeof buf), 0);
     assert_int_equal(decode_frame(&sc, FRAME_ID_EXT | 0x250u, b, 8, buf, sizeof buf), 0);

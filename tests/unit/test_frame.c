@@ -226,7 +226,7 @@ static void test_frame_every_bit_flip_detected(void **state)
 static void test_frame_id_is_in_crc(void **state)
 {
     struct frame_raw f;
-    struct frame_end e;
+    struct frame_end e = {.ngyros = 0};
     uint8_t b[FRAME_DLC];
 
     (void)state;
