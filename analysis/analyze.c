@@ -76,6 +76,24 @@ static double record_mean(const struct analyze_record *r, uint64_t *used)
     return r->counts ? (double)sum / (double)*used * r->lsb : (double)(fsum / (long double)*used);
 }
 
+/* Every sample present has the same value (a constant record, analyze.h). */
+static bool record_constant(const struct analyze_record *r)
+{
+    bool seen = false;
+    double first = 0.0;
+    for (size_t i = 0; i < r->n; i++) {
+        bool lost = r->counts ? r->counts[i] == AVAR_MISSING : isnan(r->rate[i]);
+        double v = r->counts ? (double)r->counts[i] : r->rate[i];
+        if (lost)
+            continue;
+        if (seen && v != first)
+            return false;
+        first = v;
+        seen = true;
+    }
+    return true;
+}
+
 /* Pinned down by its own interval: lo > 0 and hi / lo within the ratio. */
 static bool narrow(const struct analyze_term *t)
 {
@@ -606,6 +624,8 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
         return -EINVAL;
     res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
     err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
+    if (err == -ERANGE && !record_constant(r))
+        return -ENODATA; /* a periodic part cancelled at every tau, not a constant record */
     if (err == -ERANGE && constant_bound(r, opt, injected, res))
         return 0;
     if (err)

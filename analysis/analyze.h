@@ -264,7 +264,10 @@ int analyze_record(const struct analyze_record *rec, const struct analyze_option
  * @injected: TERM_COUNT injected coefficients (terms.h units) for the terms of opt->mask,
  * or NULL (no verdicts).
  * Return: 0; -EINVAL bad options; -EDOM too few samples or points for the terms;
- * -ERANGE the record is constant (no noise above one LSB); -ENOMEM.
+ * -ERANGE the record is constant (no noise above one LSB); -ENODATA the record varies but
+ * the Allan variance (or a fitted term's basis, V) is 0 at every fitted tau: a periodic
+ * part whose period divides every cluster size used (V at 12.5 Hz at 100 Hz with SENS_AVG
+ * M = 2, whose fitted m >= 16 are all multiples of 8 samples); -ENOMEM.
  */
 int analyze_gyro(const int16_t *c, size_t n, double lsb, double tau0,
                  const struct analyze_options *opt, const double *injected,

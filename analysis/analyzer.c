@@ -23,6 +23,9 @@ static const char *analyze_error(int err)
         return "too few samples or tau points for the scene's terms";
     case -ERANGE:
         return "the record is constant: no noise above one LSB (below resolution)";
+    case -ENODATA:
+        return "the Allan variance (or V's) is 0 at every fitted tau although the record varies: "
+               "a periodic part (V) whose period divides every cluster size; try --taus all";
     case -ENOMEM:
         return "out of memory";
     case -EINTR:

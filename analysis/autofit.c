@@ -46,19 +46,17 @@ static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef,
     return bootstrap_curve(&cx->boot, coef, rep, cx->rp);
 }
 
-/* The Monte Carlo test of term @t in @mask (fit @full): 1 keep, 0 drop, < 0 error. */
-static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_result *full, int t,
-                     double *p)
+/* The Monte Carlo test of dropping the terms @drop from @mask (fit @full): the replicas
+ * simulate @null (coefficients on mask - drop); @obs the record's dchi2. 1 keep, 0 drop, < 0 error.
+ */
+static int keep_set(struct autofit_ctx *cx, unsigned mask, unsigned drop, const double *null,
+                    unsigned salt, double obs, double *p)
 {
-    unsigned sub = mask & ~TERM_BIT(t);
-    struct fit_result r0, a, b;
-    int err = fit_mask(cx, cx->s->pts, cx->s->n, sub, &r0);
-    if (err)
-        return err == -EDOM ? 1 : err; /* no smaller model to test against: kept */
-    double obs = r0.chi2 - full->chi2;
+    unsigned sub = mask & ~drop;
+    struct fit_result a, b;
     unsigned allowed = (unsigned)floor(AUTOFIT_ALPHA * (AUTOFIT_REPS + 1) + 1e-9) - 1u, hits = 0;
     for (unsigned rep = 0; rep < AUTOFIT_REPS && hits <= allowed; rep++) {
-        err = null_curve(cx, sub, r0.coef, (unsigned)t, rep);
+        int err = null_curve(cx, sub, null, salt, rep);
         if (err == -ENOMEM || err == -EINTR)
             return err;
         bool ok = !err && !fit_mask(cx, cx->rp, cx->boot.nm, sub, &a) &&
@@ -67,6 +65,48 @@ static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_res
     }
     *p = (1.0 + hits) / (AUTOFIT_REPS + 1.0);
     return hits <= allowed;
+}
+
+/* The Monte Carlo test of term @t in @mask (fit @full) against the fit without it. */
+static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_result *full, int t,
+                     double *p)
+{
+    struct fit_result r0;
+    int err = fit_mask(cx, cx->s->pts, cx->s->n, mask & ~TERM_BIT(t), &r0);
+    if (err)
+        return err == -EDOM ? 1 : err; /* no smaller model to test against: kept */
+    return keep_set(cx, mask, TERM_BIT(t), r0.coef, (unsigned)t, r0.chi2 - full->chi2, p);
+}
+
+/* The input of the fit @f moves less than half an LSB per sample (autofit.h, "The
+ * staircase"): white beyond the rounding, K and R per sample, B and Q left out. */
+static bool staircase(const struct autofit_ctx *cx, const struct fit_result *f)
+{
+    const struct bootstrap_setup *b = &cx->s->boot;
+    double t0 = cx->s->tau0, q2 = (b->lsb * b->lsb + b->device_lsb * b->device_lsb) * t0 / 12.0;
+    if (!b->pattern || !(b->lsb > 0.0))
+        return false;
+    double w2 = f->coef[TERM_N] * f->coef[TERM_N] - q2;
+    double v = (w2 > 0.0 ? w2 / t0 : 0.0) + f->coef[TERM_K] * f->coef[TERM_K] * t0 +
+               f->coef[TERM_R] * f->coef[TERM_R] * t0 * t0;
+    return v < 0.25 * b->lsb * b->lsb;
+}
+
+/* The joint test of the staircase's nuisances B and Q in @mask (fit @fit): against replicas
+ * of the same fit with them set to 0 (the device's rounding makes the staircase). 1 keep
+ * (test them one by one), 0 drop them all, < 0 error. */
+static int keep_staircase(struct autofit_ctx *cx, unsigned mask, const struct fit_result *fit,
+                          unsigned *drop)
+{
+    struct fit_result r0;
+    double p;
+    *drop = mask & (TERM_BIT(TERM_B) | TERM_BIT(TERM_Q)) & ~cx->s->forced;
+    if (!*drop || *drop == mask || !staircase(cx, fit))
+        return 1;
+    int err = fit_mask(cx, cx->s->pts, cx->s->n, mask & ~*drop, &r0);
+    if (err)
+        return err == -EDOM ? 1 : err;
+    return keep_set(cx, mask, *drop, fit->coef, TERM_COUNT + 2u, r0.chi2 - fit->chi2, &p);
 }
 
 /* One pass over the tested terms of @mask, weakest first: the first dropped, or -1. */
@@ -141,13 +181,23 @@ int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
     if (!s || !out || !s->pts || s->base.mask == 0 || !(s->pre_alpha > 0.0 && s->pre_alpha < 1.0))
         return -EINVAL;
     struct autofit_ctx cx = {s, s->base, s->boot, malloc(s->boot.nm * sizeof *cx.rp)};
-    unsigned mask;
+    unsigned mask = 0;
     int err = cx.rp ? select_terms(s->pts, s->n, s->tau0, &s->base, s->pre_alpha, &mask, &out->fit)
                     : -ENOMEM;
     cx.boot.method = BOOTSTRAP_NNLS;
     if (!err && (mask | s->forced) != mask) {
         mask |= s->forced;
         err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
+    }
+    if (!err) { /* the staircase's nuisances first, together (autofit.h) */
+        unsigned stair;
+        int rc = keep_staircase(&cx, mask, &out->fit, &stair);
+        if (rc < 0)
+            err = rc;
+        else if (rc == 0) {
+            mask &= ~stair;
+            err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
+        }
     }
     while (!err) {
         int t = weakest_dropped(&cx, mask, &out->fit, out);

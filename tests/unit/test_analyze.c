@@ -425,6 +425,35 @@ static void test_analyze_auto_constant_record_bounds_n(void **state)
     free(c);
 }
 
+/* A vibration whose period (8 samples: 12.5 Hz at 100 Hz) divides every cluster size the
+ * SENS_AVG M = 2 fit uses (m >= 16, octaves): its AVAR is 0 at every fitted tau although the
+ * record varies. -ENODATA (said as such), not -ERANGE ("the record is constant"), for the
+ * scene fit of V and of N + V, and under --fit auto; the octave grid without the filter
+ * (m = 1, 2, 4 see it) fits. */
+static void test_analyze_vib_cancelled_not_constant(void **state)
+{
+    (void)state;
+    const size_t n = 12000;
+    int16_t *c = malloc(n * sizeof *c);
+    assert_non_null(c);
+    for (size_t i = 0; i < n; i++)
+        c[i] = (int16_t)lround(6.8 * sin(2.0 * M_PI * (double)i / 8.0));
+    const double coef[TERM_COUNT] = {[TERM_N] = N_WHITE, [TERM_V] = 0.5};
+    struct analyze_options o = options(BIT(V), 20, 3);
+    o.shape.vib_hz = 12.5;
+    o.filter_m = 2;
+    assert_int_equal(analyze_gyro(c, n, LSB, 0.01, &o, coef, &res), -ENODATA);
+    o.mask = BIT(N) | BIT(V);
+    assert_int_equal(analyze_gyro(c, n, LSB, 0.01, &o, coef, &res), -ENODATA);
+    o.fit = ANALYZE_FIT_AUTO;
+    assert_int_equal(analyze_gyro(c, n, LSB, 0.01, &o, NULL, &res), -ENODATA);
+    o.fit = ANALYZE_FIT_SCENE;
+    o.mask = BIT(V);
+    o.filter_m = 0;
+    assert_int_equal(analyze_gyro(c, n, LSB, 0.01, &o, coef, &res), 0);
+    free(c);
+}
+
 /* --fit auto on white noise: N kept (forced: the device floor), the four others dropped,
  * each with a finite positive upper bound. */
 static void test_analyze_auto_white_drops_with_bounds(void **state)
@@ -462,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_analyze_coverage_quick),
         cmocka_unit_test(test_analyze_auto_constant_record_bounds_n),
         cmocka_unit_test(test_analyze_auto_white_drops_with_bounds),
+        cmocka_unit_test(test_analyze_vib_cancelled_not_constant),
     };
     return cmocka_run_group_tests_name("analyze", tests, NULL, NULL);
 }
