@@ -282,6 +282,7 @@ static int auto_fit(const struct analyze_options *opt, const struct analyze_reco
         return err;
     fo->mask = ao.mask;
     res->fit = ao.fit;
+    res->floor_mask |= ao.floor; /* the staircase's B_q (autofit.h) */
     res->dropped_mask = ao.dropped & ~res->floor_mask;
     memcpy(res->drop_bound, ao.bound, sizeof res->drop_bound);
     return fo->mask ? 0 : -EDOM;

@@ -19,6 +19,7 @@ struct autofit_ctx {
     struct fit_options opt;
     struct bootstrap_setup boot;
     struct avar_point *rp; /* a replica's curve, boot.nm points */
+    unsigned floor;        /* B_q after a staircase drop: fitted, simulated as 0, untested */
 };
 
 static int fit_mask(struct autofit_ctx *cx, const struct avar_point *pts, size_t n, unsigned mask,
@@ -30,8 +31,8 @@ static int fit_mask(struct autofit_ctx *cx, const struct avar_point *pts, size_t
 
 /* Replica @rep of the model @coef on @mask into cx->rp (seeded per test by @salt);
  * -EINTR once boot.stop is set (a signal: the caller stops, it does not count a miss). */
-static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef, unsigned salt,
-                      unsigned rep)
+static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef, unsigned stair,
+                      unsigned salt, unsigned rep)
 {
     if (cx->s->boot.stop && *cx->s->boot.stop)
         return -EINTR;
@@ -41,7 +42,7 @@ static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef,
      * simulated, so that a sub-LSB input keeps its staircase (analyze.h); N alone stays
      * a regular term (the exact rounded-Gaussian replica, bootstrap.h) */
     unsigned fl = mask != TERM_BIT(TERM_N) ? cx->s->forced & TERM_BIT(TERM_N) : 0u;
-    cx->boot.floor_mask = (cx->s->boot.floor_mask | fl) & mask;
+    cx->boot.floor_mask = (cx->s->boot.floor_mask | stair | fl) & mask;
     cx->boot.seed = cx->s->boot.seed ^ (0xA5A5F17Eull * (salt + 1u));
     return bootstrap_curve(&cx->boot, coef, rep, cx->rp);
 }
@@ -53,10 +54,13 @@ static int keep_set(struct autofit_ctx *cx, unsigned mask, unsigned drop, const 
                     unsigned salt, double obs, double *p)
 {
     unsigned sub = mask & ~drop;
+    /* B_q is the staircase's only beside the inputs that make it (K, R): a null without
+     * one of them (K's or R's own test) simulates B as the flicker it then describes */
+    unsigned stair = drop & (TERM_BIT(TERM_K) | TERM_BIT(TERM_R)) ? 0u : cx->floor;
     struct fit_result a, b;
     unsigned allowed = (unsigned)floor(AUTOFIT_ALPHA * (AUTOFIT_REPS + 1) + 1e-9) - 1u, hits = 0;
     for (unsigned rep = 0; rep < AUTOFIT_REPS && hits <= allowed; rep++) {
-        int err = null_curve(cx, sub, null, salt, rep);
+        int err = null_curve(cx, sub, null, stair, salt, rep);
         if (err == -ENOMEM || err == -EINTR)
             return err;
         bool ok = !err && !fit_mask(cx, cx->rp, cx->boot.nm, sub, &a) &&
@@ -117,7 +121,8 @@ static int weakest_dropped(struct autofit_ctx *cx, unsigned mask, const struct f
     int order[TERM_COUNT], k = 0;
     for (int t = 0; t < TERM_COUNT; t++) {
         struct fit_result r;
-        if (!(mask & TERM_BIT(t)) || (cx->s->forced & TERM_BIT(t)) || mask == TERM_BIT(t))
+        if (!(mask & TERM_BIT(t)) || ((cx->s->forced | cx->floor) & TERM_BIT(t)) ||
+            mask == TERM_BIT(t))
             continue;
         d[t] = fit_mask(cx, cx->s->pts, cx->s->n, mask & ~TERM_BIT(t), &r) ? INFINITY
                                                                            : r.chi2 - fit->chi2;
@@ -149,7 +154,7 @@ static int drop_bounds(struct autofit_ctx *cx, struct autofit_out *out)
             !fit_mask(cx, cx->s->pts, cx->s->n, out->mask | TERM_BIT(t), &r))
             obs[t] = r.coef[t];
     for (unsigned rep = 0; rep < AUTOFIT_REPS; rep++) {
-        int err = null_curve(cx, out->mask, out->fit.coef, TERM_COUNT + 1u, rep);
+        int err = null_curve(cx, out->mask, out->fit.coef, cx->floor, TERM_COUNT + 1u, rep);
         if (err == -ENOMEM || err == -EINTR) {
             free(c2);
             return err;
@@ -180,7 +185,7 @@ int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
         memset(out, 0, sizeof *out);
     if (!s || !out || !s->pts || s->base.mask == 0 || !(s->pre_alpha > 0.0 && s->pre_alpha < 1.0))
         return -EINVAL;
-    struct autofit_ctx cx = {s, s->base, s->boot, malloc(s->boot.nm * sizeof *cx.rp)};
+    struct autofit_ctx cx = {s, s->base, s->boot, malloc(s->boot.nm * sizeof *cx.rp), 0u};
     unsigned mask = 0;
     int err = cx.rp ? select_terms(s->pts, s->n, s->tau0, &s->base, s->pre_alpha, &mask, &out->fit)
                     : -ENOMEM;
@@ -189,13 +194,16 @@ int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
         mask |= s->forced;
         err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
     }
+    unsigned stair_n = 0;
     if (!err) { /* the staircase's nuisances first, together (autofit.h) */
         unsigned stair;
         int rc = keep_staircase(&cx, mask, &out->fit, &stair);
         if (rc < 0)
             err = rc;
-        else if (rc == 0) {
-            mask &= ~stair;
+        else if (rc == 0) { /* B stays as the floor's B_q, as in a scene fit (analyze.h) */
+            cx.floor = stair & TERM_BIT(TERM_B);
+            stair_n = s->forced & TERM_BIT(TERM_N);
+            mask &= ~(stair & ~cx.floor);
             err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
         }
     }
@@ -210,6 +218,7 @@ int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
         err = fit_mask(&cx, s->pts, s->n, mask, &out->fit);
     }
     out->mask = mask;
+    out->floor = cx.floor | stair_n;
     out->dropped = s->base.mask & ~mask;
     if (!err && out->dropped)
         err = drop_bounds(&cx, out);

@@ -66,7 +66,10 @@ struct autofit_setup {
 
 /** What it gives. */
 struct autofit_out {
-    unsigned mask;             /* the selected terms, forced ones included */
+    unsigned mask;             /* the selected terms, forced ones and floor included */
+    unsigned floor;            /* of mask: after a staircase drop (above) the floor's terms:
+                                  B as B_q (fitted, simulated as 0), the forced N as N_q
+                                  (its white beyond the rounding only); not selected */
     struct fit_result fit;     /* their NNLS fit */
     unsigned dropped;          /* candidates not selected */
     double bound[TERM_COUNT];  /* dropped terms: the upper bound (terms.h units), else 0 */
