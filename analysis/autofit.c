@@ -83,13 +83,14 @@ static int keep_term(struct autofit_ctx *cx, unsigned mask, const struct fit_res
 }
 
 /* The input of the fit @f moves less than half an LSB per sample (autofit.h, "The
- * staircase"): white beyond the rounding, K and R per sample, B and Q left out. */
+ * staircase"): white beyond the rounding, K and R per sample, B and Q left out; K or R
+ * fitted (the input that makes the staircase). */
 static bool staircase(const struct autofit_ctx *cx, const struct fit_result *f)
 {
     const struct bootstrap_setup *b = &cx->s->boot;
     double t0 = cx->s->tau0, q2 = (b->lsb * b->lsb + b->device_lsb * b->device_lsb) * t0 / 12.0;
-    if (!b->pattern || !(b->lsb > 0.0))
-        return false;
+    if (!b->pattern || !(b->lsb > 0.0) || !(f->coef[TERM_K] > 0.0 || f->coef[TERM_R] > 0.0))
+        return false; /* no moving input: white below an LSB is rounded exactly (bootstrap.h) */
     double w2 = f->coef[TERM_N] * f->coef[TERM_N] - q2;
     double v = (w2 > 0.0 ? w2 / t0 : 0.0) + f->coef[TERM_K] * f->coef[TERM_K] * t0 +
                f->coef[TERM_R] * f->coef[TERM_R] * t0 * t0;

@@ -29,7 +29,27 @@
  * The device floor: a record with a resolution always contains white noise (the
  * rounding, lsb^2 tau0 / 12): N is forced into the model (autofit_setup.forced), never
  * tested nor dropped; without N among the candidates it is the floor's nuisance N_q (and
- * B_q without B) as in a scene fit (analyze.h).
+ * B_q without B) as in a scene fit (analyze.h). In every null replica the forced N is
+ * simulated as the white noise beyond the rounding only (bootstrap.h, floor_mask).
+ *
+ * The staircase. An input that moves less than an LSB per sample (K or R fitted, and
+ * (N^2 - lsb^2 tau0 / 12)+ / tau0 + K^2 tau0 + R^2 tau0^2 < (lsb / 2)^2: K = 0.1 at 256 Hz,
+ * +-320 deg/s moves 0.085 LSB) is rounded to a staircase whose excess B and Q absorb
+ * (analyze.h, "The device floor"). Measured cause of their false keeps there (K alone,
+ * 2 min, by instrumenting keep_term): not the forced N (its fitted value, 0.0008, is below
+ * the rounding's own 0.0013, so the replicas carry no white noise at all), but the null
+ * fit: without B, K absorbs the staircase's excess (0.145-0.150 for 0.1), and replicas of
+ * K = 0.15 move 0.127 LSB per sample, a weaker staircase (their dchi2 of B 330-540 against
+ * the record's 550-660); without Q, the fitted B (0.0165) is simulated as real flicker,
+ * which dithers the staircase away (every replica's dchi2 of Q 0 against the record's
+ * 5). So in that regime B and Q are first tested together, against replicas of the full
+ * fit with both set to 0 (K, R as fitted, N beyond the rounding: the device makes the
+ * staircase, as in a scene fit's floor). When no replica reaches the record's
+ * dchi2(B, Q), each is then tested alone as above; otherwise both are dropped, B stays
+ * in the model as the floor's B_q and the forced N becomes N_q (autofit_out.floor:
+ * fitted, simulated as the floor, reported as the device floor, not selected), so that K
+ * is not inflated by the excess. In the tests that follow, B_q is simulated as 0 except
+ * in the null of K or R (without them B describes real flicker: simulated as fitted).
  *
  * Bound of a dropped candidate d: with S the final set, c_obs = d's coefficient in the fit
  * of S + {d} to the record (0 when NNLS sets it to 0), and c*_d the same coefficient in

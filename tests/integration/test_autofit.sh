@@ -8,6 +8,11 @@
 # K, B in 5-17 % of long N and N + B records: check_select). (b) Every dropped candidate
 # has an upper bound "T < bound" in text and JSON. (c) A sub-LSB white record (N = 0.001
 # deg/sqrt(s): constant counts) is characterized, exit 0, N in [0, bound], not exit 3.
+# (d) K alone (0.1 deg/s/sqrt(s): 0.085 LSB per sample, the rounding staircase; autofit.h),
+# 8 seeds, absent N, B, R, Q: 32 trials; more than 6 kept fails (Bin(32, 0.05): P 0.0009;
+# before the staircase test B was kept in 93 %, Q in 63 %, the forced N in 100 % of
+# records), and K's interval covers 0.1 in at least 6 of 8 (Bin(8, 0.95): P 0.006; before:
+# K 0.145-0.150, intervals [0.135, 0.143]).
 set -u
 cd "$(dirname "$0")/../.." || exit 2
 . tests/integration/lib.sh
@@ -24,6 +29,7 @@ scene nk "N = 0.05 deg/sqrt(s)" "K = 0.1 deg/s/sqrt(s)"
 scene n "N = 0.05 deg/sqrt(s)"
 scene sub "N = 0.001 deg/sqrt(s)"
 scene zero "N = 0.0005 deg/sqrt(s)"
+scene k "K = 0.1 deg/s/sqrt(s)"
 
 kept=0 trials=0 nodrop=0
 for case in nk n; do
@@ -67,4 +73,24 @@ st=$?
 check "constant record (N = 0.0005: no count ever moves): exit 0, not 3 (got $st)" [ "$st" -eq 0 ]
 check "constant record: N in [0, bound], the bound above the injected 0.0005" \
   python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))["gyros"][0]["terms"]["N"]; assert t["ci"][0] == 0 and 0.0005 < t["ci"][1] < 0.002, t' "$T_DIR/z.json"
+kkept=0 kcov=0
+for seed in 1 2 3 4 5 6 7 8; do
+  "$BIN/gyro-sim" "$T_DIR/k.ini" --out "$T_DIR/k.log" --seed "$seed" --quiet || exit 1
+  "$BIN/gyro-analyze" --scene "$T_DIR/bridge.ini" --log "$T_DIR/k.log" --bootstrap 20 \
+    --seed "$seed" --report "$T_DIR/k.json" >/dev/null
+  out=$(python3 - "$T_DIR/k.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))["gyros"][0]["terms"]
+k = t.get("K", {"ci": [1, 0]})
+print(sum(n in t for n in ("N", "B", "R", "Q")), int(k["ci"][0] <= 0.1 <= k["ci"][1]))
+PY
+)
+  set -- $out
+  kkept=$((kkept + $1)) kcov=$((kcov + $2))
+done
+echo "K alone: absent candidates kept $kkept of 32, K covered $kcov of 8"
+check "--fit auto, K alone (staircase): absent terms kept $kkept of 32 (<= 6: binomial at 5 %, P 0.0009)" \
+  [ "$kkept" -le 6 ]
+check "--fit auto, K alone: K's interval covers 0.1 in $kcov of 8 (>= 6: binomial at 95 %, P 0.006)" \
+  [ "$kcov" -ge 6 ]
 summary test_autofit
