@@ -50,6 +50,10 @@
  * fitted, simulated as the floor, reported as the device floor, not selected), so that K
  * is not inflated by the excess. In the tests that follow, B_q is simulated as 0 except
  * in the null of K or R (without them B describes real flicker: simulated as fitted).
+ * Measured (build/rel/check_select 30 20, 30 seeds): K alone 2 min B 93.3 -> 0 %, Q 63.3
+ * -> 0 %, the forced N 100 -> 0 % (now N_q), K 0.096-0.102 (was 0.145-0.150); N + K, N,
+ * sub-LSB N, large N (2 min) and B + R (33 min) unchanged; the dithered records take the
+ * old path (N + K, N + B 33 min: identical over 20 seeds).
  *
  * Bound of a dropped candidate d: with S the final set, c_obs = d's coefficient in the fit
  * of S + {d} to the record (0 when NNLS sets it to 0), and c*_d the same coefficient in
