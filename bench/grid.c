@@ -332,7 +332,9 @@ static void auto_fit(const struct scene *sc, const struct stream_gyro *sg, uint6
     };
     int err = analyze_record(&rec, &ao, NULL, res);
     out->auto_error = err != 0;
-    out->auto_mask = err ? 0 : res->mask;
+    /* the terms --fit auto selected: the device floor (N_q, B_q: the rounding's own
+     * noise, autofit.h) is fitted but not selected */
+    out->auto_mask = err ? 0 : res->mask & ~res->floor_mask;
 }
 
 struct job_mem {
