@@ -21,16 +21,13 @@ static char dir[64];
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/test_infile.XXXXXX");
-    return mkdtemp(dir) ? 0 : -1;
+    return test_tmpdir("test_infile", dir, sizeof dir);
 }
 
 static int teardown(void **state)
 {
-    char cmd[128];
     (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return test_rmtree(dir);
 }
 
 static void test_infile_kinds(void **state)

@@ -27,16 +27,13 @@ static char dir[64];
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/test_outfile.XXXXXX");
-    return mkdtemp(dir) ? 0 : -1;
+    return test_tmpdir("test_outfile", dir, sizeof dir);
 }
 
 static int teardown(void **state)
 {
-    char cmd[128];
     (void)state;
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return test_rmtree(dir);
 }
 
 static const char *at(const char *name, char *buf, size_t size)

@@ -7,6 +7,7 @@
 #include <gsl/gsl_rng.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 void test_assert_rel(double got, double want, double rel, const char *expr, const char *file,
                      int line)
@@ -93,4 +94,17 @@ double test_avar_textbook(const double *y, size_t n, size_t m)
     }
     free(P);
     return (double)(s / (2.0L * (long double)m * (long double)m * (long double)(n - 2 * m + 1)));
+}
+
+int test_tmpdir(const char *name, char *buf, size_t size)
+{
+    int n = snprintf(buf, size, "/tmp/%s.XXXXXX", name);
+    return n > 0 && (size_t)n < size && mkdtemp(buf) ? 0 : -1;
+}
+
+int test_rmtree(const char *dir)
+{
+    char cmd[4200];
+    int n = snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return n > 0 && (size_t)n < sizeof cmd && system(cmd) == 0 ? 0 : -1;
 }

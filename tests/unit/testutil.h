@@ -32,6 +32,12 @@ size_t test_read_column(const char *path, double **out);
 /* n random counts, uniform in -amp..amp, from a seeded mt19937 (malloc'ed). */
 int16_t *test_random_counts(size_t n, int amp, unsigned long seed);
 
+/* A new directory /tmp/NAME.XXXXXX, its path into @buf (mkdtemp). Return: 0, or -1. */
+int test_tmpdir(const char *name, char *buf, size_t size);
+
+/* Remove @dir and everything below it (rm -rf). Return: 0, or -1. */
+int test_rmtree(const char *dir);
+
 /*
  * The textbook overlapping Allan variance of rate samples y[0..n-1] at cluster size m
  * (NIST SP 1065 eq. 11), from long-double prefix sums: the slow, obvious oracle.
