@@ -35,6 +35,19 @@ bool csvfield_decimal_comma(const char *s, size_t len, char *out);
 bool csvfield_digits(const char *s, size_t len);
 
 /**
+ * csvfield_number() - the value of @s (@len bytes, trimmed) when it is a short decimal
+ * number that converts exactly: an optional sign, digits with at most one '.' (or, when
+ * @comma, at most one ',' between digits, the decimal comma of csvfield_decimal_comma()),
+ * an optional exponent e/E[sign]digits, at most 19 significant digits whose integer is at
+ * most 2^53 and a decimal exponent within -22..22. Such a number is one exact double
+ * operation away from its digits (m * 10^e or m / 10^-e, Clinger's fast path), so *@v is
+ * the correctly rounded value, the same double as strtod()'s in the C locale.
+ * Return: true and *@v set; false for anything else (no number, or one that needs
+ * strtod(): the caller falls back to it, which also words the errors).
+ */
+bool csvfield_number(const char *s, size_t len, bool comma, double *v);
+
+/**
  * csvfield_name_add() - append "K 'NAME'" (a ", " before all but the first; NAME quoted
  * with non-printable bytes as '?', cut after 24 bytes) to the NUL-terminated list @list
  * of @size bytes; once it is full, "..." ends it and later names are dropped.

@@ -20,11 +20,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FIRST_CAP    4096u  /* samples in the first allocation */
-#define INTEGER_MAX  0x1p53 /* |value| with unit LSB: every integer up to it is exact */
-#define LSB_DPS_MAX  1e100  /* an LSB beyond it would overflow value * lsb */
-#define RAW_BUF      8192u  /* bytes per fread, a multiple of every sample size */
-#define DEG_PER_RAD  180.0  /* deg/s = rad/s * 180 / pi (units.c's factors) */
+#define FIRST_CAP    4096u      /* samples in the first allocation */
+#define INTEGER_MAX  0x1p53     /* |value| with unit LSB: every integer up to it is exact */
+#define LSB_DPS_MAX  1e100      /* an LSB beyond it would overflow value * lsb */
+#define RAW_BUF      (1u << 20) /* bytes per fread, a multiple of every sample size */
+#define DEG_PER_RAD  180.0      /* deg/s = rad/s * 180 / pi (units.c's factors) */
 #define SEC_PER_HOUR 3600.0
 
 _Static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE 754 binary32/binary64 needed");
@@ -169,17 +169,12 @@ static void reader_init(struct input_reader *rd, const char *name, const struct 
 
 /* ---- the sample array ----------------------------------------------------------------- */
 
-/* Room for one more sample: -EFBIG at the bound, -ENOMEM. */
-static int grow(struct input_reader *rd)
+/* The active array doubled (from FIRST_CAP), never beyond the bound: 0, -ENOMEM. */
+static int enlarge(struct input_reader *rd)
 {
     struct input_record *rec = rd->rec;
-    size_t cap;
+    size_t cap = rd->cap ? rd->cap * 2 : FIRST_CAP;
 
-    if (rec->n < rd->cap)
-        return 0;
-    if (rec->n >= rd->max)
-        return -EFBIG;
-    cap = rd->cap ? rd->cap * 2 : FIRST_CAP;
     if (cap > rd->max || cap < rd->cap)
         cap = rd->max;
     if (rd->counts_mode) {
@@ -195,6 +190,32 @@ static int grow(struct input_reader *rd)
     }
     rd->cap = cap;
     return 0;
+}
+
+/* Room for one more sample: -EFBIG at the bound, -ENOMEM. */
+static int grow(struct input_reader *rd)
+{
+    if (rd->rec->n < rd->cap)
+        return 0;
+    if (rd->rec->n >= rd->max)
+        return -EFBIG;
+    return enlarge(rd);
+}
+
+/* Room for up to @k more samples within the bound: how many fit (0 when the allocation
+ * failed: the per-sample path then says so). */
+static size_t reserve(struct input_reader *rd, size_t k)
+{
+    size_t n = rd->rec->n;
+
+    if (n >= rd->max)
+        return 0;
+    if (k > rd->max - n)
+        k = rd->max - n;
+    while (rd->cap < n + k)
+        if (enlarge(rd) != 0)
+            return 0;
+    return k;
 }
 
 /* Counts so far into rates (value * lsb, exactly as input_put_value() converts a rate). */
@@ -395,6 +416,73 @@ static int raw_sample(struct input_reader *rd, const unsigned char *p, uint64_t 
     return r;
 }
 
+/* One little-endian sample as a double, by memcpy (little-endian hosts only). */
+static inline double le_value(enum input_format fmt, const unsigned char *p)
+{
+    int16_t a;
+    int32_t b;
+    float f;
+    double d;
+
+    switch (fmt) {
+    case INPUT_S16:
+        memcpy(&a, p, sizeof a);
+        return a;
+    case INPUT_S32:
+        memcpy(&b, p, sizeof b);
+        return b;
+    case INPUT_F32:
+        memcpy(&f, p, sizeof f);
+        return f;
+    default:
+        memcpy(&d, p, sizeof d);
+        return d;
+    }
+}
+
+/* Is the rate @y (converted) one input_put_value() keeps without a note? */
+static inline bool plain_rate(const struct input_reader *rd, double y)
+{
+    return isfinite(y) && fabs(y) <= rd->max_dps && (y == 0.0 || fabs(y) >= INPUT_TINY_DPS);
+}
+
+/*
+ * The samples of @p (@count of them) that need none of input_put_value()'s notes or
+ * errors, stored at once: the count stored. It stops before the first that does (a NaN,
+ * an absurd value, a count beyond the 14-bit range, a fraction with unit LSB), which the
+ * per-sample path then takes, and at the bound. The values are the same doubles.
+ */
+static size_t raw_fast(struct input_reader *rd, const unsigned char *p, size_t count)
+{
+    enum input_format fmt = rd->opt->format;
+    size_t size = sample_size(fmt), k, i = 0;
+    bool lsb = rd->opt->unit == INPUT_LSB;
+
+    if (__BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__ || (k = reserve(rd, count)) == 0)
+        return 0;
+    if (rd->counts_mode) {
+        int16_t *c = rd->rec->counts + rd->rec->n;
+        for (; i < k; i++) {
+            double v = le_value(fmt, p + i * size);
+            if (!(fabs(v) <= INPUT_COUNT_MAX) || v != trunc(v))
+                break;
+            c[i] = (int16_t)v;
+        }
+    } else {
+        double *y = rd->rec->rate + rd->rec->n;
+        for (; i < k; i++) {
+            double v = le_value(fmt, p + i * size);
+            if (!isfinite(v) || (lsb && (v != trunc(v) || fabs(v) > INTEGER_MAX)))
+                break;
+            y[i] = v * rd->mul / rd->div;
+            if (!plain_rate(rd, y[i]))
+                break;
+        }
+    }
+    rd->rec->n += i;
+    return i;
+}
+
 static int raw_tail(struct input_reader *rd, FILE *f, size_t have)
 {
     size_t size = sample_size(rd->opt->format);
@@ -416,30 +504,52 @@ static int raw_tail(struct input_reader *rd, FILE *f, size_t have)
     return -EINVAL;
 }
 
+/* The whole samples of @buf (@whole bytes), from sample @index on: 0 or an error. */
+static int raw_block(struct input_reader *rd, const unsigned char *buf, size_t whole,
+                     uint64_t *index)
+{
+    size_t size = sample_size(rd->opt->format), off = 0;
+    int r = 0;
+
+    while (off < whole && r == 0) {
+        size_t k = raw_fast(rd, buf + off, (whole - off) / size);
+        off += k * size;
+        *index += k;
+        if (off < whole) { /* a sample the fast loop leaves: noted or refused */
+            r = raw_sample(rd, buf + off, (*index)++);
+            off += size;
+        }
+    }
+    return r ? r : input_stopped(rd);
+}
+
 static int read_raw(struct input_reader *rd, FILE *f)
 {
-    unsigned char buf[RAW_BUF];
+    unsigned char *buf = malloc(RAW_BUF);
     size_t size = sample_size(rd->opt->format), have = 0, got;
     uint64_t index = 0;
     int r = 0;
 
+    if (!buf) {
+        input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
+        return -ENOMEM;
+    }
     do {
-        size_t whole, off;
+        size_t whole;
         errno = 0;
-        got = fread(buf + have, 1, sizeof buf - have, f);
+        got = fread(buf + have, 1, RAW_BUF - have, f);
         have += got;
         rd->rec->bytes += got;
         whole = have - have % size;
-        for (off = 0; off < whole && r == 0; off += size)
-            r = raw_sample(rd, buf + off, index++);
-        if (!r)
-            r = input_stopped(rd);
-        if (r)
-            return r;
+        if ((r = raw_block(rd, buf, whole, &index)) != 0)
+            break;
         memmove(buf, buf + whole, have - whole);
         have -= whole;
     } while (got > 0);
-    return raw_tail(rd, f, have);
+    if (!r)
+        r = raw_tail(rd, f, have);
+    free(buf);
+    return r;
 }
 
 /* ---- entry point -------------------------------------------------------------------- */

@@ -1,7 +1,9 @@
 /*
- * inputcsv.c - CSV text into a rate record (input.h's grammar): lines read byte by byte
- * into one fixed buffer of INPUT_LINE_MAX bytes, so a hostile line costs no memory; the
- * header, the column read or asked for, missing values, decimal commas, the time column.
+ * inputcsv.c - CSV text into a rate record (input.h's grammar): the file read in blocks
+ * of CSV_BLOCK bytes into one fixed buffer (a block and a longest line), lines found in it
+ * with memchr(), so a hostile line costs no memory; the header, the column read or asked
+ * for, missing values, decimal commas, the time column. Numbers go through
+ * csvfield_number() (exact, strtod()'s double) and strtod() for the rest.
  */
 #include "analysis/inputrd.h"
 
@@ -12,14 +14,19 @@
 
 #include "analysis/csvfield.h"
 
-#define QUOTE_MAX 32u  /* bytes of a bad field quoted in a message */
-#define STEP_TOL  0.35 /* a time step within this many periods of a whole number */
-#define NAMES_MAX 200u /* bytes of the header's name list in a message */
-#define RATE_TOL  0.01 /* the time column's mean period within 1 % of 1 / rate */
-#define HIST_K    8u   /* time steps of 1..HIST_K periods counted apart */
+#define QUOTE_MAX 32u        /* bytes of a bad field quoted in a message */
+#define STEP_TOL  0.35       /* a time step within this many periods of a whole number */
+#define NAMES_MAX 200u       /* bytes of the header's name list in a message */
+#define RATE_TOL  0.01       /* the time column's mean period within 1 % of 1 / rate */
+#define HIST_K    8u         /* time steps of 1..HIST_K periods counted apart */
+#define CSV_BLOCK (1u << 20) /* bytes per fread() */
+#define CSV_BUF   (CSV_BLOCK + INPUT_LINE_MAX + 2u) /* a block and a longest line with its CR */
 
 struct csv {
-    char *buf;                        /* INPUT_LINE_MAX + 2 bytes */
+    char *blk;                        /* CSV_BUF + 1 bytes: what fread() brought */
+    size_t head, tail;                /* the unread bytes are blk[head .. tail) */
+    bool eof;                         /* fread() found the end */
+    char *buf;                        /* the current line, in blk, NUL-terminated */
     size_t len;                       /* of the current line, line end removed */
     char sep;                         /* ';' ',' '\t', ' ' for runs of blanks, 0 not chosen yet */
     bool seen;                        /* a line other than a comment or blank line was seen */
@@ -70,24 +77,48 @@ static void quote(char *out, size_t outsz, const char *s, size_t len)
     out[o] = '\0';
 }
 
+/* More bytes into cs->blk after the unread ones: 0, or -EIO (the end sets cs->eof). */
+static int refill(FILE *f, struct csv *cs)
+{
+    size_t avail = cs->tail - cs->head, got;
+
+    memmove(cs->blk, cs->blk + cs->head, avail);
+    cs->head = 0;
+    cs->tail = avail;
+    got = fread(cs->blk + avail, 1, CSV_BUF - avail, f);
+    cs->tail += got;
+    if (got == 0 && ferror(f))
+        return -EIO;
+    cs->eof = got == 0;
+    return 0;
+}
+
 /* 1 a line in cs->buf (NUL-terminated, CR LF or LF removed), 0 end of file, -E2BIG, -EIO. */
 static int read_line(FILE *f, struct csv *cs, uint64_t *bytes, bool *nul)
 {
-    size_t n = 0;
-    int c;
+    const char *nl;
+    size_t n;
+    int r;
 
     *nul = false;
-    while ((c = getc_unlocked(f)) != EOF && c != '\n') {
-        if (n > INPUT_LINE_MAX) /* room for INPUT_LINE_MAX bytes and a CR */
+    for (;;) {
+        char *p = cs->blk + cs->head;
+        size_t avail = cs->tail - cs->head;
+        if ((nl = memchr(p, '\n', avail)) != NULL || cs->eof) {
+            n = nl ? (size_t)(nl - p) : avail;
+            break;
+        }
+        if (avail > INPUT_LINE_MAX + 1) /* room for INPUT_LINE_MAX bytes and a CR */
             return -E2BIG;
-        *nul |= c == 0;
-        cs->buf[n++] = (char)c;
+        if ((r = refill(f, cs)) != 0)
+            return r;
     }
-    *bytes += n + (c == '\n');
-    if (c == EOF && ferror(f))
-        return -EIO;
-    if (c == EOF && n == 0)
+    if (!nl && n == 0)
         return 0;
+    cs->buf = cs->blk + cs->head;
+    cs->head += n + (nl != NULL);
+    *bytes += n + (nl != NULL);
+    *nul = memchr(cs->buf, '\0', n) != NULL;
     if (n > 0 && cs->buf[n - 1] == '\r')
         n--;
     if (n > INPUT_LINE_MAX)
@@ -118,8 +149,10 @@ static int next_line(struct input_reader *rd, struct csv *cs, FILE *f)
                      nul ? "NUL byte in line" : "line longer than 65536 bytes");
         return -EINVAL;
     }
-    if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) /* UTF-8 byte-order mark */
-        memmove(cs->buf, cs->buf + 3, (cs->len -= 3) + 1);
+    if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) { /* UTF-8 byte-order mark */
+        cs->buf += 3;
+        cs->len -= 3;
+    }
     return 1;
 }
 
@@ -134,34 +167,40 @@ static char pick_sep(const char *line)
     return ' ';
 }
 
-/* The next field into @s, @len (trimmed of blanks); false after the last one. */
+static bool blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* The next field into @s, @len (trimmed of blanks); false after the last one. Plain loops:
+ * fields are short, and a library call per field costs more than its bytes. */
 static bool next_field(struct fields *it, char **s, size_t *len)
 {
-    char set[2] = {it->sep, '\0'};
-    size_t w, lead;
+    char *p = it->p, *e;
 
     if (it->done)
         return false;
     if (it->sep == ' ') {
-        it->p += strspn(it->p, " \t");
-        it->done = *it->p == '\0';
-        *s = it->p;
-        *len = strcspn(it->p, " \t");
-        it->p += *len;
+        while (blank(*p))
+            p++;
+        it->done = *p == '\0';
+        for (e = p; *e && !blank(*e); e++)
+            ;
+        *s = p;
+        *len = (size_t)(e - p);
+        it->p = e;
         return !it->done;
     }
-    w = strcspn(it->p, set);
-    lead = strspn(it->p, " \t");
-    if (lead > w)
-        lead = w;
-    *s = it->p + lead;
-    *len = w - lead;
-    while (*len > 0 && ((*s)[*len - 1] == ' ' || (*s)[*len - 1] == '\t'))
-        (*len)--;
-    if (it->p[w] == '\0')
-        it->done = true;
-    else
-        it->p += w + 1;
+    for (e = p; *e && *e != it->sep; e++)
+        ;
+    it->done = *e == '\0';
+    it->p = it->done ? e : e + 1;
+    while (p < e && blank(*p))
+        p++;
+    while (e > p && blank(e[-1]))
+        e--;
+    *s = p;
+    *len = (size_t)(e - p);
     return true;
 }
 
@@ -466,6 +505,9 @@ static int step_check(struct input_reader *rd, const struct csv *cs, double t, d
     double hz = rd->opt->rate_hz;
     char lb[INPUT_NAME_MAX + 32];
 
+    if (dt > 0.0 && k <= (double)INPUT_GAP_MAX + 1.0 && round(k) >= 1.0 &&
+        fabs(k - round(k)) <= STEP_TOL)
+        return 0; /* every line: no message to word */
     tlabel(rd, cs, lb, sizeof lb);
     if (!(dt > 0.0))
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s: %.9g s after %.9g s: time does not increase",
@@ -496,14 +538,15 @@ static int csv_time(struct input_reader *rd, struct csv *cs, char *ts, size_t tl
     double t, k;
     int r;
 
-    tlabel(rd, cs, lb, sizeof lb);
     if (!ts || csvfield_missing(ts, tlen)) {
+        tlabel(rd, cs, lb, sizeof lb);
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s is %s: the sample cannot be placed", rd->name,
                      no, lb, ts ? "empty" : "missing");
         return -EINVAL;
     }
-    txt = number_text(ts, tlen, cs->sep, tmp);
-    if (!txt || parse_number(txt, false, &t, &why)) {
+    txt = csvfield_number(ts, tlen, cs->sep != ',', &t) ? ts : number_text(ts, tlen, cs->sep, tmp);
+    if (!txt || (txt != ts && parse_number(txt, false, &t, &why))) {
+        tlabel(rd, cs, lb, sizeof lb);
         quote(q, sizeof q, ts, tlen);
         input_seterr(rd->err, rd->errsz,
                      "%s:%llu: %s: '%s' %s (seconds expected; --time-column none reads the lines "
@@ -565,6 +608,8 @@ static int csv_value(struct input_reader *rd, struct csv *cs, char *line)
         return r;
     if (cs->tcol && rd->opt->rate_hz > 0.0 && (r = csv_time(rd, cs, ts, tlen)) != 0)
         return r;
+    if (csvfield_number(s, len, cs->sep != ',', &v)) /* the common case: exact, no strtod */
+        return (r = input_put_value(rd, v, &why)) ? csv_fail(rd, cs, r, s, len, why) : 0;
     if (csvfield_missing(s, len)) {
         rd->rec->missing_values++;
         return (r = input_put_missing(rd)) ? csv_fail(rd, cs, r, s, len, why) : 0;
@@ -655,8 +700,8 @@ int inputcsv_read(struct input_reader *rd, FILE *f)
 
     if (rd->opt->time_column && strcmp(rd->opt->time_column, "none"))
         cs.tcol = spec_number(rd->opt->time_column);
-    cs.buf = malloc(INPUT_LINE_MAX + 2);
-    if (!cs.buf) {
+    cs.blk = malloc(CSV_BUF + 1);
+    if (!cs.blk) {
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
         return -ENOMEM;
     }
@@ -670,7 +715,7 @@ int inputcsv_read(struct input_reader *rd, FILE *f)
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
     if (r == 0)
         r = csv_end(rd, &cs);
-    free(cs.buf);
+    free(cs.blk);
     free(cs.hdr);
     return r;
 }
