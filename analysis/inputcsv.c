@@ -1,7 +1,7 @@
 /*
- * inputcsv.c - CSV text into a rate record (input.h's grammar): the file read in blocks
- * of CSV_BLOCK bytes into one fixed buffer (a block and a longest line), lines found in it
- * with memchr(), so a hostile line costs no memory; the header, the column read or asked
+ * inputcsv.c - CSV text into a rate record (input.h's grammar): lines read through
+ * core/infile.h's block reader (one fixed buffer, a block and a longest line), so a hostile
+ * line costs no memory; the header, the column read or asked
  * for, missing values, decimal commas, the time column. Numbers go through
  * csvfield_number() (exact, strtod()'s double) and strtod() for the rest.
  */
@@ -13,19 +13,16 @@
 #include <string.h>
 
 #include "analysis/csvfield.h"
+#include "core/infile.h"
 
-#define QUOTE_MAX 32u        /* bytes of a bad field quoted in a message */
-#define STEP_TOL  0.35       /* a time step within this many periods of a whole number */
-#define NAMES_MAX 200u       /* bytes of the header's name list in a message */
-#define RATE_TOL  0.01       /* the time column's mean period within 1 % of 1 / rate */
-#define HIST_K    8u         /* time steps of 1..HIST_K periods counted apart */
-#define CSV_BLOCK (1u << 20) /* bytes per fread() */
-#define CSV_BUF   (CSV_BLOCK + INPUT_LINE_MAX + 2u) /* a block and a longest line with its CR */
+#define QUOTE_MAX 32u  /* bytes of a bad field quoted in a message */
+#define STEP_TOL  0.35 /* a time step within this many periods of a whole number */
+#define NAMES_MAX 200u /* bytes of the header's name list in a message */
+#define RATE_TOL  0.01 /* the time column's mean period within 1 % of 1 / rate */
+#define HIST_K    8u   /* time steps of 1..HIST_K periods counted apart */
 
 struct csv {
-    char *blk;                        /* CSV_BUF + 1 bytes: what fread() brought */
-    size_t head, tail;                /* the unread bytes are blk[head .. tail) */
-    bool eof;                         /* fread() found the end */
+    struct infile_lines lr;           /* the file's lines, INPUT_LINE_MAX + a CR each */
     char *buf;                        /* the current line, in blk, NUL-terminated */
     size_t len;                       /* of the current line, line end removed */
     char sep;                         /* ';' ',' '\t', ' ' for runs of blanks, 0 not chosen yet */
@@ -77,64 +74,33 @@ static void quote(char *out, size_t outsz, const char *s, size_t len)
     out[o] = '\0';
 }
 
-/* More bytes into cs->blk after the unread ones: 0, or -EIO (the end sets cs->eof). */
-static int refill(FILE *f, struct csv *cs)
-{
-    size_t avail = cs->tail - cs->head, got;
-
-    memmove(cs->blk, cs->blk + cs->head, avail);
-    cs->head = 0;
-    cs->tail = avail;
-    got = fread(cs->blk + avail, 1, CSV_BUF - avail, f);
-    cs->tail += got;
-    if (got == 0 && ferror(f))
-        return -EIO;
-    cs->eof = got == 0;
-    return 0;
-}
-
 /* 1 a line in cs->buf (NUL-terminated, CR LF or LF removed), 0 end of file, -E2BIG, -EIO. */
-static int read_line(FILE *f, struct csv *cs, uint64_t *bytes, bool *nul)
+static int read_line(struct csv *cs, uint64_t *bytes, bool *nul)
 {
-    const char *nl;
     size_t n;
-    int r;
+    bool nl;
+    int r = infile_lines_next(&cs->lr, &cs->buf, &n, &nl);
 
     *nul = false;
-    for (;;) {
-        char *p = cs->blk + cs->head;
-        size_t avail = cs->tail - cs->head;
-        if ((nl = memchr(p, '\n', avail)) != NULL || cs->eof) {
-            n = nl ? (size_t)(nl - p) : avail;
-            break;
-        }
-        if (avail > INPUT_LINE_MAX + 1) /* room for INPUT_LINE_MAX bytes and a CR */
-            return -E2BIG;
-        if ((r = refill(f, cs)) != 0)
-            return r;
-    }
-    if (!nl && n == 0)
-        return 0;
-    cs->buf = cs->blk + cs->head;
-    cs->head += n + (nl != NULL);
-    *bytes += n + (nl != NULL);
+    if (r <= 0)
+        return r;
+    *bytes += n + nl;
     *nul = memchr(cs->buf, '\0', n) != NULL;
     if (n > 0 && cs->buf[n - 1] == '\r')
-        n--;
+        cs->buf[--n] = '\0';
     if (n > INPUT_LINE_MAX)
         return -E2BIG;
-    cs->buf[n] = '\0';
     cs->len = n;
     return 1;
 }
 
 /* The next line: 1, 0 at the end, or an error with its message. */
-static int next_line(struct input_reader *rd, struct csv *cs, FILE *f)
+static int next_line(struct input_reader *rd, struct csv *cs)
 {
     struct input_record *rec = rd->rec;
     unsigned long long no = (unsigned long long)rec->lines + 1;
     bool nul;
-    int r = read_line(f, cs, &rec->bytes, &nul);
+    int r = read_line(cs, &rec->bytes, &nul);
 
     if (r == 0)
         return 0;
@@ -700,22 +666,19 @@ int inputcsv_read(struct input_reader *rd, FILE *f)
 
     if (rd->opt->time_column && strcmp(rd->opt->time_column, "none"))
         cs.tcol = spec_number(rd->opt->time_column);
-    cs.blk = malloc(CSV_BUF + 1);
-    if (!cs.blk) {
+    if (infile_lines_open(&cs.lr, f, INPUT_LINE_MAX + 1) != 0) {
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
         return -ENOMEM;
     }
-    flockfile(f);
-    while ((r = next_line(rd, &cs, f)) > 0) {
+    while ((r = next_line(rd, &cs)) > 0) {
         if ((r = input_stopped(rd)) != 0 || (r = csv_line(rd, &cs)) != 0)
             break;
     }
-    funlockfile(f);
     if (r == -ENOMEM && !(rd->err && rd->err[0]))
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
     if (r == 0)
         r = csv_end(rd, &cs);
-    free(cs.blk);
+    infile_lines_close(&cs.lr);
     free(cs.hdr);
     return r;
 }

@@ -55,7 +55,7 @@ static int feed_line(const char *line, struct stream *st, struct logread_stats *
 static int check_line(const char *line, size_t len, const char *name, uint64_t no, char *err,
                       size_t errsz)
 {
-    if (strlen(line) < len) {
+    if (memchr(line, '\0', len)) {
         snprintf(err, errsz, "%s:%llu: NUL byte in line", name, (unsigned long long)no);
         return -EINVAL;
     }
@@ -86,15 +86,38 @@ int logread_stream(FILE *f, const char *name, struct stream *st, struct logread_
     return logread_stream_until(f, name, st, ls, NULL, err, errsz);
 }
 
+/* A read error, or a line found too long (at LOGREAD_LINE_MAX + 1 bytes: the rest is not
+ * read), after the lines read: the message and -EINVAL / -EIO; 0 for the end. */
+static int read_end(int got, const char *name, const struct logread_stats *ls, char *err,
+                    size_t errsz)
+{
+    if (got == -E2BIG) {
+        snprintf(err, errsz, "%s:%llu: line longer than %d characters", name,
+                 (unsigned long long)ls->lines + 1, LOGREAD_LINE_MAX);
+        return -EINVAL;
+    }
+    if (got == -EIO) {
+        snprintf(err, errsz, "%s: read error", name);
+        return -EIO;
+    }
+    return 0;
+}
+
 int logread_stream_until(FILE *f, const char *name, struct stream *st, struct logread_stats *ls,
                          const volatile sig_atomic_t *stop, char *err, size_t errsz)
 {
-    char line[LOGREAD_LINE_MAX + 2]; /* a line, its '\n', a NUL */
+    struct infile_lines lr;
+    char *line;
     size_t len;
+    bool nl;
     int r = 0, got;
 
     memset(ls, 0, sizeof *ls);
-    while ((got = infile_line(f, line, sizeof line, &len)) == 1) {
+    if ((r = infile_lines_open(&lr, f, LOGREAD_LINE_MAX)) != 0) {
+        snprintf(err, errsz, "%s: out of memory", name);
+        return r;
+    }
+    while ((got = infile_lines_next(&lr, &line, &len, &nl)) == 1) {
         const char *why = "malformed line";
         if (stop && *stop) {
             r = -EINTR; /* what was read stays in the stream */
@@ -105,7 +128,7 @@ int logread_stream_until(FILE *f, const char *name, struct stream *st, struct lo
         if (r)
             break;
         r = feed_line(line, st, ls, &why);
-        if (r == -EINVAL && line[len - 1] != '\n' && feof(f)) {
+        if (r == -EINVAL && !nl) {
             ls->truncated = 1; /* a cut final line: left out, the caller warns */
             r = 0;
             break;
@@ -117,16 +140,8 @@ int logread_stream_until(FILE *f, const char *name, struct stream *st, struct lo
         if (r)
             break;
     }
-    if (!r && got == -E2BIG) { /* found at LOGREAD_LINE_MAX + 1 bytes: the rest is not read */
-        snprintf(err, errsz, "%s:%llu: line longer than %d characters", name,
-                 (unsigned long long)ls->lines + 1, LOGREAD_LINE_MAX);
-        r = -EINVAL;
-    }
-    if (!r && got == -EIO) {
-        snprintf(err, errsz, "%s: read error", name);
-        r = -EIO;
-    }
-    return r;
+    infile_lines_close(&lr);
+    return r ? r : read_end(got, name, ls, err, errsz);
 }
 
 bool logread_ts_note(const char *name, const struct logread_stats *ls, char *buf, size_t size)

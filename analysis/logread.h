@@ -1,9 +1,9 @@
 /*
  * logread.h - a can-utils log file (candump -L) into a stream (stream.h).
  *
- * Lines are read through core/infile.h, at most LOGREAD_LINE_MAX bytes each (a longer
- * line is an error at its number, found without buffering the rest of it); they are
- * parsed by canlog.h; comment, blank and DROPCOUNT lines are skipped and
+ * Lines are read through core/infile.h's block reader (struct infile_lines), at most
+ * LOGREAD_LINE_MAX bytes each (a longer line is an error at its number, found without buffering the
+ * rest of it); they are parsed by canlog.h; comment, blank and DROPCOUNT lines are skipped and
  * counted; error and remote frames go to the stream's counters; CAN FD frames are counted
  * (fd_frames) and fed through stream_feed_fd() (fd-batch gyros; others are foreign). A malformed
  * line stops the read with a message naming the file and line; what was read before it stays in the

@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -92,4 +93,71 @@ int infile_line(FILE *f, char *buf, size_t size, size_t *len)
     buf[n] = '\0';
     *len = n;
     return n > 0 ? 1 : 0;
+}
+
+int infile_lines_open(struct infile_lines *lr, FILE *f, size_t max)
+{
+    memset(lr, 0, sizeof *lr);
+    if (!f || max == 0 || max > ((size_t)1 << 30))
+        return -EINVAL;
+    lr->size = INFILE_BLOCK + max + 2;
+    lr->buf = malloc(lr->size);
+    if (!lr->buf)
+        return -ENOMEM;
+    lr->f = f;
+    lr->max = max;
+    return 0;
+}
+
+/* The unread bytes to the front and a block after them: 0, or -EIO (the end sets eof). */
+static int lines_refill(struct infile_lines *lr)
+{
+    size_t avail = lr->tail - lr->head, got;
+
+    memmove(lr->buf, lr->buf + lr->head, avail);
+    lr->head = 0;
+    lr->tail = avail;
+    got = fread(lr->buf + avail, 1, lr->size - 1 - avail, lr->f); /* room for a NUL */
+    lr->tail += got;
+    if (got == 0 && ferror(lr->f))
+        return -EIO;
+    lr->eof = got == 0;
+    return 0;
+}
+
+int infile_lines_next(struct infile_lines *lr, char **line, size_t *len, bool *nl)
+{
+    char *p, *end;
+    size_t n;
+    int r;
+
+    for (;;) {
+        p = lr->buf + lr->head;
+        n = lr->tail - lr->head;
+        end = memchr(p, '\n', n);
+        if (end ? (size_t)(end - p) > lr->max : n > lr->max)
+            return -E2BIG; /* max bytes and more, no '\n' among them */
+        if (end || lr->eof)
+            break;
+        if ((r = lines_refill(lr)) != 0)
+            return r;
+    }
+    if (end)
+        n = (size_t)(end - p);
+    if (!end && n == 0)
+        return 0;
+    p[n] = '\0';
+    lr->head += n + (end != NULL);
+    *line = p;
+    *len = n;
+    *nl = end != NULL;
+    return 1;
+}
+
+void infile_lines_close(struct infile_lines *lr)
+{
+    if (!lr)
+        return;
+    free(lr->buf);
+    lr->buf = NULL;
 }

@@ -87,11 +87,59 @@ static void test_infile_line_bounds(void **state)
     fclose(f);
 }
 
+/* The block reader: the same bounds as infile_line(), across a block's end too. */
+static void test_infile_lines_bounds_across_blocks(void **state)
+{
+    char p[128], *line;
+    size_t len, lines = (INFILE_BLOCK + 4 + 1) / 4; /* the first fread(): BLOCK + max + 1 */
+    struct infile_lines lr;
+    bool nl;
+    FILE *f;
+    (void)state;
+
+    snprintf(p, sizeof p, "%s/blocks.txt", dir);
+    f = fopen(p, "w");
+    for (size_t i = 0; i < lines; i++) /* then "abcd\n" straddles the first block's end */
+        fputs("abc\n", f);
+    fwrite("abcd\na\0c\r\nabcde\nok", 1, 18, f);
+    fclose(f);
+    assert_int_equal(infile_open(p, &f), 0);
+    assert_int_equal(infile_lines_open(&lr, f, 4), 0); /* lines of at most 4 bytes */
+    for (size_t i = 0; i < lines; i++) {
+        assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 1);
+        assert_string_equal(line, "abc");
+    }
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 1);
+    assert_true(nl);
+    assert_int_equal(len, 4);
+    assert_string_equal(line, "abcd");
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 1);
+    assert_int_equal(len, 4); /* "a\0c\r": the NUL and the CR counted, the caller strips */
+    assert_int_equal(strlen(line), 1);
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), -E2BIG);
+    infile_lines_close(&lr);
+    fclose(f);
+    f = fopen(p, "w");
+    fputs("abcd\nend", f); /* a last line without '\n' */
+    fclose(f);
+    assert_int_equal(infile_open(p, &f), 0);
+    assert_int_equal(infile_lines_open(&lr, f, 4), 0);
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 1);
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 1);
+    assert_false(nl);
+    assert_string_equal(line, "end");
+    assert_int_equal(infile_lines_next(&lr, &line, &len, &nl), 0);
+    infile_lines_close(&lr);
+    assert_int_equal(infile_lines_open(&lr, f, 0), -EINVAL);
+    fclose(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_infile_kinds, setup, teardown),
         cmocka_unit_test_setup_teardown(test_infile_line_bounds, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_infile_lines_bounds_across_blocks, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
