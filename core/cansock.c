@@ -4,10 +4,11 @@
  * Receive: recvmmsg() fetches a batch per system call (a system call costs ~35 us in the
  * user-mode kernel, so batching is what keeps a capture loss-free at high rates); each
  * message carries an SCM_TIMESTAMPNS control message when timestamps are on.
- * Send: write() of one struct can_frame (or canfd_frame for more than 8 bytes); ENOBUFS (a full
- * qdisc, a real bus at capacity) and EAGAIN are waited out with poll(POLLOUT) and retried, never
- * dropped. Drops: SO_MEMINFO's SK_MEMINFO_DROPS reads the kernel's per-socket drop counter at any
- * time (SO_RXQ_OVFL only reports through the next queued frame).
+ * Send: sendmmsg() of up to CANSOCK_SEND_BATCH struct can_frame (or canfd_frame for more than 8
+ * bytes) per call, cansock_send() being a batch of one; ENOBUFS (a full qdisc, a real bus at
+ * capacity) and EAGAIN are waited out with poll(POLLOUT) and retried from the first frame not
+ * sent, never dropped. Drops: SO_MEMINFO's SK_MEMINFO_DROPS reads the kernel's per-socket drop
+ * counter at any time (SO_RXQ_OVFL only reports through the next queued frame).
  */
 #include "core/cansock.h"
 
@@ -145,42 +146,88 @@ int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_m
     return got;
 }
 
+/* @o as the frame the socket takes into @cf: its size (CAN_MTU or CANFD_MTU), 0 if bad. */
+static size_t wire_frame(const struct cansock_out *o, struct canfd_frame *cf)
+{
+    if (o->len > CANFD_MAX_DLEN)
+        return 0;
+    memset(cf, 0, sizeof *cf);
+    cf->can_id = o->can_id;
+    cf->len = o->len;
+    if (o->len > CAN_MAX_DLEN)
+        cf->flags = CANFD_BRS;
+    memcpy(cf->data, o->data, o->len);
+    return o->len > CAN_MAX_DLEN ? CANFD_MTU : CAN_MTU;
+}
+
+/* ENOBUFS/EAGAIN: wait for room (0), or -ETIMEDOUT / the poll's error. */
+static int wait_room(int fd, int timeout_ms, uint64_t *retries)
+{
+    if (retries)
+        (*retries)++;
+    int r = wait_fd(fd, POLLOUT, timeout_ms);
+    if (r < 0)
+        return r;
+    if (r == 0)
+        return -ETIMEDOUT;
+    /* ENOBUFS with a writable socket means the qdisc is full: back off briefly. */
+    struct timespec nap = {0, 200000};
+    nanosleep(&nap, NULL);
+    return 0;
+}
+
+int cansock_send_batch(int fd, const struct cansock_out *fr, size_t n, int timeout_ms,
+                       uint64_t *retries, uint64_t *calls, size_t *sent)
+{
+    struct canfd_frame cf[CANSOCK_SEND_BATCH]; /* a struct can_frame is its first CAN_MTU bytes */
+    struct iovec iov[CANSOCK_SEND_BATCH];
+    struct mmsghdr mm[CANSOCK_SEND_BATCH];
+    size_t done = 0;
+    int err = 0;
+
+    if (sent)
+        *sent = 0;
+    if (n > CANSOCK_SEND_BATCH || (n && !fr))
+        return -EINVAL;
+    for (size_t i = 0; i < n; i++) {
+        iov[i] = (struct iovec){.iov_base = &cf[i], .iov_len = wire_frame(&fr[i], &cf[i])};
+        if (iov[i].iov_len == 0)
+            return -EINVAL;
+        mm[i] = (struct mmsghdr){.msg_hdr = {.msg_iov = &iov[i], .msg_iovlen = 1}};
+    }
+    while (done < n && !err) {
+        if (calls)
+            (*calls)++;
+        int w = sendmmsg(fd, mm + done, (unsigned)(n - done), 0);
+        if (w > 0) {
+            for (int i = 0; i < w && !err; i++)
+                err = mm[done + (size_t)i].msg_len == iov[done + (size_t)i].iov_len ? 0 : -EIO;
+            done += (size_t)w;
+        } else if (w == 0) {
+            err = -EIO; /* nothing taken and no error: not a socket's answer */
+        } else if (errno == EINTR) {
+            continue;
+        } else if (errno != ENOBUFS && errno != EAGAIN) {
+            err = -errno;
+        } else {
+            err = wait_room(fd, timeout_ms, retries);
+        }
+    }
+    if (sent)
+        *sent = done;
+    return err;
+}
+
 int cansock_send(int fd, uint32_t can_id, const uint8_t *data, uint8_t len, int timeout_ms,
                  uint64_t *retries)
 {
-    struct canfd_frame cf; /* a struct can_frame is its first CAN_MTU bytes */
-    size_t size = len > CAN_MAX_DLEN ? CANFD_MTU : CAN_MTU;
+    struct cansock_out o = {.can_id = can_id, .len = len};
 
     if (len > CANFD_MAX_DLEN || (len && !data))
         return -EINVAL;
-    memset(&cf, 0, sizeof cf);
-    cf.can_id = can_id;
-    cf.len = len;
-    if (len > CAN_MAX_DLEN)
-        cf.flags = CANFD_BRS;
     if (len)
-        memcpy(cf.data, data, len);
-    for (;;) {
-        ssize_t w = write(fd, &cf, size);
-        if (w == (ssize_t)size)
-            return 0;
-        if (w >= 0)
-            return -EIO;
-        if (errno == EINTR)
-            continue;
-        if (errno != ENOBUFS && errno != EAGAIN)
-            return -errno;
-        if (retries)
-            (*retries)++;
-        int r = wait_fd(fd, POLLOUT, timeout_ms);
-        if (r < 0)
-            return r;
-        if (r == 0)
-            return -ETIMEDOUT;
-        /* ENOBUFS with a writable socket means the qdisc is full: back off briefly. */
-        struct timespec nap = {0, 200000};
-        nanosleep(&nap, NULL);
-    }
+        memcpy(o.data, data, len);
+    return cansock_send_batch(fd, &o, 1, timeout_ms, retries, NULL, NULL);
 }
 
 int64_t cansock_drops(int fd)

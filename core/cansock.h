@@ -3,6 +3,9 @@
  * receive with kernel timestamps (recvmmsg + SO_TIMESTAMPNS), sends that never lose a
  * frame to ENOBUFS, and the socket's drop counter (SO_MEMINFO).
  *
+ * Sends go out in batches (sendmmsg: one system call for up to CANSOCK_SEND_BATCH frames,
+ * a system call costing ~35 us in the sandbox's user-mode kernel).
+ *
  * Everything else (frame layout, accounting) lives in pure modules; this file is the
  * only one that touches the CAN socket API. Errors are negative errno values; nothing
  * here prints or exits.
@@ -15,7 +18,8 @@
 #include <stdint.h>
 #include <time.h>
 
-#define CANSOCK_BATCH 64 /* frames per recvmmsg call */
+#define CANSOCK_BATCH      64 /* frames per recvmmsg call */
+#define CANSOCK_SEND_BATCH 64 /* frames per sendmmsg call */
 
 /** A received frame, classic or CAN FD. */
 struct cansock_frame {
@@ -58,6 +62,25 @@ int cansock_recv_batch(int fd, struct cansock_frame *out, int max, int timeout_m
  */
 int cansock_send(int fd, uint32_t can_id, const uint8_t *data, uint8_t len, int timeout_ms,
                  uint64_t *retries);
+
+/** A frame to send: classic for @len <= 8, CAN FD with BRS for 9..64 (as cansock_send()). */
+struct cansock_out {
+    uint32_t can_id; /* flags (EFF) included */
+    uint8_t len;
+    uint8_t data[64];
+};
+
+/**
+ * cansock_send_batch() - send the @n frames of @fr (n <= CANSOCK_SEND_BATCH) in order with
+ * as few sendmmsg() calls as the socket takes; ENOBUFS and EAGAIN are waited out as by
+ * cansock_send() (poll at most @timeout_ms, retry), so no frame is lost.
+ * @retries: incremented per ENOBUFS/EAGAIN seen; @calls: per sendmmsg() call (either may
+ * be NULL). @sent: the frames that went out, also on error (may be NULL).
+ * Return: 0 (all sent), or -EINVAL (a bad frame, n too large; nothing sent), -ETIMEDOUT,
+ * -ENETDOWN, -errno.
+ */
+int cansock_send_batch(int fd, const struct cansock_out *fr, size_t n, int timeout_ms,
+                       uint64_t *retries, uint64_t *calls, size_t *sent);
 
 /** cansock_drops() - the socket's receive-queue drop counter (SO_MEMINFO), or -errno. */
 int64_t cansock_drops(int fd);

@@ -118,6 +118,8 @@ static int run(const struct simopts *cf, const struct scene *sc, struct simrun *
             while (pacing_wait(pc, k) == -EINTR && !stop_flag)
                 ;
         err = send_read(s, fi, k, fr, nfr, false);
+        if (!err && !cf->fast)
+            err = sink_flush(s); /* paced: the frames due now; --fast: full batches only */
         if (!err)
             err = truth_put(truth, sc, r, k, raw);
         if (err)
@@ -131,7 +133,7 @@ static int run(const struct simopts *cf, const struct scene *sc, struct simrun *
         simrun_end_frame(r, fr[0].data);
         err = sink_put(s, &fr[0], simrun_reads(r));
     }
-    return err;
+    return err ? err : sink_flush(s);
 }
 
 /*
@@ -266,6 +268,9 @@ static void summarize(const struct simopts *cf, const struct simrun *r, const st
                 " samples per gyro), %" PRIu64 " ENOBUFS retries%s\n",
                 s->frames, simrun_reads(r), simrun_index(r), s->retries,
                 stop_flag ? ", stopped by signal" : "");
+    if (!cf->quiet && s->calls)
+        fprintf(stderr, "gyro-sim: %" PRIu64 " send system calls, %.1f frames per call\n", s->calls,
+                (double)s->frames / (double)s->calls);
     if (!cf->quiet && pc->count)
         fprintf(stderr,
                 "gyro-sim: pacing lateness over %" PRIu64 " deadlines (histogram bins of 9 %%): "

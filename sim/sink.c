@@ -10,7 +10,6 @@
 #include <time.h>
 
 #include "core/canlog.h"
-#include "core/cansock.h"
 
 #define SEND_TIMEOUT_MS 2000
 
@@ -43,14 +42,38 @@ static int sink_log(struct sink *s, const struct simrun_frame *fr, uint64_t k)
     return s->out.err ? s->out.err : -EIO; /* the write's own error (a full disk: -ENOSPC) */
 }
 
+int sink_flush(struct sink *s)
+{
+    size_t sent = 0;
+    int err = 0;
+
+    if (s->npend)
+        err = cansock_send_batch(s->fd, s->pend, s->npend, SEND_TIMEOUT_MS, &s->retries, &s->calls,
+                                 &sent);
+    s->frames += sent;
+    memmove(s->pend, s->pend + sent, (s->npend - sent) * sizeof s->pend[0]);
+    s->npend -= sent;
+    return err;
+}
+
 int sink_put(struct sink *s, const struct simrun_frame *fr, uint64_t k)
 {
-    uint32_t id = fr->id | (fr->extended ? CAN_EFF_FLAG : 0u);
-    int err = s->log ? sink_log(s, fr, k)
-                     : cansock_send(s->fd, id, fr->data, fr->len, SEND_TIMEOUT_MS, &s->retries);
-    if (!err)
-        s->frames++;
-    return err;
+    int err;
+
+    if (s->log) {
+        if ((err = sink_log(s, fr, k)) == 0)
+            s->frames++;
+        return err;
+    }
+    if (s->npend == CANSOCK_SEND_BATCH && (err = sink_flush(s)) != 0)
+        return err;
+    if (fr->len > sizeof s->pend[0].data)
+        return -EINVAL;
+    struct cansock_out *o = &s->pend[s->npend++];
+    o->can_id = fr->id | (fr->extended ? CAN_EFF_FLAG : 0u);
+    o->len = fr->len;
+    memcpy(o->data, fr->data, fr->len);
+    return s->npend == CANSOCK_SEND_BATCH ? sink_flush(s) : 0;
 }
 
 int sink_open(struct sink *s, const struct simopts *cf, double tau0)

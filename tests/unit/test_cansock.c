@@ -163,6 +163,54 @@ static void test_cansock_send_rejects_arguments(void **state)
 }
 
 /* The bytes written: a struct can_frame for <= 8 bytes, a canfd_frame with BRS above. */
+/* A batch goes out in order in one call; a full socket is waited on, the frames sent counted. */
+static void test_cansock_send_batch_order_and_room(void **state)
+{
+    struct cansock_out fr[CANSOCK_SEND_BATCH];
+    uint8_t buf[CANFD_MTU + 8];
+    uint64_t retries = 0, calls = 0;
+    size_t sent = 99, got = 0;
+    int sv[2], small = 1;
+    (void)state;
+    for (size_t i = 0; i < CANSOCK_SEND_BATCH; i++) {
+        fr[i] = (struct cansock_out){.can_id = 0x100u + (uint32_t)i, .len = i % 5 ? 8 : 12};
+        memset(fr[i].data, (int)i, sizeof fr[i].data);
+    }
+    assert_int_equal(socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv), 0);
+    assert_int_equal(cansock_send_batch(sv[0], fr, 5, 100, &retries, &calls, &sent), 0);
+    assert_int_equal(sent, 5);
+    assert_int_equal(calls, 1);
+    for (size_t i = 0; i < 5; i++) {
+        ssize_t n = read(sv[1], buf, sizeof buf);
+        struct canfd_frame cf;
+        assert_int_equal(n, i % 5 ? CAN_MTU : CANFD_MTU);
+        memcpy(&cf, buf, (size_t)n);
+        assert_int_equal(cf.can_id, 0x100u + i);
+        assert_int_equal(cf.data[0], i);
+    }
+    /* a small buffer and no reader: some frames go, then the wait times out */
+    assert_int_equal(setsockopt(sv[0], SOL_SOCKET, SO_SNDBUF, &small, sizeof small), 0);
+    assert_int_equal(fcntl(sv[0], F_SETFL, O_NONBLOCK), 0);
+    assert_int_equal(cansock_send_batch(sv[0], fr, CANSOCK_SEND_BATCH, 50, &retries, &calls, &sent),
+                     -ETIMEDOUT);
+    assert_true(sent > 0 && sent < CANSOCK_SEND_BATCH);
+    assert_true(retries >= 1);
+    assert_int_equal(fcntl(sv[1], F_SETFL, O_NONBLOCK), 0);
+    while (read(sv[1], buf, sizeof buf) > 0) { /* exactly the frames said sent, in order */
+        struct canfd_frame cf;
+        memcpy(&cf, buf, sizeof cf);
+        assert_int_equal(cf.can_id, 0x100u + got++);
+    }
+    assert_int_equal(got, sent);
+    assert_int_equal(cansock_send_batch(sv[0], fr, CANSOCK_SEND_BATCH + 1, 50, NULL, NULL, &sent),
+                     -EINVAL);
+    fr[0].len = 65;
+    assert_int_equal(cansock_send_batch(sv[0], fr, 1, 50, NULL, NULL, &sent), -EINVAL);
+    assert_int_equal(sent, 0);
+    close(sv[0]);
+    close(sv[1]);
+}
+
 static void test_cansock_send_frame_layout(void **state)
 {
     uint8_t data[64], buf[CANFD_MTU + 8];
@@ -228,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_cansock_recv_batch_rejects_arguments),
         cmocka_unit_test(test_cansock_recv_batch_sizes_and_reset),
         cmocka_unit_test(test_cansock_send_rejects_arguments),
+        cmocka_unit_test(test_cansock_send_batch_order_and_room),
         cmocka_unit_test(test_cansock_send_frame_layout),
         cmocka_unit_test(test_cansock_drops_and_close_errors),
     };
