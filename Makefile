@@ -7,7 +7,8 @@
 #   make check-fresh  make demo and make test-build as root in a fresh minimal Debian 12 chroot
 #   make soak     three gyros over vcan for >= 10 min (SOAK_S), nothing lost, peak RSS reported
 #   make check-extremes  the exact estimator on 2^31 counts (4 GiB RAM, about a minute)
-#   make bench    speed, side by side with references and bounds (docs/benchmarks.md; ~11 min)
+#   make bench    speed, side by side with references and bounds (docs/benchmarks.md; ~11 min;
+#                 ALLANTOOLS=DIR: the whole process against a checkout of allantools too)
 #   make bench-large  the AVAR at 1e9 counts too (2 GB input + 8 GB textbook phase)
 #   make check-stats     interval coverage and bias over 200 seeds (quick.ini, calib-b.ini)
 #                        and the calibration map (gyro-bench map, docs/calibration-map.md)
@@ -259,10 +260,11 @@ build/rel/bench_perf: tests/perf/bench_perf.c tests/perf/measure.c $(REL_ALL) | 
 		$(REL_ALL) $(LDLIBS_ALL)
 
 bench: build/rel/bench_perf
-	@scripts/deps.sh test
+	@scripts/deps.sh bench
 	@$(MAKE) --no-print-directory all
 	build/rel/bench_perf
 	./vcan-setup --auto vcan0 -- tests/perf/bench_vcan.sh
+	tests/perf/bench_allantools.sh
 
 bench-large: build/rel/bench_perf
 	build/rel/bench_perf --sizes 1e7,1e8,1e9 --only avar

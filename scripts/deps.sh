@@ -8,6 +8,9 @@
 #                           libclang-rt-dev (libFuzzer's and ASan's runtimes, which clang
 #                           pulls in only as a Recommends), help2man (integration tests,
 #                           JUnit validation, plots, fuzzing, man pages)
+#   scripts/deps.sh bench   test + python3-numpy, python3-scipy (make bench's section against
+#                           allantools, which needs them; allantools itself is not packaged:
+#                           ALLANTOOLS=DIR, docs/benchmarks.md)
 #   scripts/deps.sh fresh   debootstrap (make check-fresh: a fresh Debian 12 root)
 #
 # As root, missing packages are installed with apt-get (after one 'apt-get update').
@@ -17,13 +20,15 @@ set -eu
 build_pkgs="gcc make pkg-config libc6-dev libgsl-dev libjansson-dev libinih-dev libsocketcan-dev libxml2-dev"
 demo_pkgs="$build_pkgs iproute2 kmod user-mode-linux"
 test_pkgs="$demo_pkgs libcmocka-dev can-utils python3 python3-can python3-canmatrix libxml2-utils gnuplot-nox clang libclang-rt-dev help2man"
+bench_pkgs="$test_pkgs python3-numpy python3-scipy"
 
 case "${1:-test}" in
 build) want=$build_pkgs ;;
 demo) want=$demo_pkgs ;;
 test) want=$test_pkgs ;;
+bench) want=$bench_pkgs ;;
 fresh) want=debootstrap ;;
-*) echo "usage: $0 build|demo|test|fresh" >&2; exit 2 ;;
+*) echo "usage: $0 build|demo|test|bench|fresh" >&2; exit 2 ;;
 esac
 
 missing=""

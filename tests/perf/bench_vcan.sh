@@ -9,7 +9,8 @@
 #    offered (the frames sent over the span of candump's timestamps), the frames each receiver
 #    lost (analyzer: lost_samples of its report; candump: frames missing from its log).
 # 4. End to end: config/seed-imu.ini (3 gyros, 25 min = 1500 s of record) through vcan
-#    with gyro-bench run --fast (capture + analysis, 200 bootstrap replicas): wall time.
+#    with gyro-bench run --fast (capture + analysis, 200 bootstrap replicas): wall time, and
+#    the sender's system calls (frames per sendmmsg call, printed by gyro-sim).
 #    Pacing: gyro-sim paced in real time at 256 Hz and 1 kHz (one gyro), its own lateness
 #    percentiles (printed by gyro-sim), and the gaps between frames measured from
 #    candump's timestamps, side by side with `cangen -g` at the same period.
@@ -125,6 +126,7 @@ for _ in $(seq "$REPEAT"); do
         "analyzer lost %d samples, candump lost %d frames; %.0fx real time\n",
         w, s, n / s, w - s, st, lost, 225000 - n, 1500 / w }' "$D/seed.txt" "$LOGDIR/seed.log"
   awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}' >>"$D/e2e"
+  sed -n 's/^gyro-sim: \(.*send system calls.*\)/   sender: \1 (sendmmsg)/p' "$D/seed.txt"
 done
 awk -v w="$(median <"$D/e2e")" \
   'BEGIN {printf "   median %.2f s wall for 1500 s of record: %.0fx real time\n", w, 1500 / w}'
