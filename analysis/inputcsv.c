@@ -1,7 +1,9 @@
 /*
- * inputcsv.c - CSV text into a rate record (input.h's grammar): lines read byte by byte
- * into one fixed buffer of INPUT_LINE_MAX bytes, so a hostile line costs no memory; the
- * header, the column read or asked for, missing values, decimal commas, the time column.
+ * inputcsv.c - CSV text into a rate record (input.h's grammar): lines read through
+ * core/infile.h's block reader (one fixed buffer, a block and a longest line), so a hostile
+ * line costs no memory; the header, the column read or asked
+ * for, missing values, decimal commas, the time column. Numbers go through
+ * csvfield_number() (exact, strtod()'s double) and strtod() for the rest.
  */
 #include "analysis/inputrd.h"
 
@@ -11,6 +13,7 @@
 #include <string.h>
 
 #include "analysis/csvfield.h"
+#include "core/infile.h"
 
 #define QUOTE_MAX 32u  /* bytes of a bad field quoted in a message */
 #define STEP_TOL  0.35 /* a time step within this many periods of a whole number */
@@ -19,7 +22,8 @@
 #define HIST_K    8u   /* time steps of 1..HIST_K periods counted apart */
 
 struct csv {
-    char *buf;                        /* INPUT_LINE_MAX + 2 bytes */
+    struct infile_lines lr;           /* the file's lines, INPUT_LINE_MAX + a CR each */
+    char *buf;                        /* the current line, in blk, NUL-terminated */
     size_t len;                       /* of the current line, line end removed */
     char sep;                         /* ';' ',' '\t', ' ' for runs of blanks, 0 not chosen yet */
     bool seen;                        /* a line other than a comment or blank line was seen */
@@ -71,39 +75,32 @@ static void quote(char *out, size_t outsz, const char *s, size_t len)
 }
 
 /* 1 a line in cs->buf (NUL-terminated, CR LF or LF removed), 0 end of file, -E2BIG, -EIO. */
-static int read_line(FILE *f, struct csv *cs, uint64_t *bytes, bool *nul)
+static int read_line(struct csv *cs, uint64_t *bytes, bool *nul)
 {
-    size_t n = 0;
-    int c;
+    size_t n;
+    bool nl;
+    int r = infile_lines_next(&cs->lr, &cs->buf, &n, &nl);
 
     *nul = false;
-    while ((c = getc_unlocked(f)) != EOF && c != '\n') {
-        if (n > INPUT_LINE_MAX) /* room for INPUT_LINE_MAX bytes and a CR */
-            return -E2BIG;
-        *nul |= c == 0;
-        cs->buf[n++] = (char)c;
-    }
-    *bytes += n + (c == '\n');
-    if (c == EOF && ferror(f))
-        return -EIO;
-    if (c == EOF && n == 0)
-        return 0;
+    if (r <= 0)
+        return r;
+    *bytes += n + nl;
+    *nul = memchr(cs->buf, '\0', n) != NULL;
     if (n > 0 && cs->buf[n - 1] == '\r')
-        n--;
+        cs->buf[--n] = '\0';
     if (n > INPUT_LINE_MAX)
         return -E2BIG;
-    cs->buf[n] = '\0';
     cs->len = n;
     return 1;
 }
 
 /* The next line: 1, 0 at the end, or an error with its message. */
-static int next_line(struct input_reader *rd, struct csv *cs, FILE *f)
+static int next_line(struct input_reader *rd, struct csv *cs)
 {
     struct input_record *rec = rd->rec;
     unsigned long long no = (unsigned long long)rec->lines + 1;
     bool nul;
-    int r = read_line(f, cs, &rec->bytes, &nul);
+    int r = read_line(cs, &rec->bytes, &nul);
 
     if (r == 0)
         return 0;
@@ -118,8 +115,10 @@ static int next_line(struct input_reader *rd, struct csv *cs, FILE *f)
                      nul ? "NUL byte in line" : "line longer than 65536 bytes");
         return -EINVAL;
     }
-    if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) /* UTF-8 byte-order mark */
-        memmove(cs->buf, cs->buf + 3, (cs->len -= 3) + 1);
+    if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) { /* UTF-8 byte-order mark */
+        cs->buf += 3;
+        cs->len -= 3;
+    }
     return 1;
 }
 
@@ -134,34 +133,40 @@ static char pick_sep(const char *line)
     return ' ';
 }
 
-/* The next field into @s, @len (trimmed of blanks); false after the last one. */
+static bool blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* The next field into @s, @len (trimmed of blanks); false after the last one. Plain loops:
+ * fields are short, and a library call per field costs more than its bytes. */
 static bool next_field(struct fields *it, char **s, size_t *len)
 {
-    char set[2] = {it->sep, '\0'};
-    size_t w, lead;
+    char *p = it->p, *e;
 
     if (it->done)
         return false;
     if (it->sep == ' ') {
-        it->p += strspn(it->p, " \t");
-        it->done = *it->p == '\0';
-        *s = it->p;
-        *len = strcspn(it->p, " \t");
-        it->p += *len;
+        while (blank(*p))
+            p++;
+        it->done = *p == '\0';
+        for (e = p; *e && !blank(*e); e++)
+            ;
+        *s = p;
+        *len = (size_t)(e - p);
+        it->p = e;
         return !it->done;
     }
-    w = strcspn(it->p, set);
-    lead = strspn(it->p, " \t");
-    if (lead > w)
-        lead = w;
-    *s = it->p + lead;
-    *len = w - lead;
-    while (*len > 0 && ((*s)[*len - 1] == ' ' || (*s)[*len - 1] == '\t'))
-        (*len)--;
-    if (it->p[w] == '\0')
-        it->done = true;
-    else
-        it->p += w + 1;
+    for (e = p; *e && *e != it->sep; e++)
+        ;
+    it->done = *e == '\0';
+    it->p = it->done ? e : e + 1;
+    while (p < e && blank(*p))
+        p++;
+    while (e > p && blank(e[-1]))
+        e--;
+    *s = p;
+    *len = (size_t)(e - p);
     return true;
 }
 
@@ -466,6 +471,9 @@ static int step_check(struct input_reader *rd, const struct csv *cs, double t, d
     double hz = rd->opt->rate_hz;
     char lb[INPUT_NAME_MAX + 32];
 
+    if (dt > 0.0 && k <= (double)INPUT_GAP_MAX + 1.0 && round(k) >= 1.0 &&
+        fabs(k - round(k)) <= STEP_TOL)
+        return 0; /* every line: no message to word */
     tlabel(rd, cs, lb, sizeof lb);
     if (!(dt > 0.0))
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s: %.9g s after %.9g s: time does not increase",
@@ -496,14 +504,15 @@ static int csv_time(struct input_reader *rd, struct csv *cs, char *ts, size_t tl
     double t, k;
     int r;
 
-    tlabel(rd, cs, lb, sizeof lb);
     if (!ts || csvfield_missing(ts, tlen)) {
+        tlabel(rd, cs, lb, sizeof lb);
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s is %s: the sample cannot be placed", rd->name,
                      no, lb, ts ? "empty" : "missing");
         return -EINVAL;
     }
-    txt = number_text(ts, tlen, cs->sep, tmp);
-    if (!txt || parse_number(txt, false, &t, &why)) {
+    txt = csvfield_number(ts, tlen, cs->sep != ',', &t) ? ts : number_text(ts, tlen, cs->sep, tmp);
+    if (!txt || (txt != ts && parse_number(txt, false, &t, &why))) {
+        tlabel(rd, cs, lb, sizeof lb);
         quote(q, sizeof q, ts, tlen);
         input_seterr(rd->err, rd->errsz,
                      "%s:%llu: %s: '%s' %s (seconds expected; --time-column none reads the lines "
@@ -565,6 +574,8 @@ static int csv_value(struct input_reader *rd, struct csv *cs, char *line)
         return r;
     if (cs->tcol && rd->opt->rate_hz > 0.0 && (r = csv_time(rd, cs, ts, tlen)) != 0)
         return r;
+    if (csvfield_number(s, len, cs->sep != ',', &v)) /* the common case: exact, no strtod */
+        return (r = input_put_value(rd, v, &why)) ? csv_fail(rd, cs, r, s, len, why) : 0;
     if (csvfield_missing(s, len)) {
         rd->rec->missing_values++;
         return (r = input_put_missing(rd)) ? csv_fail(rd, cs, r, s, len, why) : 0;
@@ -655,22 +666,19 @@ int inputcsv_read(struct input_reader *rd, FILE *f)
 
     if (rd->opt->time_column && strcmp(rd->opt->time_column, "none"))
         cs.tcol = spec_number(rd->opt->time_column);
-    cs.buf = malloc(INPUT_LINE_MAX + 2);
-    if (!cs.buf) {
+    if (infile_lines_open(&cs.lr, f, INPUT_LINE_MAX + 1) != 0) {
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
         return -ENOMEM;
     }
-    flockfile(f);
-    while ((r = next_line(rd, &cs, f)) > 0) {
+    while ((r = next_line(rd, &cs)) > 0) {
         if ((r = input_stopped(rd)) != 0 || (r = csv_line(rd, &cs)) != 0)
             break;
     }
-    funlockfile(f);
     if (r == -ENOMEM && !(rd->err && rd->err[0]))
         input_seterr(rd->err, rd->errsz, "%s: out of memory", rd->name);
     if (r == 0)
         r = csv_end(rd, &cs);
-    free(cs.buf);
+    infile_lines_close(&cs.lr);
     free(cs.hdr);
     return r;
 }
