@@ -9,10 +9,12 @@
  *   build/rel/check_select [RUNS [BOOTSTRAP]]   RUNS seeds per scene (default 200),
  *                                               BOOTSTRAP replicas (default 50)
  *
- * Prints per scene the terms present, and per candidate term how often it was kept
- * (absent terms: the false-inclusion rate, with its Clopper-Pearson-free Wilson 95 %
- * range). Exit 1 when an absent term's rate exceeds CHECK_MAX_FALSE (5 %) by more than
- * chance (its Wilson lower bound above 5 %), 0 otherwise.
+ * Prints per scene the terms present, and per tested candidate (K, B, R, Q; N is forced
+ * into every counts record: "N forced", not counted) how often it was selected (absent
+ * terms: the false-inclusion rate, with its Clopper-Pearson-free Wilson 95 % range), and
+ * for each present term it dropped how often its upper bound held the injected value.
+ * Exit 1 when an absent term's rate exceeds CHECK_MAX_FALSE (5 %) by more than chance
+ * (its Wilson lower bound above 5 %), 0 otherwise.
  */
 #include <errno.h>
 #include <math.h>
@@ -88,12 +90,33 @@ static void wilson(unsigned x, unsigned n, double *lo, double *hi)
     *hi = c + h;
 }
 
+/* The terms --fit auto SELECTED: not the device floor (N_q, B_q), nor the N it forces into
+ * every counts record (autofit.h: the rounding's white noise, never tested). Counting the
+ * forced N made "N- 100 %" a false inclusion of every scene without N (K 2 min, B+R). */
+static unsigned selected_terms(const struct analyze_result *res)
+{
+    return res->mask & ~res->floor_mask & ~TERM_BIT(TERM_N);
+}
+
+/* A present term --fit auto dropped: does its upper bound (analyze_result.drop_bound) hold
+ * the injected value? (An absent term's bound holds its 0 trivially.) */
+static void bound_held(const struct scene_case *c, const struct analyze_result *res,
+                       unsigned *dropped, unsigned *held)
+{
+    for (int t = 0; t < TERM_COUNT; t++) {
+        if (!(c->coef[t] > 0.0) || !(res->dropped_mask & TERM_BIT(t)))
+            continue;
+        dropped[t]++;
+        held[t] += res->drop_bound[t] >= c->coef[t];
+    }
+}
+
 static int run_case(const struct scene_case *c, unsigned runs, unsigned reps, unsigned *bad)
 {
     size_t n = (size_t)(c->rate_hz * c->dur_s);
     int16_t *cnt = malloc(n * sizeof *cnt);
     struct analyze_result *res = malloc(sizeof *res);
-    unsigned kept[TERM_COUNT] = {0}, ok = 0;
+    unsigned kept[TERM_COUNT] = {0}, ok = 0, dropped[TERM_COUNT] = {0}, held[TERM_COUNT] = {0};
     if (!cnt || !res)
         return -ENOMEM;
     for (unsigned s = 1; s <= runs; s++) {
@@ -108,12 +131,17 @@ static int run_case(const struct scene_case *c, unsigned runs, unsigned reps, un
             continue;
         ok++;
         for (int t = 0; t < TERM_COUNT; t++)
-            kept[t] += (res->mask & ~res->floor_mask & TERM_BIT(t)) != 0;
+            kept[t] += (selected_terms(res) & TERM_BIT(t)) != 0;
+        bound_held(c, res, dropped, held);
     }
     printf("%-22s runs %3u |", c->name, ok);
     for (int t = 0; t < TERM_COUNT; t++) {
         if (!(TERM_IEEE & TERM_BIT(t)))
             continue;
+        if (t == TERM_N) { /* forced, never selected */
+            printf(" N%c forced", c->coef[t] > 0.0 ? '+' : '-');
+            continue;
+        }
         double lo, hi;
         wilson(kept[t], ok, &lo, &hi);
         bool absent = !(c->coef[t] > 0.0);
@@ -121,6 +149,10 @@ static int run_case(const struct scene_case *c, unsigned runs, unsigned reps, un
         if (absent && lo > CHECK_MAX_FALSE)
             (*bad)++;
     }
+    for (int t = 0; t < TERM_COUNT; t++)
+        if (dropped[t])
+            printf(" | %s+ dropped %u, bound >= truth %u", term_name((enum term)t), dropped[t],
+                   held[t]);
     printf("\n");
     fflush(stdout);
     free(res);
