@@ -19,7 +19,7 @@
  *          sum_{i<N-m} sum_{d<m/2} [x_i - x_{i+m/2-d} + x_{i+m} - x_{i+m/2+d}]^2 / (m/2 - d)
  *          divided by 0.75 (N - m) (m tau0)^2
  * with tau = m tau0 (Theo1: 0.75 m tau0) and C the number of terms (struct dev_point.terms).
- * Stable32 prints "n" = terms + 1 for ADEV .. OHDEV and n for TOTDEV.
+ * Stable32's "n" column is terms (PHASE.DAT, tests/data/expected_values.csv).
  *
  * Units. dev_point.var is in (rate unit)^2 for every kind except TDEV, whose var is in
  * (rate unit * s)^2: (deg/s)^2 -> deg^2 for a gyro, and for fractional frequency (a
