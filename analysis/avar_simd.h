@@ -1,7 +1,8 @@
 /*
  * avar_simd.h - internal to avar.c: the SIMD kernels of the exact counts AVAR (SSE2, and
  * AVX2 chosen at run time) and the 192-bit accumulator they share with the scalar code.
- * Not part of the analysis API: only avar.c and avar_simd.c include it.
+ * Not part of the analysis API: only avar.c and avar_simd.c include it (and dev.c, for the
+ * 192-bit accumulator).
  *
  * Every function exists on every target: where the instruction set is missing (no SSE2 at
  * build time) it does nothing and leaves all the work to avar.c's scalar loops, so the

@@ -1,9 +1,22 @@
 /*
- * dev.c - the SP 1065 deviations (dev.h): names, limits, and the kernels.
+ * dev.c - the SP 1065 deviations (dev.h): names, limits, and the exact counts kernels.
+ *
+ * Counts: the phase of integer counts is an integer (P_k = sum_{i<k} c_i), so every term is
+ * an integer, kept in 64 bits and updated in O(1) a step: OADEV's second difference D, the
+ * third difference H (HDEV/OHDEV) with H_{k+1} = H_k + c[k+3m] - 3c[k+2m] + 3c[k+m] - c[k],
+ * and MDEV's inner sum S (the sum of m consecutive D) with S_{j+1} = S_j + H_j: one pass
+ * gives OADEV, MDEV, TDEV and OHDEV at one m with no workspace. TOTDEV's interior centres
+ * are OADEV's terms; only its 2(m - 1) edge centres see the reflected record. Squares are
+ * 64-bit products while |term| < 2^32, else 128-bit, summed in u128 blocks of 2^16 and then
+ * in 192 bits; the exact sum is scaled and rounded once by avar_counts_value() (MDEV with
+ * m^2 as its m, the Hadamard kinds with 3C as C). Theo1 uses the integer phase array
+ * (8 bytes a sample) and sums each lag d exactly; O((N - m) m / 2) per m, see
+ * docs/analysis.md. Lost samples: the window count of AVAR_MISSING, incrementally.
  */
 #include "analysis/dev.h"
 #include "analysis/avar.h"
 #include "analysis/avar_simd.h"
+#include "analysis/dev_impl.h"
 
 #include <errno.h>
 #include <float.h>
@@ -70,7 +83,7 @@ double dev_tau_factor(enum dev_kind kind)
 /* ---- common ---- */
 
 /* var = sum * g / (K T m^p), by kind: K and the power p of m (tau^2 = m^2 tau0^2 folded). */
-static long double kind_den(enum dev_kind kind, uint64_t m, uint64_t terms)
+long double dev_kind_den(enum dev_kind kind, uint64_t m, uint64_t terms)
 {
     long double lm = (long double)m, lt = (long double)terms;
     switch (kind) {
@@ -88,15 +101,15 @@ static long double kind_den(enum dev_kind kind, uint64_t m, uint64_t terms)
 }
 
 /* Whether @m has terms for @kind with n rate samples. */
-static bool m_ok(enum dev_kind kind, uint64_t m, size_t n)
+bool dev_m_ok(enum dev_kind kind, uint64_t m, size_t n)
 {
     if (kind == DEV_THEO1 && (m & 1))
         return false;
     return m <= dev_m_max(kind, n);
 }
 
-static int check_args(enum dev_kind kind, size_t n, const void *data, double tau0,
-                      const uint64_t *m, size_t nm, const struct dev_point *out)
+int dev_check_args(enum dev_kind kind, size_t n, const void *data, double tau0, const uint64_t *m,
+                   size_t nm, const struct dev_point *out)
 {
     if ((unsigned)kind >= DEV_KINDS || (n > 0 && !data) || (nm > 0 && (!m || !out)))
         return -EINVAL;
@@ -109,8 +122,8 @@ static int check_args(enum dev_kind kind, size_t n, const void *data, double tau
     return 0;
 }
 
-static struct dev_point make_point(enum dev_kind kind, uint64_t m, double tau0, uint64_t terms,
-                                   double var)
+struct dev_point dev_make_point(enum dev_kind kind, uint64_t m, double tau0, uint64_t terms,
+                                double var)
 {
     struct dev_point p = {m, dev_tau_factor(kind) * (double)m * tau0, terms, NAN};
     if (terms > 0)
@@ -182,9 +195,10 @@ static uint64_t third_counts(const int16_t *c, size_t n, size_t m, bool mdev,
                              struct avar_sum192 *acc)
 {
     size_t w = mdev ? 3 * m - 1 : 3 * m, terms = n + 1 - w, lost = 0, dummy = 0;
-    int64_t d = csum(c, m, 2 * m, &dummy) - csum(c, 0, m, &dummy), s = 0, h = 0;
+    int64_t d = csum(c, m, 2 * m, &dummy) - csum(c, 0, m, &dummy), h = 0;
+    uint64_t s = 0; /* modular: exact when S is wanted (bounded), never UB when it is not */
     for (size_t i = 0; i < m; i++) { /* S_0 = sum of the first m second differences */
-        s += d;
+        s += (uint64_t)d;
         if (i + 1 < m)
             d += cv(c[i + 2 * m]) - 2 * cv(c[i + m]) + cv(c[i]);
     }
@@ -195,12 +209,12 @@ static uint64_t third_counts(const int16_t *c, size_t n, size_t m, bool mdev,
     uint64_t used = 0;
     for (size_t k = 0; k < terms; k++) {
         if (lost == 0) {
-            acc_sq(acc, mdev ? s : h);
+            acc_sq(acc, mdev ? (int64_t)s : h);
             used++;
         }
         if (k + 1 == terms)
             break;
-        s += h;
+        s += (uint64_t)h;
         if (k + 3 * m < n)
             h += h_step(c, k, m);
         lost += cl(c[k + w]);
@@ -209,15 +223,143 @@ static uint64_t third_counts(const int16_t *c, size_t n, size_t m, bool mdev,
     return used;
 }
 
-/* Non-overlapping Hadamard: block sums b_j over [jm, (j+1)m), H = b_{j+2} - 2b_{j+1} + b_j. */
-static uint64_t hdev_counts(const int16_t *c, size_t n, size_t m, struct avar_sum192 *acc)
+/*
+ * Blocks of squares: each below 2^112 (|v| < 2^56), 2^16 of them stay below 2^128 in a
+ * u128 block sum; below 2^64 (|v| < 2^32) the squares are 64-bit products.
+ */
+#define SQ_BLOCK  ((size_t)1 << 16)
+#define SQ_NARROW ((uint64_t)1 << 32)
+#define SQ_WIDE   ((uint64_t)1 << 56)
+
+/* Adds v^2 to the block sum: a 64-bit product when @narrow (|v| < 2^32). */
+static inline void blk_sq(u128 *b, int64_t v, bool narrow)
 {
-    size_t nb = n / m, l0 = 0, l1 = 0;
-    int64_t b0 = csum(c, 0, m, &l0), b1 = csum(c, m, 2 * m, &l1);
+    if (narrow)
+        *b += (uint64_t)v * (uint64_t)v;
+    else
+        *b += (u128)((s128)v * v);
+}
+
+#define THIRD_STEP(k)                                                                              \
+    (vs += (uint64_t)vh,                                                                           \
+     vh += (int64_t)c3[k] - 3 * (int64_t)c2[k] + 3 * (int64_t)c1[k] - (int64_t)c[k],               \
+     vd += (int64_t)c2[k] - 2 * (int64_t)c1[k] + (int64_t)c[k])
+
+/* The running values of the clean pass: S (MDEV), H (OHDEV), D (OADEV) and their squares. */
+struct third {
+    uint64_t s; /* modular: exact when S is wanted (bounded), never UB when it is not */
+    int64_t h, d;
+    struct avar_sum192 as, ah, ad;
+};
+
+/*
+ * Steps k0 <= k < k1 of the clean pass: 64-bit squares when @narrow, else 128-bit ones
+ * (two loops: no test inside either); the block sums go into the 192-bit totals.
+ */
+static void third_run(const int16_t *c, size_t m, size_t k0, size_t k1, bool narrow,
+                      struct third *t)
+{
+    uint64_t vs = t->s;
+    int64_t vh = t->h, vd = t->d;
+    const int16_t *c1 = c + m, *c2 = c + 2 * m, *c3 = c + 3 * m;
+    u128 as = 0, ah = 0, ad = 0;
+    if (narrow) {
+        for (size_t k = k0; k < k1; k++) {
+            as += vs * vs;
+            ah += (uint64_t)vh * (uint64_t)vh;
+            ad += (uint64_t)vd * (uint64_t)vd;
+            THIRD_STEP(k);
+        }
+    } else {
+        for (size_t k = k0; k < k1; k++) {
+            as += (u128)((s128)(int64_t)vs * (int64_t)vs);
+            ah += (u128)((s128)vh * vh);
+            ad += (u128)((s128)vd * vd);
+            THIRD_STEP(k);
+        }
+    }
+    t->s = vs, t->h = vh, t->d = vd;
+    avar_sum192_add(&t->as, as);
+    avar_sum192_add(&t->ah, ah);
+    avar_sum192_add(&t->ad, ad);
+}
+
+/* The pass's starting values: S_0, H_0 (when 3m <= n) and D_0. */
+static void third_start(const int16_t *c, size_t n, size_t m, struct third *t)
+{
+    size_t dummy = 0;
+    int64_t d = csum(c, m, 2 * m, &dummy) - csum(c, 0, m, &dummy);
+    *t = (struct third){0, 0, d, {0, 0}, {0, 0}, {0, 0}};
+    for (size_t i = 0; i < m; i++) {
+        t->s += (uint64_t)d;
+        if (i + 1 < m)
+            d += cv(c[i + 2 * m]) - 2 * cv(c[i + m]) + cv(c[i]);
+    }
+    if (3 * m <= n)
+        t->h =
+            csum(c, 2 * m, 3 * m, &dummy) - 2 * csum(c, m, 2 * m, &dummy) + csum(c, 0, m, &dummy);
+}
+
+/*
+ * No lost sample, in one pass: MDEV's S_j^2 (n + 2 - 3m terms), OHDEV's H_k^2 (n + 1 - 3m)
+ * and OADEV's D_k^2 (n + 1 - 2m); the steps k < n - 3m in blocks of SQ_BLOCK, the tails
+ * one by one.
+ */
+static void third_clean(const int16_t *c, size_t n, size_t m, int64_t amax, bool want_s,
+                        struct third *t)
+{
+    size_t steps = 3 * m <= n ? n - 3 * m : 0;
+    third_start(c, n, m, t);
+    u128 a = (u128)amax, bound = 4 * (u128)m * a + (want_s ? 2 * (u128)m * m * a : 0);
+    bool narrow = bound < SQ_NARROW, wide = bound >= SQ_WIDE;
+    for (size_t k = 0; k < steps;) {
+        size_t end = wide ? k + 1 : (steps - k > SQ_BLOCK ? k + SQ_BLOCK : steps);
+        third_run(c, m, k, end, narrow, t);
+        k = end;
+    }
+    acc_sq(&t->as, (int64_t)t->s); /* the last S (j = n + 1 - 3m) and H (k = n - 3m) */
+    if (3 * m <= n) {
+        acc_sq(&t->ah, t->h);
+        acc_sq(&t->as, (int64_t)(t->s + (uint64_t)t->h));
+    }
+    for (size_t k = steps; k + 2 * m <= n; k++) { /* D_k, k = steps .. n - 2m */
+        acc_sq(&t->ad, t->d);
+        if (k + 2 * m < n)
+            t->d += (int64_t)c[k + 2 * m] - 2 * (int64_t)c[k + m] + (int64_t)c[k];
+    }
+}
+
+/* Sum of c[a..b), no lost sample in it: 32-bit partial sums (2^16 int16 stay in 2^31). */
+static int64_t csum_clean(const int16_t *c, size_t a, size_t b)
+{
+    int64_t s = 0;
+    while (a < b) {
+        size_t e = b - a > SQ_BLOCK ? a + SQ_BLOCK : b;
+        int32_t t = 0;
+        for (; a < e; a++)
+            t += c[a];
+        s += t;
+    }
+    return s;
+}
+
+/* Block j's sum and (with lost samples) the number lost in it. */
+static int64_t hblock(const int16_t *c, size_t m, size_t j, bool lost, size_t *nl)
+{
+    *nl = 0;
+    return lost ? csum(c, j * m, (j + 1) * m, nl) : csum_clean(c, j * m, (j + 1) * m);
+}
+
+/* Non-overlapping Hadamard: block sums b_j over [jm, (j+1)m), H = b_{j+2} - 2b_{j+1} + b_j. */
+static uint64_t hdev_counts(const int16_t *c, size_t n, size_t m, bool lost,
+                            struct avar_sum192 *acc)
+{
+    size_t nb = n / m, l0, l1;
+    int64_t b0 = hblock(c, m, 0, lost, &l0), b1 = hblock(c, m, 1, lost, &l1);
     uint64_t used = 0;
     for (size_t j = 2; j < nb; j++) {
-        size_t l2 = 0;
-        int64_t b2 = csum(c, j * m, (j + 1) * m, &l2);
+        size_t l2;
+        int64_t b2 = hblock(c, m, j, lost, &l2);
         if (l0 + l1 + l2 == 0) {
             acc_sq(acc, b2 - 2 * b1 + b0);
             used++;
@@ -241,15 +383,55 @@ static inline int64_t c_refl(const int16_t *c, size_t n, ptrdiff_t t)
  * TOTDEV: D_i = x*_{i+m} - 2x*_i + x*_{i-m} at every centre i = 1 .. n - 1 of the reflected
  * phase, D_{i+1} = D_i + c*_{i+m} - 2c*_i + c*_{i-m}; no lost sample (checked before).
  */
-static uint64_t totdev_counts(const int16_t *c, size_t n, size_t m, struct avar_sum192 *acc)
+/* acc += v, both 192-bit. */
+static void sum192_merge(struct avar_sum192 *acc, const struct avar_sum192 *v)
 {
-    ptrdiff_t pm = (ptrdiff_t)m;
+    avar_sum192_add(acc, v->lo);
+    acc->hi += v->hi;
+}
+
+/* TOTDEV's interior centres m .. n - m (OADEV's D_0 .. D_{n-2m}), from D = D_m. */
+static void totdev_mid(const int16_t *c, size_t n, size_t m, int64_t amax, int64_t d,
+                       struct avar_sum192 *acc)
+{
+    bool narrow = 2 * (uint64_t)m * (uint64_t)amax < SQ_NARROW;
+    for (size_t i = m; i + m <= n;) {
+        size_t end = n - m - i >= SQ_BLOCK ? i + SQ_BLOCK : n - m + 1;
+        u128 b = 0;
+        for (; i < end; i++) {
+            blk_sq(&b, d, narrow);
+            if (i + m < n)
+                d += (int64_t)c[i + m] - 2 * (int64_t)c[i] + (int64_t)c[i - m];
+        }
+        avar_sum192_add(acc, b);
+    }
+}
+
+/*
+ * TOTDEV: D_i = x*_{i+m} - 2x*_i + x*_{i-m} at every centre i = 1 .. n - 1 of the reflected
+ * phase, D_{i+1} = D_i + c*_{i+m} - 2c*_i + c*_{i-m}; no lost sample (checked before). The
+ * centres m .. n - m are OADEV's terms: @interior when the caller has their exact sum.
+ */
+static uint64_t totdev_counts(const int16_t *c, size_t n, size_t m, int64_t amax,
+                              const struct avar_sum192 *interior, struct avar_sum192 *acc)
+{
+    ptrdiff_t pm = (ptrdiff_t)m, pn = (ptrdiff_t)n;
     int64_t d = 0;
+    size_t dummy = 0;
     for (ptrdiff_t t = 1; t <= pm; t++)
         d += c_refl(c, n, t) - c_refl(c, n, t - pm);
-    for (ptrdiff_t i = 1; i < (ptrdiff_t)n; i++) {
+    for (ptrdiff_t i = 1; i < pm; i++) { /* the left edge: reflected samples */
         acc_sq(acc, d);
         d += c_refl(c, n, i + pm) - 2 * c_refl(c, n, i) + c_refl(c, n, i - pm);
+    }
+    if (interior)
+        sum192_merge(acc, interior);
+    else
+        totdev_mid(c, n, m, amax, d, acc);
+    d = csum(c, n - m, n, &dummy) - csum(c, n - 2 * m, n - m, &dummy); /* D_{n-m} */
+    for (ptrdiff_t i = pn - pm; i + 1 < pn; i++) {                     /* the right edge */
+        d += c_refl(c, n, i + pm) - 2 * c_refl(c, n, i) + c_refl(c, n, i - pm);
+        acc_sq(acc, d);
     }
     return n - 1;
 }
@@ -319,30 +501,52 @@ static double counts_value(enum dev_kind kind, const struct avar_sum192 *acc, ui
     }
 }
 
+/* A counts record and what one scan found. */
+struct crec {
+    const int16_t *c;
+    size_t n;
+    double lsb, tau0;
+    int64_t amax;     /* largest |c| */
+    bool lost;        /* a sample is AVAR_MISSING */
+    const int64_t *p; /* THEO1: the integer phase, else NULL */
+};
+
+/* The exact sums of squares of @kind at @m: @acc, and the terms used. */
+static uint64_t counts_sums(enum dev_kind kind, const struct crec *r, size_t m,
+                            struct avar_sum192 *acc)
+{
+    if (kind == DEV_HDEV)
+        return hdev_counts(r->c, r->n, m, r->lost, acc);
+    if (kind == DEV_TOTDEV)
+        return totdev_counts(r->c, r->n, m, r->amax, NULL, acc);
+    bool mdev = kind != DEV_OHDEV;
+    if (r->lost)
+        return third_counts(r->c, r->n, m, mdev, acc);
+    struct third t;
+    third_clean(r->c, r->n, m, r->amax, mdev, &t);
+    *acc = mdev ? t.as : t.ah;
+    return r->n + (mdev ? 2 : 1) - 3 * m;
+}
+
 /* One point of a kind other than ADEV, OADEV (those go to avar_counts()). */
-static int counts_point(enum dev_kind kind, const int16_t *c, size_t n, double lsb, double tau0,
-                        uint64_t m, int64_t amax, const int64_t *p, struct dev_point *out)
+static int counts_point(enum dev_kind kind, const struct crec *r, uint64_t m, struct dev_point *out)
 {
     struct avar_sum192 acc = {0, 0};
-    uint64_t used = 0;
-    size_t mm = (size_t)m;
-    *out = make_point(kind, m, tau0, 0, NAN);
-    if (!m_ok(kind, m, n))
+    *out = dev_make_point(kind, m, r->tau0, 0, NAN);
+    if (!dev_m_ok(kind, m, r->n))
         return 0;
-    if ((kind == DEV_MDEV || kind == DEV_TDEV) && (u128)2 * m * m * (u128)amax >= (u128)1 << 63)
+    if ((kind == DEV_MDEV || kind == DEV_TDEV) && (u128)2 * m * m * (u128)r->amax >= (u128)1 << 63)
         return -ERANGE;
     if (kind == DEV_THEO1) {
-        long double v = theo1_counts(p, n, mm, amax) * (long double)lsb * (long double)lsb;
-        *out = make_point(kind, m, tau0, n + 1 - m, (double)(v / kind_den(kind, m, n + 1 - m)));
+        long double v = theo1_counts(r->p, r->n, (size_t)m, r->amax) * (long double)r->lsb *
+                        (long double)r->lsb;
+        uint64_t t = r->n + 1 - m;
+        *out = dev_make_point(kind, m, r->tau0, t, (double)(v / dev_kind_den(kind, m, t)));
         return 0;
     }
-    if (kind == DEV_HDEV)
-        used = hdev_counts(c, n, mm, &acc);
-    else if (kind == DEV_TOTDEV)
-        used = totdev_counts(c, n, mm, &acc);
-    else
-        used = third_counts(c, n, mm, kind != DEV_OHDEV, &acc);
-    *out = make_point(kind, m, tau0, used, counts_value(kind, &acc, m, used, lsb, tau0));
+    uint64_t used = counts_sums(kind, r, (size_t)m, &acc);
+    *out =
+        dev_make_point(kind, m, r->tau0, used, counts_value(kind, &acc, m, used, r->lsb, r->tau0));
     return 0;
 }
 
@@ -356,7 +560,7 @@ static int counts_allan(enum dev_kind kind, const int16_t *c, size_t n, double l
     enum avar_estimator est = kind == DEV_ADEV ? AVAR_NON_OVERLAPPING : AVAR_OVERLAPPING;
     int err = avar_counts(c, n, lsb, tau0, est, m, nm, ap);
     for (size_t i = 0; !err && i < nm; i++)
-        out[i] = make_point(kind, m[i], tau0, ap[i].clusters, ap[i].avar);
+        out[i] = dev_make_point(kind, m[i], tau0, ap[i].clusters, ap[i].avar);
     free(ap);
     return err;
 }
@@ -376,266 +580,116 @@ static int64_t *counts_phase(const int16_t *c, size_t n)
 int dev_counts(enum dev_kind kind, const int16_t *c, size_t n, double lsb, double tau0,
                const uint64_t *m, size_t nm, struct dev_point *out)
 {
-    int err = check_args(kind, n, c, tau0, m, nm, out);
+    int err = dev_check_args(kind, n, c, tau0, m, nm, out);
     if (err || !isfinite(lsb) || lsb <= 0.0)
         return err ? err : -EINVAL;
     if (kind == DEV_ADEV || kind == DEV_OADEV)
         return counts_allan(kind, c, n, lsb, tau0, m, nm, out);
-    bool lost;
-    int64_t amax = cscan(c, n, &lost);
-    if (lost && (kind == DEV_TOTDEV || kind == DEV_THEO1))
+    struct crec r = {c, n, lsb, tau0, 0, false, NULL};
+    r.amax = cscan(c, n, &r.lost);
+    if (r.lost && (kind == DEV_TOTDEV || kind == DEV_THEO1))
         return -EDOM;
     int64_t *p = NULL;
     if (kind == DEV_THEO1 && nm > 0 && !(p = counts_phase(c, n)))
         return -ENOMEM;
+    r.p = p;
     for (size_t i = 0; !err && i < nm; i++)
-        err = counts_point(kind, c, n, lsb, tau0, m[i], amax, p, &out[i]);
+        err = counts_point(kind, &r, m[i], &out[i]);
     free(p);
     return err;
 }
 
-/* ---- real-valued data: a long-double phase, compensated sums ---- */
+/* ---- several kinds at once ---- */
 
-/* Compensated long-double sum (Neumaier): the value is s + c. */
-struct ks {
-    long double s, c;
-};
-
-static inline void ks_add(struct ks *k, long double v)
+static int many_check(const enum dev_kind *kinds, size_t nk, const struct crec *r)
 {
-    long double t = k->s + v;
-    k->c += fabsl(k->s) >= fabsl(v) ? (k->s - t) + v : (v - t) + k->s;
-    k->s = t;
-}
-
-static inline long double ks_val(const struct ks *k)
-{
-    return k->s + k->c;
-}
-
-/* The phase of a real record: N = n + 1 points, lost ones 0, and where they are. */
-struct rphase {
-    const long double *x; /* x[0 .. n], in rate * samples (rates) or as given (phase) */
-    size_t n;             /* rate samples */
-    const size_t *lp;     /* NULL, or lp[k] = lost items among the first k */
-    bool phase;           /* items are phase points (else rates) */
-};
-
-/*
- * Whether the term at k spanning phase points [k, k + W] touches a lost item: a rate in
- * [k, k + W); in phase mode a point in [k, k + W] when @span (MDEV), else one of the
- * points k, k + m, .., k + W (W = order m).
- */
-static bool r_clean(const struct rphase *r, size_t k, size_t w, size_t m, bool span)
-{
-    if (!r->lp)
-        return true;
-    if (!r->phase)
-        return r->lp[k + w] == r->lp[k];
-    if (span)
-        return r->lp[k + w + 1] == r->lp[k];
-    for (size_t p = k; p <= k + w; p += m) {
-        if (r->lp[p + 1] != r->lp[p])
-            return false;
+    if (nk > 0 && !kinds)
+        return -EINVAL;
+    for (size_t k = 0; k < nk; k++) {
+        if ((unsigned)kinds[k] >= DEV_KINDS)
+            return -EINVAL;
+        if (r->lost && (kinds[k] == DEV_TOTDEV || kinds[k] == DEV_THEO1))
+            return -EDOM;
     }
-    return true;
-}
-
-static inline long double r_d2(const long double *x, size_t k, size_t m)
-{
-    return x[k + 2 * m] - 2.0L * x[k + m] + x[k];
-}
-
-static inline long double r_d3(const long double *x, size_t k, size_t m)
-{
-    return x[k + 3 * m] - 3.0L * x[k + 2 * m] + 3.0L * x[k + m] - x[k];
-}
-
-/* Second (order 2) or third differences at k = 0, stride, .. (ADEV .. OHDEV). */
-static uint64_t r_diffs(const struct rphase *r, size_t m, int order, size_t stride, struct ks *sq)
-{
-    size_t w = (size_t)order * m;
-    uint64_t used = 0;
-    for (size_t k = 0; k + w <= r->n; k += stride) {
-        if (!r_clean(r, k, w, m, false))
-            continue;
-        long double z = order == 2 ? r_d2(r->x, k, m) : r_d3(r->x, k, m);
-        ks_add(sq, z * z);
-        used++;
-    }
-    return used;
-}
-
-/* MDEV's inner sum S_j from scratch (an anchor): sum_{i=j}^{j+m-1} of second differences. */
-static long double r_mdev_anchor(const long double *x, size_t j, size_t m)
-{
-    struct ks s = {0, 0};
-    for (size_t i = j; i < j + m; i++)
-        ks_add(&s, r_d2(x, i, m));
-    return ks_val(&s);
-}
-
-/*
- * MDEV: S_{j+1} = S_j + (third difference at j), compensated, re-anchored from scratch every
- * 16 m steps so that the errors of the steps cannot pile up over the record.
- */
-static uint64_t r_mdev(const struct rphase *r, size_t m, struct ks *sq)
-{
-    size_t terms = r->n + 2 - 3 * m, every = 16 * m;
-    struct ks s = {0, 0};
-    uint64_t used = 0;
-    for (size_t j = 0; j < terms; j++) {
-        if (j % every == 0)
-            s = (struct ks){r_mdev_anchor(r->x, j, m), 0};
-        else
-            ks_add(&s, r_d3(r->x, j - 1, m));
-        if (!r_clean(r, j, 3 * m - 1, m, true))
-            continue;
-        long double v = ks_val(&s);
-        ks_add(sq, v * v);
-        used++;
-    }
-    return used;
-}
-
-/* The phase reflected at both ends: x*_t, 1 - n <= t <= 2n - 1 (N = n + 1 points). */
-static inline long double r_refl(const long double *x, size_t n, ptrdiff_t t)
-{
-    if (t < 0)
-        return 2.0L * x[0] - x[-t];
-    if ((size_t)t > n)
-        return 2.0L * x[n] - x[2 * n - (size_t)t];
-    return x[t];
-}
-
-static uint64_t r_totdev(const struct rphase *r, size_t m, struct ks *sq)
-{
-    ptrdiff_t pm = (ptrdiff_t)m;
-    for (ptrdiff_t i = 1; i < (ptrdiff_t)r->n; i++) {
-        long double z = r_refl(r->x, r->n, i + pm) - 2.0L * r->x[i] + r_refl(r->x, r->n, i - pm);
-        ks_add(sq, z * z);
-    }
-    return r->n - 1;
-}
-
-/* Theo1: sum over d of (sum_i A_{i,d}^2) / (m/2 - d), each inner sum compensated. */
-static uint64_t r_theo1(const struct rphase *r, size_t m, struct ks *sq)
-{
-    size_t h = m / 2, terms = r->n + 1 - m;
-    const long double *x = r->x;
-    for (size_t d = 0; d < h; d++) {
-        struct ks s = {0, 0};
-        for (size_t i = 0; i < terms; i++) {
-            long double a = x[i] - x[i + h - d] + x[i + m] - x[i + h + d];
-            ks_add(&s, a * a);
-        }
-        ks_add(sq, ks_val(&s) / (long double)(h - d));
-    }
-    return terms;
-}
-
-/* One point from a real phase; @g converts sum / kind_den into the kind's unit. */
-static struct dev_point real_point(enum dev_kind kind, const struct rphase *r, uint64_t m,
-                                   double tau0)
-{
-    struct ks sq = {0, 0};
-    uint64_t used = 0;
-    size_t mm = (size_t)m;
-    if (!m_ok(kind, m, r->n))
-        return make_point(kind, m, tau0, 0, NAN);
-    if (kind == DEV_ADEV || kind == DEV_OADEV)
-        used = r_diffs(r, mm, 2, kind == DEV_ADEV ? mm : 1, &sq);
-    else if (kind == DEV_HDEV || kind == DEV_OHDEV)
-        used = r_diffs(r, mm, 3, kind == DEV_HDEV ? mm : 1, &sq);
-    else if (kind == DEV_MDEV || kind == DEV_TDEV)
-        used = r_mdev(r, mm, &sq);
-    else if (kind == DEV_TOTDEV)
-        used = r_totdev(r, mm, &sq);
-    else
-        used = r_theo1(r, mm, &sq);
-    long double t2 = (long double)tau0 * (long double)tau0, g = 1.0L;
-    if (r->phase && kind != DEV_TDEV)
-        g = 1.0L / t2;
-    else if (!r->phase && kind == DEV_TDEV)
-        g = t2;
-    double var = used ? (double)(ks_val(&sq) / kind_den(kind, m, used) * g) : NAN;
-    return make_point(kind, m, tau0, used, var);
-}
-
-/* Runs the points over @r, owning (and freeing) its arrays. */
-static int real_run(enum dev_kind kind, struct rphase *r, long double *x, size_t *lp, double tau0,
-                    const uint64_t *m, size_t nm, struct dev_point *out)
-{
-    r->x = x;
-    r->lp = lp;
-    int err = 0;
-    if (lp && (kind == DEV_TOTDEV || kind == DEV_THEO1))
-        err = -EDOM;
-    for (size_t i = 0; !err && i < nm; i++)
-        out[i] = real_point(kind, r, m[i], tau0);
-    free(x);
-    free(lp);
-    return err;
-}
-
-/* Prefix counts of the lost items (@bad[i] non-zero) when there is one, else NULL. */
-static int lost_prefix(const double *v, size_t count, size_t **lp)
-{
-    size_t any = 0;
-    *lp = NULL;
-    for (size_t i = 0; i < count; i++)
-        any += isfinite(v[i]) ? 0u : 1u;
-    if (!any)
-        return 0;
-    if (!(*lp = malloc((count + 1) * sizeof(**lp))))
-        return -ENOMEM;
-    (*lp)[0] = 0;
-    for (size_t i = 0; i < count; i++)
-        (*lp)[i + 1] = (*lp)[i] + (isfinite(v[i]) ? 0u : 1u);
     return 0;
 }
 
-int dev_rate(enum dev_kind kind, const double *y, size_t n, double tau0, const uint64_t *m,
-             size_t nm, struct dev_point *out)
+/* Whether @k at @m takes the shared pass (clean record; S only when it is bounded). */
+static bool shared_pass(enum dev_kind k, const struct crec *r, uint64_t m, bool want_s)
 {
-    int err = check_args(kind, n, y, tau0, m, nm, out);
-    if (err)
-        return err;
-    struct rphase r = {NULL, n, NULL, false};
-    size_t *lp = NULL;
-    long double *x = malloc((n + 1) * sizeof(*x));
-    if (!x || lost_prefix(y, n, &lp)) {
-        free(x);
-        return -ENOMEM;
-    }
-    struct ks s = {0, 0};
-    x[0] = 0.0L;
-    for (size_t i = 0; i < n; i++) {
-        ks_add(&s, isfinite(y[i]) ? (long double)y[i] : 0.0L);
-        x[i + 1] = ks_val(&s);
-    }
-    return real_run(kind, &r, x, lp, tau0, m, nm, out);
+    if (r->lost || !dev_m_ok(k, m, r->n) || 3 * m > r->n + 1)
+        return false;
+    if (k == DEV_MDEV || k == DEV_TDEV)
+        return want_s;
+    return k == DEV_OHDEV || k == DEV_OADEV || k == DEV_TOTDEV;
 }
 
-int dev_phase(enum dev_kind kind, const double *x, size_t n_phase, double tau0, const uint64_t *m,
-              size_t nm, struct dev_point *out)
+/* A point from the shared pass @t at m[i]. */
+static struct dev_point shared_point(enum dev_kind kind, const struct crec *r, uint64_t m,
+                                     const struct third *t)
 {
-    int err = check_args(kind, n_phase, x, tau0, m, nm, out);
-    if (err)
+    struct avar_sum192 tot = {0, 0};
+    const struct avar_sum192 *acc = &t->as;
+    uint64_t terms = r->n + 2 - 3 * m;
+    if (kind == DEV_OHDEV)
+        acc = &t->ah, terms = r->n + 1 - 3 * m;
+    if (kind == DEV_OADEV)
+        acc = &t->ad, terms = r->n + 1 - 2 * m;
+    if (kind == DEV_TOTDEV) {
+        terms = totdev_counts(r->c, r->n, (size_t)m, r->amax, &t->ad, &tot);
+        acc = &tot;
+    }
+    return dev_make_point(kind, m, r->tau0, terms,
+                          counts_value(kind, acc, m, terms, r->lsb, r->tau0));
+}
+
+/* All the kinds at one m; OADEV, MDEV, TDEV, OHDEV and TOTDEV from one third_clean() pass. */
+static int many_at(const enum dev_kind *kinds, size_t nk, const struct crec *r, bool want_s,
+                   const uint64_t *m, size_t nm, size_t i, struct dev_point *out)
+{
+    struct third t;
+    bool have = false;
+    int err = 0;
+    for (size_t k = 0; !err && k < nk; k++) {
+        enum dev_kind kind = kinds[k];
+        struct dev_point *o = &out[k * nm + i];
+        if (shared_pass(kind, r, m[i], want_s)) {
+            if (!have)
+                third_clean(r->c, r->n, (size_t)m[i], r->amax, want_s, &t);
+            have = true;
+            *o = shared_point(kind, r, m[i], &t);
+        } else if (kind == DEV_ADEV || kind == DEV_OADEV) {
+            err = counts_allan(kind, r->c, r->n, r->lsb, r->tau0, &m[i], 1, o);
+        } else {
+            err = counts_point(kind, r, m[i], o);
+        }
+    }
+    return err;
+}
+
+int dev_counts_many(const enum dev_kind *kinds, size_t nk, const int16_t *c, size_t n, double lsb,
+                    double tau0, const uint64_t *m, size_t nm, struct dev_point *out)
+{
+    int err = dev_check_args(DEV_ADEV, n, c, tau0, m, nm, out);
+    if (err || !isfinite(lsb) || lsb <= 0.0)
+        return err ? err : -EINVAL;
+    struct crec r = {c, n, lsb, tau0, 0, false, NULL};
+    r.amax = cscan(c, n, &r.lost);
+    if ((err = many_check(kinds, nk, &r)))
         return err;
-    if (n_phase == 0) {
-        for (size_t i = 0; i < nm; i++)
-            out[i] = make_point(kind, m[i], tau0, 0, NAN);
-        return 0;
+    bool want_s = false, theo = false;
+    for (size_t k = 0; k < nk; k++) {
+        want_s = want_s || kinds[k] == DEV_MDEV || kinds[k] == DEV_TDEV;
+        theo = theo || kinds[k] == DEV_THEO1;
     }
-    struct rphase r = {NULL, n_phase - 1, NULL, true};
-    size_t *lp = NULL;
-    long double *xl = malloc(n_phase * sizeof(*xl));
-    if (!xl || lost_prefix(x, n_phase, &lp)) {
-        free(xl);
+    int64_t *p = NULL;
+    if (theo && nm > 0 && !(p = counts_phase(c, n)))
         return -ENOMEM;
+    r.p = p;
+    for (size_t i = 0; !err && i < nm; i++) {
+        bool s_ok = (u128)2 * m[i] * m[i] * (u128)r.amax < (u128)1 << 63;
+        err = many_at(kinds, nk, &r, want_s && s_ok, m, nm, i, out);
     }
-    for (size_t i = 0; i < n_phase; i++)
-        xl[i] = isfinite(x[i]) ? (long double)x[i] : 0.0L;
-    return real_run(kind, &r, xl, lp, tau0, m, nm, out);
+    free(p);
+    return err;
 }

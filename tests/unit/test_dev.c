@@ -384,6 +384,59 @@ static void test_dev_counts_rate_phase(void **state)
     free(x);
 }
 
+/* Large m with full-scale counts: the 128-bit squares (|term| >= 2^32) against the oracle. */
+static void test_dev_counts_exact_wide(void **state)
+{
+    (void)state;
+    size_t n = 2400;
+    int16_t *c = test_random_counts(n, 32767, 3);
+    for (size_t i = 0; i < n; i++)
+        c[i] = (int16_t)(i < n / 2 ? 32767 - (c[i] & 3) : -32767 + (c[i] & 3)); /* a step */
+    int kinds[] = {DEV_OADEV, DEV_MDEV, DEV_TDEV, DEV_OHDEV, DEV_TOTDEV};
+    for (size_t k = 0; k < sizeof kinds / sizeof *kinds; k++) {
+        uint64_t ms[] = {100, 400, 700};
+        struct dev_point out[3];
+        assert_int_equal(dev_counts(kinds[k], c, n, 1.0, 0.5, ms, 3, out), 0);
+        for (size_t i = 0; i < 3; i++) {
+            uint64_t terms;
+            s128 den, s = brute(kinds[k], c, n, (size_t)ms[i], &terms, &den);
+            assert_int_equal(out[i].terms, terms);
+            assert_true(correctly_rounded(out[i].var, s, kinds[k] == DEV_TDEV ? 4 * den : den));
+        }
+    }
+    free(c);
+}
+
+/* dev_counts_many() gives what dev_counts() gives, bit for bit, with and without losses. */
+static void test_dev_counts_many(void **state)
+{
+    (void)state;
+    size_t n = 3000;
+    int16_t *c = test_random_counts(n, 8191, 9);
+    enum dev_kind all[DEV_KINDS];
+    for (int k = 0; k < DEV_KINDS; k++)
+        all[k] = (enum dev_kind)(DEV_KINDS - 1 - k); /* any order */
+    uint64_t ms[] = {1, 2, 3, 8, 64, 500, 1000, 1001, 1500};
+    size_t nm = sizeof ms / sizeof *ms;
+    struct dev_point many[DEV_KINDS * 9], one[9];
+    for (int pass = 0; pass < 2; pass++) {
+        size_t nk = pass ? DEV_KINDS - 2 : DEV_KINDS; /* with a loss: no TOTDEV, THEO1 */
+        assert_int_equal(
+            dev_counts_many(all + (pass ? 2 : 0), nk, c, n, 0.07326, 0.01, ms, nm, many), 0);
+        for (size_t k = 0; k < nk; k++) {
+            enum dev_kind kind = all[k + (pass ? 2 : 0)];
+            assert_int_equal(dev_counts(kind, c, n, 0.07326, 0.01, ms, nm, one), 0);
+            for (size_t i = 0; i < nm; i++) {
+                assert_int_equal(many[k * nm + i].terms, one[i].terms);
+                assert_memory_equal(&many[k * nm + i].var, &one[i].var, sizeof(double));
+            }
+        }
+        c[1234] = AVAR_MISSING;
+    }
+    assert_int_equal(dev_counts_many(all, DEV_KINDS, c, n, 0.07326, 0.01, ms, nm, many), -EDOM);
+    free(c);
+}
+
 /* ---- closed forms: white FM and random-walk FM ---- */
 
 /*
@@ -522,7 +575,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dev_nbs14_10pt),        cmocka_unit_test(test_dev_nbs14_1000pt),
-        cmocka_unit_test(test_dev_counts_exact),      cmocka_unit_test(test_dev_counts_lost),
+        cmocka_unit_test(test_dev_counts_exact),      cmocka_unit_test(test_dev_counts_exact_wide),
+        cmocka_unit_test(test_dev_counts_many),       cmocka_unit_test(test_dev_counts_lost),
         cmocka_unit_test(test_dev_counts_rate_phase), cmocka_unit_test(test_dev_closed_forms),
         cmocka_unit_test(test_dev_names_limits),      cmocka_unit_test(test_dev_invalid_args),
     };
