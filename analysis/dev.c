@@ -614,14 +614,18 @@ static int many_check(const enum dev_kind *kinds, size_t nk, const struct crec *
     return 0;
 }
 
-/* Whether @k at @m takes the shared pass (clean record; S only when it is bounded). */
-static bool shared_pass(enum dev_kind k, const struct crec *r, uint64_t m, bool want_s)
+/*
+ * Whether @k at @m takes the shared pass (clean record; S only when it is bounded): MDEV,
+ * TDEV, OHDEV, and TOTDEV's interior when @third (one of those three is asked for). OADEV
+ * stays with avar_counts() (its SIMD kernel is faster than the scalar pass).
+ */
+static bool shared_pass(enum dev_kind k, const struct crec *r, uint64_t m, bool want_s, bool third)
 {
     if (r->lost || !dev_m_ok(k, m, r->n) || 3 * m > r->n + 1)
         return false;
     if (k == DEV_MDEV || k == DEV_TDEV)
         return want_s;
-    return k == DEV_OHDEV || k == DEV_OADEV || k == DEV_TOTDEV;
+    return k == DEV_OHDEV || (k == DEV_TOTDEV && third);
 }
 
 /* A point from the shared pass @t at m[i]. */
@@ -633,8 +637,6 @@ static struct dev_point shared_point(enum dev_kind kind, const struct crec *r, u
     uint64_t terms = r->n + 2 - 3 * m;
     if (kind == DEV_OHDEV)
         acc = &t->ah, terms = r->n + 1 - 3 * m;
-    if (kind == DEV_OADEV)
-        acc = &t->ad, terms = r->n + 1 - 2 * m;
     if (kind == DEV_TOTDEV) {
         terms = totdev_counts(r->c, r->n, (size_t)m, r->amax, &t->ad, &tot);
         acc = &tot;
@@ -643,17 +645,20 @@ static struct dev_point shared_point(enum dev_kind kind, const struct crec *r, u
                           counts_value(kind, acc, m, terms, r->lsb, r->tau0));
 }
 
-/* All the kinds at one m; OADEV, MDEV, TDEV, OHDEV and TOTDEV from one third_clean() pass. */
+/* All the kinds at one m; MDEV, TDEV, OHDEV (and TOTDEV's interior) from one pass. */
 static int many_at(const enum dev_kind *kinds, size_t nk, const struct crec *r, bool want_s,
                    const uint64_t *m, size_t nm, size_t i, struct dev_point *out)
 {
     struct third t;
-    bool have = false;
+    bool have = false, third = false;
     int err = 0;
+    for (size_t k = 0; k < nk; k++)
+        third = third || kinds[k] == DEV_OHDEV ||
+                ((kinds[k] == DEV_MDEV || kinds[k] == DEV_TDEV) && want_s);
     for (size_t k = 0; !err && k < nk; k++) {
         enum dev_kind kind = kinds[k];
         struct dev_point *o = &out[k * nm + i];
-        if (shared_pass(kind, r, m[i], want_s)) {
+        if (shared_pass(kind, r, m[i], want_s, third)) {
             if (!have)
                 third_clean(r->c, r->n, (size_t)m[i], r->amax, want_s, &t);
             have = true;

@@ -108,8 +108,8 @@ int dev_counts(enum dev_kind kind, const int16_t *c, size_t n, double lsb, doubl
 /**
  * dev_counts_many() - several kinds of one counts record at the same averaging factors:
  * out[k * nm + i] is kinds[k] at m[i], bit for bit what dev_counts() gives. One scan of the
- * record; MDEV, TDEV and OHDEV at one m share one pass over the data (the three for the
- * price of one: the table's fast path). @out holds nk * nm points.
+ * record; MDEV, TDEV and OHDEV at one m share one pass over the data, which also gives
+ * TOTDEV's interior terms (the table's fast path). @out holds nk * nm points.
  * Return: as dev_counts() (the first error; the points before it are filled).
  */
 int dev_counts_many(const enum dev_kind *kinds, size_t nk, const int16_t *c, size_t n, double lsb,

@@ -2,7 +2,7 @@
  * bench_perf.c - speed of gyrobench's cores, each side by side with a reference and a bound
  * measured in the same run (`make bench`; plain text tables on stdout).
  *
- *   build/rel/bench_perf [--sizes 1e7,1e8] [--runs R] [--sim-samples N] [--only avar|sim]
+ *   build/rel/bench_perf [--sizes 1e7,1e8] [--runs R] [--sim-samples N] [--only avar|sim|dev]
  *
  * 1. Allan variance, overlapping, octave grid m = 1, 2, 4, .. <= n/4, of n int16 counts
  *    (14-bit: triangular on [-8191, 8191], splitmix64, seed 1), three ways:
@@ -23,6 +23,8 @@
  *    terms against the sum of their parts (an absent term costs nothing); whole scenes
  *    through simrun_step() (noise, device model, frame encoding; no bus), also with every
  *    term but N removed from the scene text.
+ * 3. Deviations (analysis/dev.h) of the first size's counts: the seven O(n)-per-tau kinds
+ *    together and alone, and Theo1's cost per inner step (CPU time, best of R runs).
  * Every figure is the median of R runs (default 5; sizes >= 1e9: one run) timed with
  * clock_gettime(CLOCK_MONOTONIC). Exit 0, 1 when a measurement failed, 2 bad argument.
  */
@@ -42,6 +44,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "analysis/avar.h"
+#include "analysis/dev.h"
 #include "measure.h"
 #include "sim/noise.h"
 #include "core/scene.h"
@@ -58,7 +61,7 @@ struct config {
     size_t nsizes;
     int runs;
     uint64_t sim_samples;
-    int do_avar, do_sim;
+    int do_avar, do_sim, do_dev;
 };
 
 static double now_s(void)
@@ -590,6 +593,62 @@ static int sim_section(const struct config *cf)
     return 0;
 }
 
+/* ---- 3. the deviations (analysis/dev.h) ---- */
+
+/* CPU seconds of the best of @runs dev_counts_many() calls (one kind alone when nk == 1). */
+static double dev_time(const enum dev_kind *k, size_t nk, const int16_t *c, size_t n,
+                       const uint64_t *m, size_t nm, struct dev_point *out, int runs)
+{
+    double best = INFINITY;
+    for (int r = 0; r < runs; r++) {
+        double t = measure_cpu_s();
+        if (dev_counts_many(k, nk, c, n, LSB_DPS, TAU0_S, m, nm, out))
+            return NAN;
+        t = measure_cpu_s() - t;
+        best = t < best ? t : best;
+    }
+    return best;
+}
+
+/*
+ * 1e7 counts (the size given first), octave m up to dev_m_stop(): the seven O(n)-per-tau
+ * kinds together (dev_counts_many(): one shared pass per m) and each alone; Theo1 (exact,
+ * O((N - m) m / 2) per m) at m = 2 .. 64 with its cost per inner step. CPU time, the best
+ * of R runs (a shared machine inflates wall time, not the work).
+ */
+static int dev_section(const struct config *cf)
+{
+    size_t n = (size_t)cf->sizes[0], nm = 0;
+    int16_t *c = malloc(n * sizeof *c);
+    struct dev_point *out = malloc(7 * MAX_TAUS * sizeof *out);
+    uint64_t m[MAX_TAUS];
+    if (!c || !out)
+        return free(c), free(out), 1;
+    fill_counts(c, n);
+    for (uint64_t v = 1; v <= n / 4 && nm < MAX_TAUS; v *= 2)
+        m[nm++] = v;
+    static const enum dev_kind k7[] = {DEV_ADEV, DEV_OADEV, DEV_MDEV,  DEV_TDEV,
+                                       DEV_HDEV, DEV_OHDEV, DEV_TOTDEV};
+    printf("\n3. deviations of %.0e counts, octave m = 1 .. %" PRIu64 " (%zu taus), CPU s, "
+           "best of %d\n",
+           (double)n, m[nm - 1], nm, cf->runs);
+    double all = dev_time(k7, 7, c, n, m, nm, out, cf->runs);
+    printf("   %-28s %8.3f\n", "adev..totdev together", all);
+    for (size_t k = 0; k < 7; k++)
+        printf("   %-28s %8.3f\n", dev_name(k7[k]),
+               dev_time(&k7[k], 1, c, n, m, nm, out, cf->runs));
+    for (uint64_t tm = 2; tm <= 64; tm *= 4) {
+        enum dev_kind th = DEV_THEO1;
+        double t = dev_time(&th, 1, c, n, &tm, 1, out, 1);
+        double steps = (double)(n + 1 - tm) * (double)(tm / 2);
+        printf("   theo1 m = %-17" PRIu64 " %8.3f  (%.2f ns per inner step)\n", tm, t,
+               1e9 * t / steps);
+    }
+    free(c);
+    free(out);
+    return isnan(all);
+}
+
 /* ---- main ---- */
 
 static void machine(void)
@@ -639,9 +698,11 @@ static int parse_args(int argc, char **argv, struct config *cf)
             cf->runs = atoi(v);
         else if (strcmp(a, "--sim-samples") == 0 && strtod(v, NULL) >= SIMRUN_BLOCK)
             cf->sim_samples = (uint64_t)strtod(v, NULL);
-        else if (strcmp(a, "--only") == 0 && (!strcmp(v, "avar") || !strcmp(v, "sim"))) {
+        else if (strcmp(a, "--only") == 0 &&
+                 (!strcmp(v, "avar") || !strcmp(v, "sim") || !strcmp(v, "dev"))) {
             cf->do_avar = v[0] == 'a';
             cf->do_sim = v[0] == 's';
+            cf->do_dev = v[0] == 'd';
         } else
             return -EINVAL;
         i++;
@@ -656,12 +717,13 @@ int main(int argc, char **argv)
                         .runs = 5,
                         .sim_samples = 10000000,
                         .do_avar = 1,
-                        .do_sim = 1};
+                        .do_sim = 1,
+                        .do_dev = 1};
     gsl_set_error_handler_off();
     if (parse_args(argc, argv, &cf)) {
         fprintf(stderr,
                 "usage: bench_perf [--sizes 1e7,1e8] [--runs R (1..%d)] "
-                "[--sim-samples N] [--only avar|sim]\n",
+                "[--sim-samples N] [--only avar|sim|dev]\n",
                 MAX_RUNS);
         return 2;
     }
@@ -673,5 +735,7 @@ int main(int argc, char **argv)
     }
     if (cf.do_sim)
         fails += sim_section(&cf);
+    if (cf.do_dev)
+        fails += dev_section(&cf);
     return fails ? 1 : 0;
 }
