@@ -95,12 +95,13 @@ double dev_tau_factor(enum dev_kind kind);
  * The differences of the phase of integer counts are integers, their squares are summed
  * exactly (192 bits); the result is the exact rational value rounded once to the nearest
  * double for ADEV, OADEV, MDEV, HDEV, OHDEV, TOTDEV, and for TDEV when lsb * tau0 is exact
- * in double (else MVAR correctly rounded times tau^2/3: within 2 ulp). THEO1: the integer
- * sum of each lag d is exact; the sum over d of S_d / (m/2 - d) is formed in long double
- * (relative error below 2^-60 before the final rounding).
- * Return: 0; -EINVAL (NULL pointers with n > 0 or nm > 0, an m of 0, lsb or tau0 not
- * finite and > 0, a kind outside the enum); -EDOM (TOTDEV or THEO1 with a lost sample);
- * -ERANGE (MDEV/TDEV with m > 2^23, where the inner sum could leave 64 bits).
+ * in double (else the exact value for lsb, correctly rounded, times tau0^2: within 1 ulp). THEO1:
+ * the integer sum of each lag d is exact; the sum over d of S_d / (m/2 - d) is formed in long
+ * double (relative error below 2^-60 before the final rounding). Return: 0; -EINVAL (NULL pointers
+ * with n > 0 or nm > 0, an m of 0, lsb or tau0 not finite and > 0, a kind outside the enum); -EDOM
+ * (TOTDEV or THEO1 with a lost sample); -ERANGE (MDEV/TDEV when 2 m^2 max|c| >= 2^63, where the
+ * inner sum could leave 64 bits: m > 2^23 with full-scale int16 counts, m > 2^24.5 with 14-bit
+ * words).
  */
 int dev_counts(enum dev_kind kind, const int16_t *c, size_t n, double lsb, double tau0,
                const uint64_t *m, size_t nm, struct dev_point *out);
