@@ -138,6 +138,59 @@ static void test_edf_stable32_bounds(void **state)
                   w1, w2, w3, w4);
 }
 
+/* The EDF of each deviation Stable32 printed for PHASE.DAT, white FM (alpha 0). */
+static double edf_of(const char *stat, uint64_t m, uint64_t n)
+{
+    if (strcmp(stat, "MDEV") == 0 || strcmp(stat, "TDEV") == 0)
+        return edf_greenhall(0, 2, true, true, m, n);
+    if (strcmp(stat, "HDEV") == 0)
+        return edf_greenhall(0, 3, false, false, m, n);
+    if (strcmp(stat, "OHDEV") == 0)
+        return edf_greenhall(0, 3, false, true, m, n);
+    return edf_totdev(0, m, n);
+}
+
+/*
+ * Bounds from Stable32's own deviation (5 digits) and our EDF, against Stable32's bounds.
+ * Returns the largest relative error; asserts each <= @tol.
+ */
+static double check_dev_bounds(const char *stat, size_t rows_want, double tol)
+{
+    struct s32_row rows[16];
+    size_t nr = read_s32(stat, rows, ARRAY_LEN(rows));
+    double worst = 0.0;
+    assert_int_equal(nr, rows_want);
+    for (size_t i = 0; i < nr; i++) {
+        double lo, hi, edf = edf_of(stat, rows[i].m, 1001);
+        assert_true(isfinite(edf));
+        assert_int_equal(edf_interval(rows[i].dev * rows[i].dev, edf, CONF_STABLE32, &lo, &hi), 0);
+        double elo = fabs(sqrt(lo) / rows[i].lo - 1.0), ehi = fabs(sqrt(hi) / rows[i].hi - 1.0);
+        print_message("%-6s m=%3lu edf=%9.3f lo %.6f (S32 %.5g, %.1e) hi %.6f (S32 %.5g, %.1e)\n",
+                      stat, (unsigned long)rows[i].m, edf, sqrt(lo), rows[i].lo, elo, sqrt(hi),
+                      rows[i].hi, ehi);
+        assert_rel(sqrt(lo), rows[i].lo, tol);
+        assert_rel(sqrt(hi), rows[i].hi, tol);
+        worst = fmax(worst, fmax(elo, ehi));
+    }
+    return worst;
+}
+
+/*
+ * Stable32's 68.3 % bounds of MDEV, TDEV (modified, d = 2), HDEV, OHDEV (d = 3) and TOTDEV
+ * on PHASE.DAT (alpha 0 at every tau) from our EDF and Stable32's printed deviation: the
+ * deviation's rounding (5 digits, <= 5e-5 relative at m = 128) enters the bounds as is.
+ */
+static void test_edf_stable32_other_devs(void **state)
+{
+    (void)state;
+    const char *stats[] = {"MDEV", "TDEV", "HDEV", "OHDEV", "TOTDEV"};
+    const size_t want[] = {8, 8, 8, 8, 9};
+    for (size_t i = 0; i < ARRAY_LEN(stats); i++) {
+        double w = check_dev_bounds(stats[i], want[i], 1e-3);
+        print_message("%s: max rel err of the bounds %.2e\n", stats[i], w);
+    }
+}
+
 /*
  * G&R at m = 1 (F = S = 1, both estimators): sz(0..3) = 12, -4, -2, 0 for white FM, so
  * edf = M / (1 + (2/9)(1 - 1/M) + (1/18)(1 - 2/M)), M = N - 2: about 0.78 (N - 2), not
@@ -370,11 +423,12 @@ static void test_edf_quantiles(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_edf_stable32_edf),    cmocka_unit_test(test_edf_stable32_bounds),
-        cmocka_unit_test(test_edf_m1_closed_form),  cmocka_unit_test(test_edf_sp1065_crosscheck),
-        cmocka_unit_test(test_edf_monotonic),       cmocka_unit_test(test_edf_other_noises),
-        cmocka_unit_test(test_edf_invalid),         cmocka_unit_test(test_edf_interval_invalid),
-        cmocka_unit_test(test_edf_interval_widens), cmocka_unit_test(test_edf_quantiles),
+        cmocka_unit_test(test_edf_stable32_edf),        cmocka_unit_test(test_edf_stable32_bounds),
+        cmocka_unit_test(test_edf_stable32_other_devs), cmocka_unit_test(test_edf_m1_closed_form),
+        cmocka_unit_test(test_edf_sp1065_crosscheck),   cmocka_unit_test(test_edf_monotonic),
+        cmocka_unit_test(test_edf_other_noises),        cmocka_unit_test(test_edf_invalid),
+        cmocka_unit_test(test_edf_interval_invalid),    cmocka_unit_test(test_edf_interval_widens),
+        cmocka_unit_test(test_edf_quantiles),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);
