@@ -296,6 +296,27 @@ double edf_theo1(int alpha, uint64_t m, uint64_t n_phase)
     return e > 0.0 && isfinite(e) ? e : NAN;
 }
 
+double edf_dev(enum dev_kind k, int alpha, uint64_t m, uint64_t n_phase)
+{
+    switch (k) {
+    case DEV_ADEV:
+    case DEV_OADEV:
+        return edf_greenhall(alpha, 2, false, k == DEV_OADEV, m, n_phase);
+    case DEV_MDEV:
+    case DEV_TDEV:
+        return edf_greenhall(alpha, 2, true, true, m, n_phase);
+    case DEV_HDEV:
+    case DEV_OHDEV:
+        return edf_greenhall(alpha, 3, false, k == DEV_OHDEV, m, n_phase);
+    case DEV_TOTDEV:
+        return edf_totdev(alpha, m, n_phase);
+    case DEV_THEO1:
+        return edf_theo1(alpha, m, n_phase);
+    default:
+        return NAN;
+    }
+}
+
 /*
  * Chi-square quantiles. GSL 2.7's gsl_cdf_chisq_Pinv/Qinv are only a starting point: they
  * return NaN for edf < ~0.2 (lower tail) and silently wrong values for large edf in the

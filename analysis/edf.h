@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 #include "analysis/avar.h"
+#include "analysis/dev.h"
 
 /**
  * edf_avar() - EDF of an Allan variance at cluster size @m from @n_phase phase points
@@ -78,6 +79,17 @@ double edf_totdev(int alpha, uint64_t m, uint64_t n_phase);
  * or where the formula gives no positive value.
  */
 double edf_theo1(int alpha, uint64_t m, uint64_t n_phase);
+
+/**
+ * edf_dev() - the EDF of deviation @k at cluster size @m from @n_phase phase points (=
+ * rate samples + 1) for noise @alpha, Stable32's choice per deviation: ADEV, OADEV:
+ * edf_greenhall(d 2, unmodified, non-overlapping / overlapping) = edf_avar(); MDEV, TDEV:
+ * d 2, modified, overlapping; HDEV, OHDEV: d 3, unmodified (alpha down to -4); TOTDEV:
+ * edf_totdev(); THEO1: edf_theo1() (m the Theo1 averaging factor). Variances and their
+ * deviations share the EDF. Return: the EDF, or NaN for an unknown @k or what the
+ * function behind it refuses.
+ */
+double edf_dev(enum dev_kind k, int alpha, uint64_t m, uint64_t n_phase);
 
 /**
  * edf_interval() - chi-square interval of a variance: with probability @confidence the

@@ -141,13 +141,41 @@ static void test_edf_stable32_bounds(void **state)
 /* The EDF of each deviation Stable32 printed for PHASE.DAT, white FM (alpha 0). */
 static double edf_of(const char *stat, uint64_t m, uint64_t n)
 {
-    if (strcmp(stat, "MDEV") == 0 || strcmp(stat, "TDEV") == 0)
-        return edf_greenhall(0, 2, true, true, m, n);
-    if (strcmp(stat, "HDEV") == 0)
-        return edf_greenhall(0, 3, false, false, m, n);
-    if (strcmp(stat, "OHDEV") == 0)
-        return edf_greenhall(0, 3, false, true, m, n);
-    return edf_totdev(0, m, n);
+    static const char *names[] = {"ADEV", "OADEV", "MDEV", "TDEV", "HDEV", "OHDEV", "TOTDEV"};
+    for (size_t k = 0; k < ARRAY_LEN(names); k++)
+        if (strcmp(stat, names[k]) == 0)
+            return edf_dev((enum dev_kind)k, 0, m, n);
+    return NAN;
+}
+
+/* edf_dev() is edf_greenhall() with Stable32's parameters, and edf_avar() for ADEV, OADEV. */
+static void test_edf_dev_dispatch(void **state)
+{
+    (void)state;
+    for (int alpha = -2; alpha <= 2; alpha++) {
+        for (uint64_t m = 1; m <= 256; m *= 4) {
+            assert_true(edf_dev(DEV_ADEV, alpha, m, 1001) ==
+                        edf_avar(alpha, m, 1001, AVAR_NON_OVERLAPPING));
+            assert_true(edf_dev(DEV_OADEV, alpha, m, 1001) ==
+                        edf_avar(alpha, m, 1001, AVAR_OVERLAPPING));
+            assert_true(edf_dev(DEV_MDEV, alpha, m, 1001) ==
+                        edf_greenhall(alpha, 2, true, true, m, 1001));
+            assert_true(edf_dev(DEV_TDEV, alpha, m, 1001) == edf_dev(DEV_MDEV, alpha, m, 1001));
+            assert_true(isfinite(edf_dev(DEV_HDEV, alpha, m, 1001)));
+            assert_true(isfinite(edf_dev(DEV_OHDEV, alpha, m, 1001)));
+            assert_true(isfinite(edf_dev(DEV_TOTDEV, alpha, m, 1001)));
+        }
+    }
+    for (int alpha = -4; alpha <= -3; alpha++) { /* Hadamard only */
+        assert_true(isfinite(edf_dev(DEV_OHDEV, alpha, 8, 1001)));
+        assert_true(isnan(edf_dev(DEV_OADEV, alpha, 8, 1001)));
+    }
+    /* Theo1: even m; white FM well above the AVAR's EDF at the same tau (0.75 m) */
+    assert_true(isnan(edf_dev(DEV_THEO1, 0, 7, 1001)));
+    assert_true(edf_dev(DEV_THEO1, 0, 8, 1001) > edf_avar(0, 6, 1001, AVAR_OVERLAPPING));
+    assert_true(isnan(edf_dev((enum dev_kind)DEV_KINDS, 0, 8, 1001)));
+    /* m = 1: the modified variance is the Allan variance */
+    assert_rel(edf_dev(DEV_MDEV, 0, 1, 1001), edf_dev(DEV_OADEV, 0, 1, 1001), 1e-15);
 }
 
 /*
@@ -423,11 +451,17 @@ static void test_edf_quantiles(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_edf_stable32_edf),        cmocka_unit_test(test_edf_stable32_bounds),
-        cmocka_unit_test(test_edf_stable32_other_devs), cmocka_unit_test(test_edf_m1_closed_form),
-        cmocka_unit_test(test_edf_sp1065_crosscheck),   cmocka_unit_test(test_edf_monotonic),
-        cmocka_unit_test(test_edf_other_noises),        cmocka_unit_test(test_edf_invalid),
-        cmocka_unit_test(test_edf_interval_invalid),    cmocka_unit_test(test_edf_interval_widens),
+        cmocka_unit_test(test_edf_stable32_edf),
+        cmocka_unit_test(test_edf_stable32_bounds),
+        cmocka_unit_test(test_edf_stable32_other_devs),
+        cmocka_unit_test(test_edf_dev_dispatch),
+        cmocka_unit_test(test_edf_m1_closed_form),
+        cmocka_unit_test(test_edf_sp1065_crosscheck),
+        cmocka_unit_test(test_edf_monotonic),
+        cmocka_unit_test(test_edf_other_noises),
+        cmocka_unit_test(test_edf_invalid),
+        cmocka_unit_test(test_edf_interval_invalid),
+        cmocka_unit_test(test_edf_interval_widens),
         cmocka_unit_test(test_edf_quantiles),
     };
     gsl_set_error_handler_off();
