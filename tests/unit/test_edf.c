@@ -138,6 +138,87 @@ static void test_edf_stable32_bounds(void **state)
                   w1, w2, w3, w4);
 }
 
+/* The EDF of each deviation Stable32 printed for PHASE.DAT, white FM (alpha 0). */
+static double edf_of(const char *stat, uint64_t m, uint64_t n)
+{
+    static const char *names[] = {"ADEV", "OADEV", "MDEV", "TDEV", "HDEV", "OHDEV", "TOTDEV"};
+    for (size_t k = 0; k < ARRAY_LEN(names); k++)
+        if (strcmp(stat, names[k]) == 0)
+            return edf_dev((enum dev_kind)k, 0, m, n);
+    return NAN;
+}
+
+/* edf_dev() is edf_greenhall() with Stable32's parameters, and edf_avar() for ADEV, OADEV. */
+static void test_edf_dev_dispatch(void **state)
+{
+    (void)state;
+    for (int alpha = -2; alpha <= 2; alpha++) {
+        for (uint64_t m = 1; m <= 256; m *= 4) {
+            assert_true(edf_dev(DEV_ADEV, alpha, m, 1001) ==
+                        edf_avar(alpha, m, 1001, AVAR_NON_OVERLAPPING));
+            assert_true(edf_dev(DEV_OADEV, alpha, m, 1001) ==
+                        edf_avar(alpha, m, 1001, AVAR_OVERLAPPING));
+            assert_true(edf_dev(DEV_MDEV, alpha, m, 1001) ==
+                        edf_greenhall(alpha, 2, true, true, m, 1001));
+            assert_true(edf_dev(DEV_TDEV, alpha, m, 1001) == edf_dev(DEV_MDEV, alpha, m, 1001));
+            assert_true(isfinite(edf_dev(DEV_HDEV, alpha, m, 1001)));
+            assert_true(isfinite(edf_dev(DEV_OHDEV, alpha, m, 1001)));
+            assert_true(isfinite(edf_dev(DEV_TOTDEV, alpha, m, 1001)));
+        }
+    }
+    for (int alpha = -4; alpha <= -3; alpha++) { /* Hadamard only */
+        assert_true(isfinite(edf_dev(DEV_OHDEV, alpha, 8, 1001)));
+        assert_true(isnan(edf_dev(DEV_OADEV, alpha, 8, 1001)));
+    }
+    /* Theo1: even m; white FM well above the AVAR's EDF at the same tau (0.75 m) */
+    assert_true(isnan(edf_dev(DEV_THEO1, 0, 7, 1001)));
+    assert_true(edf_dev(DEV_THEO1, 0, 8, 1001) > edf_avar(0, 6, 1001, AVAR_OVERLAPPING));
+    assert_true(isnan(edf_dev((enum dev_kind)DEV_KINDS, 0, 8, 1001)));
+    /* m = 1: the modified variance is the Allan variance */
+    assert_rel(edf_dev(DEV_MDEV, 0, 1, 1001), edf_dev(DEV_OADEV, 0, 1, 1001), 1e-15);
+}
+
+/*
+ * Bounds from Stable32's own deviation (5 digits) and our EDF, against Stable32's bounds.
+ * Returns the largest relative error; asserts each <= @tol.
+ */
+static double check_dev_bounds(const char *stat, size_t rows_want, double tol)
+{
+    struct s32_row rows[16];
+    size_t nr = read_s32(stat, rows, ARRAY_LEN(rows));
+    double worst = 0.0;
+    assert_int_equal(nr, rows_want);
+    for (size_t i = 0; i < nr; i++) {
+        double lo, hi, edf = edf_of(stat, rows[i].m, 1001);
+        assert_true(isfinite(edf));
+        assert_int_equal(edf_interval(rows[i].dev * rows[i].dev, edf, CONF_STABLE32, &lo, &hi), 0);
+        double elo = fabs(sqrt(lo) / rows[i].lo - 1.0), ehi = fabs(sqrt(hi) / rows[i].hi - 1.0);
+        print_message("%-6s m=%3lu edf=%9.3f lo %.6f (S32 %.5g, %.1e) hi %.6f (S32 %.5g, %.1e)\n",
+                      stat, (unsigned long)rows[i].m, edf, sqrt(lo), rows[i].lo, elo, sqrt(hi),
+                      rows[i].hi, ehi);
+        assert_rel(sqrt(lo), rows[i].lo, tol);
+        assert_rel(sqrt(hi), rows[i].hi, tol);
+        worst = fmax(worst, fmax(elo, ehi));
+    }
+    return worst;
+}
+
+/*
+ * Stable32's 68.3 % bounds of MDEV, TDEV (modified, d = 2), HDEV, OHDEV (d = 3) and TOTDEV
+ * on PHASE.DAT (alpha 0 at every tau) from our EDF and Stable32's printed deviation: the
+ * deviation's rounding (5 digits, <= 5e-5 relative at m = 128) enters the bounds as is.
+ */
+static void test_edf_stable32_other_devs(void **state)
+{
+    (void)state;
+    const char *stats[] = {"MDEV", "TDEV", "HDEV", "OHDEV", "TOTDEV"};
+    const size_t want[] = {8, 8, 8, 8, 9};
+    for (size_t i = 0; i < ARRAY_LEN(stats); i++) {
+        double w = check_dev_bounds(stats[i], want[i], 1e-3);
+        print_message("%s: max rel err of the bounds %.2e\n", stats[i], w);
+    }
+}
+
 /*
  * G&R at m = 1 (F = S = 1, both estimators): sz(0..3) = 12, -4, -2, 0 for white FM, so
  * edf = M / (1 + (2/9)(1 - 1/M) + (1/18)(1 - 2/M)), M = N - 2: about 0.78 (N - 2), not
@@ -370,11 +451,18 @@ static void test_edf_quantiles(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_edf_stable32_edf),    cmocka_unit_test(test_edf_stable32_bounds),
-        cmocka_unit_test(test_edf_m1_closed_form),  cmocka_unit_test(test_edf_sp1065_crosscheck),
-        cmocka_unit_test(test_edf_monotonic),       cmocka_unit_test(test_edf_other_noises),
-        cmocka_unit_test(test_edf_invalid),         cmocka_unit_test(test_edf_interval_invalid),
-        cmocka_unit_test(test_edf_interval_widens), cmocka_unit_test(test_edf_quantiles),
+        cmocka_unit_test(test_edf_stable32_edf),
+        cmocka_unit_test(test_edf_stable32_bounds),
+        cmocka_unit_test(test_edf_stable32_other_devs),
+        cmocka_unit_test(test_edf_dev_dispatch),
+        cmocka_unit_test(test_edf_m1_closed_form),
+        cmocka_unit_test(test_edf_sp1065_crosscheck),
+        cmocka_unit_test(test_edf_monotonic),
+        cmocka_unit_test(test_edf_other_noises),
+        cmocka_unit_test(test_edf_invalid),
+        cmocka_unit_test(test_edf_interval_invalid),
+        cmocka_unit_test(test_edf_interval_widens),
+        cmocka_unit_test(test_edf_quantiles),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);
