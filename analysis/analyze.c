@@ -323,6 +323,36 @@ static unsigned floor_terms(const struct analyze_record *r, const struct analyze
     return TERM_BIT(TERM_N) | (opt->mask & TERM_BIT(TERM_B) ? 0u : TERM_BIT(TERM_B));
 }
 
+/*
+ * The staircase (analyze.h, fit.h): a scene fit of K alone on the device's own counts at
+ * its own rate (no filter, no second rounding) whose N_q + B_q fit moves at least
+ * ANALYZE_STAIR_STEP LSB per sample and ANALYZE_STAIR_SPAN LSB over the record (the
+ * rounding's phase then uniform) is refitted with the rounding's exact AVAR in the model
+ * (fit_options.round_lsb) instead of the floor terms.
+ */
+static int exact_staircase(const struct analyze_options *opt, const struct analyze_record *r,
+                           struct analyze_result *res, struct fit_options *fo)
+{
+    double k = res->fit.coef[TERM_K];
+    if (opt->fit != ANALYZE_FIT_SCENE || opt->mask != TERM_BIT(TERM_K) || !r->counts ||
+        r->device_lsb != 0.0 || opt->filter_m || fo->decim || !(r->lsb > 0.0) ||
+        k * sqrt(r->tau0) < ANALYZE_STAIR_STEP * r->lsb ||
+        k * sqrt((double)r->n * r->tau0) < ANALYZE_STAIR_SPAN * r->lsb)
+        return 0;
+    struct fit_options ex = *fo;
+    struct fit_result fr;
+    ex.mask = opt->mask;
+    ex.free_mask = 0;
+    ex.round_lsb = r->lsb;
+    int err = fit_nnls(res->pts, res->npts, r->tau0, &ex, &fr);
+    if (err || !(fr.coef[TERM_K] > 0.0))
+        return 0; /* keep the floor-term fit */
+    *fo = ex;
+    res->fit = fr;
+    res->floor_mask = 0;
+    return 0;
+}
+
 /* analyze_options.family: choose the family on the whole curve (family.h), then select
  * the terms within it as --filter M would (the chosen M's points, G a candidate when the
  * family has it). */
@@ -369,6 +399,7 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
         .est = opt->est,
         .m_min = filter_m_min(opt, dm),
         .filter_m = opt->filter_m,
+        .free_mask = res->floor_mask, /* a nuisance's bound would bias the scene's terms */
         .shape = {.gm_tc_s = 0.0, .vib_hz = opt->shape.vib_hz}, /* Tc profiled */
         .decim = dm,
     };
@@ -378,6 +409,8 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
             return err;
     }
     err = fit_curve(opt, r, m, res, fo);
+    if (!err)
+        err = exact_staircase(opt, r, res, fo);
     res->mask = fo->mask;
     return err;
 }

@@ -29,7 +29,17 @@
  * m = 1 .. 32), a flicker shape. So B enters the floor too when the scene lacks it (B_q,
  * simulated as 0 in the replicas: the device's rounding makes it). Measured (k.ini,
  * seeds 1-10, 100 replicas): N_q alone K 0.145-0.152 (all 10 inconclusive), N_q and
- * B_q 0.093-0.103 (9 of 10 pass). A deterministic input (R alone) rounded to a
+ * B_q 0.093-0.103 (9 of 10 pass). N_q and B_q are free in sign (fit.h, "Bias": their
+ * bound biased K^2 and B^2 by -0.3 .. -1.3 %). The floor terms only approximate the
+ * staircase: K^2 +1.7 % (+9.3 SE, 400 seeds, 480 s), the map's K0.1-480s (+2.96 %, +7.4
+ * SE at 50 runs). For a rate random walk the staircase is known exactly (fit.h, "The
+ * staircase": a sum of AR(1) terms, phi_j = exp(-2 pi^2 j^2 K^2 tau0 / lsb^2)), so a scene
+ * fit of K alone on the device's counts (no filter, no host reads, no second rounding) whose
+ * floor-term fit moves at least ANALYZE_STAIR_STEP LSB per sample and ANALYZE_STAIR_SPAN
+ * LSB over the record (the phase uniform) is refitted with that exact floor and no floor
+ * terms (floor_mask 0): K^2 -0.16 % (-1.2 SE) at 480 s with sd 0.028 (was 0.036); K1,
+ * K5 +0.02 .. +0.07 % (sd / 3). Below the step (K0.01, K0.001: the phase is not uniform
+ * over the record) the floor terms stay. A deterministic input (R alone) rounded to a
  * staircase fits neither shape: its intervals have no width and its verdict is
  * inconclusive (below).
  *
@@ -110,6 +120,8 @@
 #define ANALYZE_TRADEOFF_CORR    0.3
 #define ANALYZE_CURVE_CONFIDENCE 0.682689 /* error bars of the AVAR curve: 1 sigma, as Stable32 */
 #define ANALYZE_AUTO_ALPHA       0.01     /* significance level of --fit auto's term test */
+#define ANALYZE_STAIR_STEP       0.02     /* K sqrt(tau0) / lsb from which K's floor is exact */
+#define ANALYZE_STAIR_SPAN       4.0      /* and K sqrt(T) / lsb (the phase uniform) */
 
 enum verdict {
     VERDICT_NONE = 0, /* nothing to compare with */

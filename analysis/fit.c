@@ -47,6 +47,7 @@ struct fit_work {
     size_t n, p;             /* rows (usable points), columns (terms) */
     int term[TERM_COUNT];    /* column -> term */
     unsigned mask;           /* opt->mask */
+    unsigned free_cols;      /* columns of opt->free_mask: any sign, always passive */
     double tau0;             /* sample period */
     uint64_t n_phase;        /* phase points for the EDF */
     enum avar_estimator est; /* estimator, for the EDF */
@@ -57,6 +58,8 @@ struct fit_work {
     double *b;               /* n weighted targets */
     double *r;               /* n residuals */
     double c[TERM_COUNT];    /* column norms of the weighted basis */
+    double round_lsb;        /* opt->round_lsb */
+    double *floor;           /* n: the rounding's AVAR at the current K (round_lsb > 0), else 0 */
     struct term_shape shape; /* G's Tc and V's frequency of this fit */
 };
 
@@ -98,6 +101,8 @@ static int check_args(const struct avar_point *pts, size_t n, double tau0,
         return -EINVAL;
     if (!(opt->shape.gm_tc_s >= 0.0 && isfinite(opt->shape.gm_tc_s)))
         return -EINVAL;
+    if (!(opt->round_lsb >= 0.0 && isfinite(opt->round_lsb)))
+        return -EINVAL;
     return 0;
 }
 
@@ -113,12 +118,15 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
 {
     memset(wk, 0, sizeof *wk);
     for (int t = 0; t < TERM_COUNT; t++)
-        if (opt->mask & TERM_BIT(t))
+        if (opt->mask & TERM_BIT(t)) {
+            if (opt->free_mask & TERM_BIT(t))
+                wk->free_cols |= 1u << wk->p;
             wk->term[wk->p++] = t;
-    if (nuse > SIZE_MAX / sizeof(double) / (3 * wk->p + 2))
+        }
+    if (nuse > SIZE_MAX / sizeof(double) / (3 * wk->p + 3))
         return -ENOMEM;
     wk->row = malloc(nuse * sizeof *wk->row);
-    wk->basis = malloc(nuse * (3 * wk->p + 2) * sizeof(double));
+    wk->basis = malloc(nuse * (3 * wk->p + 3) * sizeof(double));
     if (!wk->row || !wk->basis) {
         work_free(wk);
         return -ENOMEM;
@@ -127,6 +135,8 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
     wk->qr = wk->a + nuse * wk->p;
     wk->b = wk->qr + nuse * wk->p;
     wk->r = wk->b + nuse;
+    wk->floor = wk->r + nuse;
+    wk->round_lsb = opt->round_lsb;
     wk->mask = opt->mask;
     wk->tau0 = tau0;
     wk->est = opt->est;
@@ -138,6 +148,8 @@ static int work_init(struct fit_work *wk, const struct avar_point *pts, size_t n
         uint64_t np = implied_phase(&pts[i], opt->est);
         wk->n_phase = np > wk->n_phase ? np : wk->n_phase;
         wk->row[wk->n] = (struct fit_row){pts[i].m, pts[i].avar, EDF_NONE, 0.0};
+        wk->floor[wk->n] =
+            opt->round_lsb > 0.0 ? fit_rounding_avar(opt->round_lsb, 0.0, pts[i].m, tau0) : 0.0;
         for (size_t j = 0; j < wk->p; j++)
             wk->basis[wk->n * wk->p + j] =
                 opt->decim && wk->term[j] != TERM_G && wk->term[j] != TERM_V
@@ -168,12 +180,14 @@ static double row_weight(struct fit_work *wk, size_t i, const double *coef, cons
     double model = wk->row[i].avar;
     int alpha = 0;
     if (coef) {
-        double s = 0.0;
+        double s = wk->floor[i];
         for (size_t j = 0; j < wk->p; j++)
             s += x[j] * wk->basis[i * wk->p + j];
         if (s > 0.0 && isfinite(s))
             model = s; /* else keep the data (a row the model cannot reach) */
         alpha = model_alpha_sh(coef, wk->mask, wk->row[i].m, wk->tau0, &wk->shape);
+        if (wk->floor[i] > model - wk->floor[i])
+            alpha = 0; /* the rounding dominates: white at the sample scale */
     }
     if (!(model > 0.0))
         return 0.0; /* AVAR exactly 0 and no model yet: left out of this pass */
@@ -186,7 +200,7 @@ static int set_weights(struct fit_work *wk, const double *coef, const double *x)
     const size_t n = wk->n, p = wk->p;
     for (size_t i = 0; i < n; i++) {
         double w = row_weight(wk, i, coef, x);
-        wk->b[i] = w * wk->row[i].avar;
+        wk->b[i] = w * (wk->row[i].avar - wk->floor[i]);
         for (size_t j = 0; j < p; j++)
             wk->a[i * p + j] = w * wk->basis[i * p + j];
     }
@@ -274,7 +288,7 @@ static unsigned nnls_inner(struct fit_work *wk, unsigned pset, double *y, double
         size_t jmin = 0;
         double step = 2.0;
         for (size_t j = 0; j < wk->p; j++) {
-            if (!(pset & (1u << j)) || z[j] > 0.0)
+            if (!(pset & ~wk->free_cols & (1u << j)) || z[j] > 0.0)
                 continue;
             double s = y[j] / (y[j] - z[j]);
             if (s < step) {
@@ -288,7 +302,7 @@ static unsigned nnls_inner(struct fit_work *wk, unsigned pset, double *y, double
         }
         for (size_t j = 0; j < wk->p; j++) {
             y[j] += step * (z[j] - y[j]);
-            if ((pset & (1u << j)) && (j == jmin || !(y[j] > 0.0))) {
+            if ((pset & ~wk->free_cols & (1u << j)) && (j == jmin || !(y[j] > 0.0))) {
                 y[j] = 0.0;
                 pset &= ~(1u << j);
             }
@@ -298,8 +312,9 @@ static unsigned nnls_inner(struct fit_work *wk, unsigned pset, double *y, double
     }
 }
 
-/* min ||A y - b|| s.t. y >= 0. Returns 0 at a KKT point, 1 at the iteration cap
- * (y feasible, best effort). */
+/* min ||A y - b|| s.t. y_j >= 0 outside the free columns, which start passive (their
+ * unconstrained solution is feasible) and never leave. Returns 0 at a KKT point, 1 at the
+ * iteration cap (y feasible, best effort). */
 static int nnls(struct fit_work *wk, double *y)
 {
     double z[TERM_COUNT];
@@ -310,6 +325,10 @@ static int nnls(struct fit_work *wk, double *y)
 
     for (size_t j = 0; j < wk->p; j++)
         y[j] = 0.0;
+    if (wk->free_cols && passive_solve(wk, wk->free_cols, z) == 0) {
+        pset = wk->free_cols;
+        memcpy(y, z, wk->p * sizeof *y);
+    }
     for (unsigned it = 0; it < cap; it++) {
         residual(wk, y);
         int t = entering_column(wk, pset | refused, tol);
@@ -332,7 +351,8 @@ static void fill_result(const struct fit_work *wk, const double *x, double chi2,
                         struct fit_result *res)
 {
     for (size_t j = 0; j < wk->p; j++) {
-        res->coef[wk->term[j]] = sqrt(x[j]);
+        res->xsq[wk->term[j]] = x[j];
+        res->coef[wk->term[j]] = sqrt(fmax(x[j], 0.0));
         if (x[j] > 0.0)
             res->active |= TERM_BIT(wk->term[j]);
     }
@@ -354,10 +374,14 @@ static int reweight_loop(struct fit_work *wk, unsigned passes, double *x, double
         bool moved = false;
         for (size_t j = 0; j < wk->p; j++) {
             double xn = y[j] / wk->c[j];
-            moved = moved || pass == 0 || fabs(xn - x[j]) > FIT_CONVERGED * xn;
+            moved = moved || pass == 0 || fabs(xn - x[j]) > FIT_CONVERGED * fabs(xn);
             x[j] = xn;
-            coef[wk->term[j]] = sqrt(xn);
+            coef[wk->term[j]] = sqrt(fmax(xn, 0.0)); /* a free term < 0 is not dominant */
         }
+        if (wk->round_lsb > 0.0)
+            for (size_t i = 0; i < wk->n; i++)
+                wk->floor[i] =
+                    fit_rounding_avar(wk->round_lsb, coef[TERM_K], wk->row[i].m, wk->tau0);
         if (!moved)
             break;
     }
@@ -391,11 +415,31 @@ static int fit_fixed(const struct avar_point *pts, size_t n, double tau0,
         return rc;
     double x[TERM_COUNT] = {0}, chi2 = 0.0;
     unsigned iters = opt->iterations ? opt->iterations : FIT_DEFAULT_ITERATIONS;
+    if (opt->round_lsb > 0.0 && iters < FIT_ROUND_PASSES)
+        iters = FIT_ROUND_PASSES; /* the floor moves with K: converge (stops early) */
     rc = reweight_loop(&wk, 1u + iters, x, &chi2);
     if (rc == 0)
         fill_result(&wk, x, chi2, res);
     work_free(&wk);
     return rc;
+}
+
+double fit_rounding_avar(double lsb, double k, uint64_t m, double tau0)
+{
+    if (!(lsb > 0.0) || !isfinite(lsb) || !(k >= 0.0) || !isfinite(k) || m == 0 || !(tau0 > 0.0))
+        return NAN;
+    double white = lsb * lsb / 12.0, s = 0.0, pi2 = M_PI * M_PI;
+    double a = 2.0 * pi2 * k * k * tau0 / (lsb * lsb); /* -ln phi_1 */
+    for (unsigned j = 1; a > 0.0 && j <= FIT_ROUND_TERMS; j++) {
+        double aj = a * (double)j * (double)j;
+        if (exp(-aj) < FIT_ROUND_PHI_MIN)
+            break; /* this and the rest: white at the sample scale */
+        double var = lsb * lsb / (2.0 * pi2 * (double)j * (double)j);
+        struct term_shape sh = {.gm_tc_s = tau0 / aj};
+        s += var * model_basis_sh(TERM_G, m, tau0, &sh);
+        white -= var;
+    }
+    return s + fmax(white, 0.0) / (double)m;
 }
 
 /* ---- G: the profile over Tc ---------------------------------------------------------- */
@@ -469,7 +513,7 @@ static int fit_profile(const struct avar_point *pts, size_t n, double tau0,
     double lo, hi;
     if (!tau_range(pts, n, tau0, opt, &lo, &hi))
         return fit_fixed(pts, n, tau0, opt, res); /* no usable point: its error */
-    struct tc_profile pf = {pts, n, tau0, *opt, {{0}, 0, 0, 0.0, 0.0, false}, 0};
+    struct tc_profile pf = {.pts = pts, .n = n, .tau0 = tau0, .opt = *opt};
     double u0 = log(lo / FIT_TC_MARGIN), u1 = log(hi * FIT_TC_MARGIN);
     double step = log(10.0) / FIT_TC_PER_DECADE, best = INFINITY;
     size_t k = (size_t)ceil((u1 - u0) / step), ibest = 0;

@@ -50,6 +50,8 @@ double gof_model_avar(const struct fit_options *fo, const double coef[TERM_COUNT
                        : model_basis_filtered_sh((enum term)t, m, tau0, fo->filter_m, &sh);
         s += coef[t] * coef[t] * b;
     }
+    if (fo->round_lsb > 0.0) /* the rounding's exact AVAR (fit.h, "The staircase") */
+        s += fit_rounding_avar(fo->round_lsb, coef[TERM_K], m, tau0);
     return s;
 }
 

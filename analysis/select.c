@@ -169,7 +169,7 @@ int select_terms(const struct avar_point *pts, size_t n, double tau0,
     struct select_ctx cx = {pts, n, tau0, *base, base->mask, gsl_cdf_chisq_Qinv(alpha, 1.0), {0}};
     if (!(cx.limit > 0.0) || !isfinite(cx.limit))
         return -EINVAL;
-    struct select_move cur = {base->mask, {{0}, 0, 0, 0.0, 0.0, false}};
+    struct select_move cur = {.mask = base->mask};
     int rc = fit_set(&cx, cur.mask, &cur.fit);
     while (rc == 0) {
         cx.visited[cur.mask / 64] |= UINT64_C(1) << (cur.mask % 64);

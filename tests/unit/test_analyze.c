@@ -473,10 +473,29 @@ static void test_analyze_auto_white_drops_with_bounds(void **state)
     free(c);
 }
 
+/* The staircase (analyze.h): K = 0.1 alone, 256 Hz, 120 s (0.085 LSB per sample) is fitted
+ * with the rounding's exact AVAR, not the floor terms N_q + B_q that biased K^2 (+1.2 %
+ * at 120 s, +1.7 % at 480 s, 400 seeds); seeded: the estimate within 10 % and a pass. */
+static void test_analyze_staircase_exact_floor(void **state)
+{
+    (void)state;
+    const double coef[TERM_COUNT] = {[TERM_K] = 0.1};
+    int16_t *c = make_record(BIT(K), coef, 0.0, 77, N_QUICK);
+    struct analyze_options o = options(BIT(K), 40, 78);
+    assert_int_equal(analyze_gyro(c, N_QUICK, LSB, TAU0, &o, coef, &res), 0);
+    free(c);
+    assert_int_equal(res.floor_mask, 0);
+    assert_int_equal(res.mask, BIT(K));
+    assert_abs(res.term[TERM_K].estimate, 0.1, 0.01);
+    assert_int_equal(res.term[TERM_K].verdict, VERDICT_PASS);
+    assert_false(res.gof.misfit);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_analyze_staircase_exact_floor),
         cmocka_unit_test(test_analyze_n_only_pass),
         cmocka_unit_test(test_analyze_doubled_injected_fails),
         cmocka_unit_test(test_analyze_no_injected_no_verdict),

@@ -18,6 +18,7 @@
 #include "analysis/avar.h"
 #include "analysis/fit.h"
 #include "analysis/model.h"
+#include "sim/adis.h"
 #include "sim/noise.h"
 #include "core/terms.h"
 
@@ -656,6 +657,88 @@ static void test_fit_gm_vib_seeded(void **state)
     }
 }
 
+/*
+ * The staircase (fit.h): K = 0.1 deg/s/sqrt(s) at 256 Hz rounded to 0.07326 deg/s counts
+ * (0.085 LSB per sample), S = 24 seeded records of 120 s. (i) Their mean AVAR at m = 1 ..
+ * 256 matches K^2 basis + fit_rounding_avar() within 1.5 % (measured 0.997 .. 1.002 over
+ * 100 records of 480 s); without the floor it is 5.9x the model at m = 1. (ii) The fit
+ * with round_lsb of the mean curve gives K^2 within 1 % (the curve is the mean of S: its
+ * bias is the estimator's); the old floor terms N_q + B_q (free) give +1.2 % at 120 s,
+ * +1.7 % at 480 s (400 seeds each). (iii) Limits: k = 0 is Sheppard's lsb^2 / (12 m), a
+ * dithered walk (k sqrt(tau0) = 3 lsb) is white lsb^2 / (12 m) too.
+ */
+static void test_fit_staircase_exact_floor(void **state)
+{
+    (void)state;
+    enum { S = 24 };
+    const double tau0 = 1.0 / 256.0, lsb = 0.07326, k = 0.1;
+    const size_t n = 30720;
+    struct noise_params p = {
+        .tau0_s = tau0, .record_samples = n, .terms = BIT(K), .coef = {[TERM_K] = k}};
+    uint64_t m[16];
+    struct avar_point pts[16], mean[16];
+    size_t nm = avar_grid(AVAR_GRID_OCTAVE, 0, 256, m, 16);
+    double *y = malloc(n * sizeof *y);
+    int16_t *c = malloc(n * sizeof *c);
+    assert_non_null(y);
+    assert_non_null(c);
+    memset(mean, 0, sizeof mean);
+    for (unsigned sd = 0; sd < S; sd++) {
+        struct noise *g = noise_create(&p, 9100 + sd, 0);
+        assert_non_null(g);
+        noise_fill(g, y, n);
+        noise_destroy(g);
+        for (size_t i = 0; i < n; i++) {
+            int over;
+            c[i] = (int16_t)adis_quantize(y[i], lsb, ADIS_SAT_MAX, &over);
+        }
+        assert_int_equal(avar_counts(c, n, lsb, tau0, AVAR_OVERLAPPING, m, nm, pts), 0);
+        for (size_t i = 0; i < nm; i++) {
+            mean[i].m = pts[i].m;
+            mean[i].clusters = pts[i].clusters;
+            mean[i].avar += pts[i].avar / S;
+        }
+    }
+    free(y);
+    free(c);
+    for (size_t i = 0; i < nm; i++) {
+        double model =
+            k * k * model_basis(TERM_K, m[i], tau0) + fit_rounding_avar(lsb, k, m[i], tau0);
+        assert_abs(mean[i].avar / model, 1.0, 0.015);
+    }
+    struct fit_options o = opts(BIT(K), n);
+    struct fit_result r;
+    o.round_lsb = lsb;
+    assert_int_equal(fit_nnls(mean, nm, tau0, &o, &r), 0);
+    print_message("staircase: K^2 of the mean curve / truth %.4f\n",
+                  r.coef[TERM_K] * r.coef[TERM_K] / (k * k));
+    assert_abs(r.coef[TERM_K] * r.coef[TERM_K] / (k * k), 1.0, 0.01);
+    assert_abs(fit_rounding_avar(lsb, 0.0, 4, tau0), lsb * lsb / 48.0, 1e-15);
+    assert_abs(fit_rounding_avar(lsb, 3.0 * lsb / sqrt(tau0), 4, tau0), lsb * lsb / 48.0, 1e-12);
+    assert_true(isnan(fit_rounding_avar(0.0, k, 4, tau0)));
+}
+
+/* A free term (fit_options.free_mask) may come out negative: x_N of N + B on a flat
+ * (B-only) curve lowered by a white offset; coef 0 then, xsq < 0. NNLS alone gives 0. */
+static void test_fit_free_term_negative(void **state)
+{
+    (void)state;
+    const double tau0 = 1.0 / 256.0, coef[TERM_COUNT] = {[TERM_B] = 0.1};
+    struct avar_point pts[MAXPTS];
+    size_t nm = make_curve(coef, BIT(B), tau0, 1u << 20, 16, pts);
+    for (size_t i = 0; i < nm; i++)
+        pts[i].avar -= 1e-6 * model_basis(TERM_N, pts[i].m, tau0);
+    struct fit_options o = opts(BIT(N) | BIT(B), 1u << 20);
+    struct fit_result r;
+    assert_int_equal(fit_nnls(pts, nm, tau0, &o, &r), 0);
+    assert_true(r.coef[TERM_N] == 0.0);
+    o.free_mask = BIT(N);
+    assert_int_equal(fit_nnls(pts, nm, tau0, &o, &r), 0);
+    assert_true(r.coef[TERM_N] == 0.0);
+    assert_abs(r.xsq[TERM_N], -1e-6, 1e-9);
+    assert_abs(r.coef[TERM_B], 0.1, 1e-6);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -676,6 +759,8 @@ int main(void)
         cmocka_unit_test(test_fit_b_excess_exact),
         cmocka_unit_test(test_fit_b_excess_statistics),
         cmocka_unit_test(test_fit_square_unbiased),
+        cmocka_unit_test(test_fit_staircase_exact_floor),
+        cmocka_unit_test(test_fit_free_term_negative),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
