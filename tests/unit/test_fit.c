@@ -661,11 +661,11 @@ static void test_fit_gm_vib_seeded(void **state)
  * The staircase (fit.h): K = 0.1 deg/s/sqrt(s) at 256 Hz rounded to 0.07326 deg/s counts
  * (0.085 LSB per sample), S = 24 seeded records of 120 s. (i) Their mean AVAR at m = 1 ..
  * 256 matches K^2 basis + fit_rounding_avar() within 1.5 % (measured 0.997 .. 1.002 over
- * 100 records of 480 s); without the floor it is 5.9x the model at m = 1. (ii) The fit
- * with round_lsb of the mean curve gives K^2 within 1 % (the curve is the mean of S: its
- * bias is the estimator's); the old floor terms N_q + B_q (free) give +1.2 % at 120 s,
- * +1.7 % at 480 s (400 seeds each). (iii) Limits: k = 0 is Sheppard's lsb^2 / (12 m), a
- * dithered walk (k sqrt(tau0) = 3 lsb) is white lsb^2 / (12 m) too.
+ * 100 records of 480 s); without the floor it is 5.9x the model at m = 1. (ii) The fits
+ * with round_lsb (octave grid to n/4) give a mean K^2 within 4 SE of the truth (400 seeds:
+ * -0.75 %, sd 0.053; the old floor terms N_q + B_q: +1.2 % at 120 s, +1.7 % at 480 s). (iii)
+ * Limits: k = 0 is Sheppard's lsb^2 / (12 m), a dithered walk (k sqrt(tau0) = 3 lsb) is white lsb^2
+ * / (12 m) too.
  */
 static void test_fit_staircase_exact_floor(void **state)
 {
@@ -676,13 +676,16 @@ static void test_fit_staircase_exact_floor(void **state)
     struct noise_params p = {
         .tau0_s = tau0, .record_samples = n, .terms = BIT(K), .coef = {[TERM_K] = k}};
     uint64_t m[16];
-    struct avar_point pts[16], mean[16];
-    size_t nm = avar_grid(AVAR_GRID_OCTAVE, 0, 256, m, 16);
+    struct avar_point pts[16];
+    double mean[16] = {0}, x2[S], xm = 0.0, ss = 0.0;
+    size_t nm = avar_grid(AVAR_GRID_OCTAVE, 0, avar_default_m_max(n, AVAR_OVERLAPPING), m, 16);
     double *y = malloc(n * sizeof *y);
     int16_t *c = malloc(n * sizeof *c);
+    struct fit_options o = opts(BIT(K), n);
+    struct fit_result r;
     assert_non_null(y);
     assert_non_null(c);
-    memset(mean, 0, sizeof mean);
+    o.round_lsb = lsb;
     for (unsigned sd = 0; sd < S; sd++) {
         struct noise *g = noise_create(&p, 9100 + sd, 0);
         assert_non_null(g);
@@ -693,26 +696,23 @@ static void test_fit_staircase_exact_floor(void **state)
             c[i] = (int16_t)adis_quantize(y[i], lsb, ADIS_SAT_MAX, &over);
         }
         assert_int_equal(avar_counts(c, n, lsb, tau0, AVAR_OVERLAPPING, m, nm, pts), 0);
-        for (size_t i = 0; i < nm; i++) {
-            mean[i].m = pts[i].m;
-            mean[i].clusters = pts[i].clusters;
-            mean[i].avar += pts[i].avar / S;
-        }
+        for (size_t i = 0; i < nm; i++)
+            mean[i] += pts[i].avar / S;
+        assert_int_equal(fit_nnls(pts, nm, tau0, &o, &r), 0);
+        x2[sd] = r.coef[TERM_K] * r.coef[TERM_K] / (k * k);
+        xm += x2[sd] / S;
     }
     free(y);
     free(c);
-    for (size_t i = 0; i < nm; i++) {
+    for (size_t i = 0; i < nm && m[i] <= 256; i++) {
         double model =
             k * k * model_basis(TERM_K, m[i], tau0) + fit_rounding_avar(lsb, k, m[i], tau0);
-        assert_abs(mean[i].avar / model, 1.0, 0.015);
+        assert_abs(mean[i] / model, 1.0, 0.015);
     }
-    struct fit_options o = opts(BIT(K), n);
-    struct fit_result r;
-    o.round_lsb = lsb;
-    assert_int_equal(fit_nnls(mean, nm, tau0, &o, &r), 0);
-    print_message("staircase: K^2 of the mean curve / truth %.4f\n",
-                  r.coef[TERM_K] * r.coef[TERM_K] / (k * k));
-    assert_abs(r.coef[TERM_K] * r.coef[TERM_K] / (k * k), 1.0, 0.01);
+    for (unsigned sd = 0; sd < S; sd++)
+        ss += (x2[sd] - xm) * (x2[sd] - xm);
+    print_message("staircase: mean K^2 / truth %.4f, sd %.4f\n", xm, sqrt(ss / (S - 1)));
+    assert_abs(xm, 1.0, 4.0 * sqrt(ss / (S - 1) / S));
     assert_abs(fit_rounding_avar(lsb, 0.0, 4, tau0), lsb * lsb / 48.0, 1e-15);
     assert_abs(fit_rounding_avar(lsb, 3.0 * lsb / sqrt(tau0), 4, tau0), lsb * lsb / 48.0, 1e-12);
     assert_true(isnan(fit_rounding_avar(0.0, k, 4, tau0)));
