@@ -82,35 +82,41 @@ void anaopts_usage(FILE *f)
             "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");
 }
 
-/* An explicit grid: tau values in seconds, comma separated. */
-static int parse_tau_list(const char *s, struct analyzer_options *ao, double *taus,
+/* An explicit grid: tau values in seconds, comma separated, any number of them (into a new
+ * array *@taus, freed by anaopts_free()). */
+static int parse_tau_list(const char *s, struct analyzer_options *ao, double **taus,
                           struct cli_why *why)
 {
     const char *p = s;
     char *end;
-    size_t n = 0;
+    size_t n = 0, cap = 1;
 
+    for (const char *q = s; *q; q++)
+        cap += *q == ',';
+    free(*taus);
+    *taus = malloc(cap * sizeof **taus);
+    if (!*taus)
+        return cli_why_set(why, "out of memory for %zu tau values", cap);
     while (*p) {
         errno = 0;
         double v = strtod(p, &end);
-        if (n == ANAOPTS_MAX_TAUS)
-            return cli_why_set(why, "more than %d tau values", ANAOPTS_MAX_TAUS);
         if (end == p || errno || !(v > 0.0) || !isfinite(v) || (*end && *end != ','))
             return cli_why_set(why, "'%.*s' is not a tau in seconds above 0 (a list: 0.1,1,10)",
                                (int)strcspn(p, ","), p);
-        taus[n++] = v;
+        (*taus)[n++] = v;
         p = *end ? end + 1 : end;
     }
-    ao->taus_s = taus;
+    ao->taus_s = *taus;
     ao->ntaus = n;
     return n ? 0 : cli_why_set(why, "no tau value");
 }
 
 /* --taus: a named grid, K/decade, or a list of tau values. */
-static int parse_grid(const char *s, struct analyzer_options *ao, double *taus, struct cli_why *why)
+static int parse_grid(const char *s, struct analyzer_options *ao, double **taus,
+                      struct cli_why *why)
 {
     char *end;
-    if (strchr(s, ',') || (s[0] >= '0' && s[0] <= '9' && !strchr(s, '/')))
+    if (strchr(s, ',') || (((s[0] >= '0' && s[0] <= '9') || s[0] == '.') && !strchr(s, '/')))
         return parse_tau_list(s, ao, taus, why);
     if (strcmp(s, "octave") == 0)
         ao->grid = AVAR_GRID_OCTAVE;
@@ -330,7 +336,7 @@ static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_w
         cf->has_seed = 1;
         return cli_u64(arg, &cf->seed, why);
     case OPT_GRID:
-        return parse_grid(arg, &cf->ao, cf->taus, why);
+        return parse_grid(arg, &cf->ao, &cf->taus, why);
     case OPT_EST:
         if (strcmp(arg, "overlapping") == 0)
             cf->ao.est = AVAR_OVERLAPPING;
@@ -557,6 +563,14 @@ void anaopts_init(struct anaopts *cf)
                            .speed = 1.0,
                            .ao = {.confidence = 0.95, .bootstrap = 200}};
     input_options_default(&cf->in);
+}
+
+void anaopts_free(struct anaopts *cf)
+{
+    free(cf->taus);
+    cf->taus = NULL;
+    cf->ao.taus_s = NULL;
+    cf->ao.ntaus = 0;
 }
 
 int anaopts_parse(int argc, char **argv, struct anaopts *cf)

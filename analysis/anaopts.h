@@ -13,9 +13,6 @@
 #include "analysis/input.h"
 #include "core/scene.h"
 
-/* The most tau values of an explicit --taus list. */
-#define ANAOPTS_MAX_TAUS 128
-
 /** gyro-analyze's options. */
 struct anaopts {
     const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
@@ -40,7 +37,8 @@ struct anaopts {
     int has_speed;    /* --speed given (it conflicts with --fast) */
     int has_fit, has_terms, has_filter; /* --fit, --terms, --filter given */
     struct analyzer_options ao;
-    double taus[ANAOPTS_MAX_TAUS]; /* an explicit --taus list (ao.taus_s points here) */
+    double *taus; /* an explicit --taus list, any length (ao.taus_s points here; malloc'ed,
+                     anaopts_free()) */
 };
 
 /** anaopts_init() - the defaults: no source, 5 s idle, 30 s start, 8 MiB buffer, ... */
@@ -60,6 +58,9 @@ int anaopts_parse(int argc, char **argv, struct anaopts *cf);
  * when none has (it would become auto). Return: 0, or -EINVAL after a message on stderr.
  */
 int anaopts_check_scene(const struct anaopts *cf, const struct scene *sc);
+
+/** anaopts_free() - what anaopts_parse() allocated in @cf (the --taus list). */
+void anaopts_free(struct anaopts *cf);
 
 /** anaopts_usage() - the --help text to @f. */
 void anaopts_usage(FILE *f);

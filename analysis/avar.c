@@ -84,7 +84,7 @@ static size_t grid_octave(uint64_t m_max, uint64_t *m, size_t cap)
 
 static size_t grid_decade(uint64_t m_max, uint64_t *m, size_t cap)
 {
-    static const uint64_t mant[3] = {1, 2, 5};
+    static const uint64_t mant[3] = {1, 2, 4}; /* Stable32's and allantools' decade */
     size_t count = 0;
     for (uint64_t p = 1;; p *= 10) {
         for (int i = 0; i < 3; i++) {

@@ -46,7 +46,7 @@ enum avar_estimator {
 
 enum avar_grid_kind {
     AVAR_GRID_OCTAVE = 0, /* m = 1, 2, 4, 8, ... */
-    AVAR_GRID_DECADE,     /* m = 1, 2, 5, 10, 20, 50, ... (1-2-5) */
+    AVAR_GRID_DECADE,     /* m = 1, 2, 4, 10, 20, 40, ... (1-2-4, as Stable32, allantools) */
     AVAR_GRID_PER_DECADE, /* k points per decade, m = round(10^(i/k)), duplicates dropped */
     AVAR_GRID_ALL,        /* every m */
 };

@@ -434,30 +434,41 @@ out_free_stream:
     return status;
 }
 
+/* The run after the options: the scene, the output paths, the record or the bus. */
+static int run(struct anaopts *cf, struct scene *sc)
+{
+    char err[SCENE_ERR_MAX];
+    int rc;
+
+    if (cf->scene_path && scene_load(cf->scene_path, sc, err, sizeof err)) {
+        fprintf(stderr, "gyro-analyze: %s\n", err);
+        return 2;
+    }
+    if (cf->scene_path && anaopts_check_scene(cf, sc)) {
+        anaopts_usage(stderr);
+        return 2;
+    }
+    if ((rc = check_outputs(cf)) != 0)
+        return rc;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    if (cf->file)
+        return analyze_file(cf, cf->scene_path ? sc : NULL);
+    return analyze_bus(cf, sc);
+}
+
 int main(int argc, char **argv)
 {
     static struct scene sc;
     static struct anaopts cf;
-    char err[SCENE_ERR_MAX];
 
     gsl_set_error_handler_off();
     anaopts_init(&cf);
     int rc = anaopts_parse(argc, argv, &cf);
-    if (rc)
-        return cli_exit_status(rc);
-    if (cf.scene_path && scene_load(cf.scene_path, &sc, err, sizeof err)) {
-        fprintf(stderr, "gyro-analyze: %s\n", err);
-        return 2;
-    }
-    if (cf.scene_path && anaopts_check_scene(&cf, &sc)) {
-        anaopts_usage(stderr);
-        return 2;
-    }
-    if ((rc = check_outputs(&cf)) != 0)
-        return rc;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    if (cf.file)
-        return analyze_file(&cf, cf.scene_path ? &sc : NULL);
-    return analyze_bus(&cf, &sc);
+    if (!rc)
+        rc = run(&cf, &sc);
+    else
+        rc = cli_exit_status(rc);
+    anaopts_free(&cf);
+    return rc;
 }

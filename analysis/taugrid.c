@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 
 static int cmp_u64(const void *a, const void *b)
 {
@@ -14,12 +15,13 @@ static int cmp_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* An explicit tau list as cluster sizes: rounded, within [1, m_max], sorted, unique. */
+/* An explicit tau list as cluster sizes into @m (@nt entries): rounded, within [1, m_max],
+ * sorted, unique. */
 static size_t explicit_grid(const double *taus, size_t nt, double tau0, uint64_t m_max, uint64_t *m,
-                            size_t cap, struct taugrid_note *note)
+                            struct taugrid_note *note)
 {
     size_t k = 0;
-    for (size_t i = 0; i < nt && k < cap; i++) {
+    for (size_t i = 0; i < nt; i++) {
         double v = nearbyint(taus[i] / tau0), move = fabs(v * tau0 - taus[i]) / taus[i];
         if (v < 1.0) {
             note->below++;
@@ -104,6 +106,22 @@ static size_t named_grid(enum avar_grid_kind kind, unsigned per_decade, uint64_t
     return k;
 }
 
+/* An explicit list: all of it, thinned to @cap when longer (the first and last kept). */
+static size_t list_grid(const double *taus, size_t ntaus, double tau0, uint64_t m_max, uint64_t *m,
+                        size_t cap, struct taugrid_note *note)
+{
+    uint64_t *g = malloc(ntaus * sizeof *g);
+    if (!g)
+        return 0;
+    size_t n = explicit_grid(taus, ntaus, tau0, m_max, g, note);
+    size_t k = n <= cap || cap < 2 ? (n < cap ? n : cap) : thin(g, n, m, cap);
+    if (n <= cap || cap < 2)
+        memcpy(m, g, k * sizeof *m);
+    note->thinned = n - k;
+    free(g);
+    return k;
+}
+
 size_t taugrid_build(enum avar_grid_kind kind, unsigned per_decade, const double *taus,
                      size_t ntaus, double tau0, uint64_t m_max, uint64_t *m, size_t cap,
                      struct taugrid_note *note)
@@ -112,10 +130,38 @@ size_t taugrid_build(enum avar_grid_kind kind, unsigned per_decade, const double
     if (!note)
         note = &scratch;
     *note = (struct taugrid_note){.asked = ntaus, .stop_tau_s = (double)m_max * tau0};
-    size_t k = ntaus ? explicit_grid(taus, ntaus, tau0, m_max, m, cap, note)
+    size_t k = ntaus ? list_grid(taus, ntaus, tau0, m_max, m, cap, note)
                      : named_grid(kind, per_decade, m_max, m, cap, note);
     note->used = k;
+    note->first_tau_s = k ? (double)m[0] * tau0 : 0.0;
+    note->last_tau_s = k ? (double)m[k - 1] * tau0 : 0.0;
     return k;
+}
+
+int taugrid_full(enum avar_grid_kind kind, unsigned per_decade, const double *taus, size_t ntaus,
+                 double tau0, uint64_t m_max, uint64_t **m, size_t *nm, struct taugrid_note *note)
+{
+    struct taugrid_note scratch;
+    size_t n = ntaus ? ntaus : avar_grid(kind, per_decade, m_max, NULL, 0);
+
+    if (!note)
+        note = &scratch;
+    *m = NULL;
+    *nm = 0;
+    *note = (struct taugrid_note){.asked = n, .stop_tau_s = (double)m_max * tau0};
+    if (n == 0)
+        return 0;
+    uint64_t *g = malloc(n * sizeof *g);
+    if (!g)
+        return -ENOMEM;
+    n = ntaus ? explicit_grid(taus, ntaus, tau0, m_max, g, note)
+              : avar_grid(kind, per_decade, m_max, g, n);
+    note->used = n;
+    note->first_tau_s = n ? (double)g[0] * tau0 : 0.0;
+    note->last_tau_s = n ? (double)g[n - 1] * tau0 : 0.0;
+    *m = g;
+    *nm = n;
+    return 0;
 }
 
 /* ", " between the parts of the note. */
@@ -135,7 +181,8 @@ const char *taugrid_note_text(const struct taugrid_note *note, double tau0, char
         snprintf(part, sizeof part,
                  "%zu tau points asked, %zu analyzed (the most an analysis holds), spread "
                  "evenly in log tau over %.4g .. %.4g s",
-                 note->asked, note->used, tau0, note->stop_tau_s);
+                 note->asked - note->below - note->beyond - note->merged, note->used,
+                 note->first_tau_s, note->last_tau_s);
         o = put(buf, size, o, part);
     }
     if (note->below) {

@@ -9,9 +9,11 @@
  * 256 Hz has 7680, 1000/decade 2000), @cap of them are kept spread evenly in log tau over
  * the whole range, first and last included (before: the first 128, tau <= 0.5 s of a
  * 120 s record, which leaves the long-tau terms unfitted); the note counts those left out.
- * An explicit list of tau values is rounded to the nearest m (tau = m tau0); values
- * below tau0 / 2 or beyond the stop are dropped and values that round onto the same m
- * merged; the note counts each, and the largest relative move of a rounded value.
+ * An explicit list of tau values (any number) is rounded to the nearest m (tau = m tau0);
+ * values below tau0 / 2 or beyond the stop are dropped and values that round onto the same
+ * m merged; the note counts each, and the largest relative move of a rounded value. A list
+ * with more than @cap distinct m in range is thinned as a named grid is. A deviation table
+ * (devtable.h) takes the whole grid (taugrid_full()), uncapped.
  */
 #ifndef GB_TAUGRID_H
 #define GB_TAUGRID_H
@@ -32,6 +34,7 @@ struct taugrid_note {
     size_t rounded;    /* list: values kept whose tau moved (|m tau0 - tau| > 1e-9 tau) */
     double max_move;   /* the largest relative move |m tau0 - tau| / tau of those */
     double stop_tau_s; /* the stop: m_max tau0, s */
+    double first_tau_s, last_tau_s; /* the first and last point used, s (0: none) */
 };
 
 /**
@@ -45,6 +48,14 @@ struct taugrid_note {
 size_t taugrid_build(enum avar_grid_kind kind, unsigned per_decade, const double *taus,
                      size_t ntaus, double tau0, uint64_t m_max, uint64_t *m, size_t cap,
                      struct taugrid_note *note);
+
+/**
+ * taugrid_full() - the whole grid, uncapped: as taugrid_build() without @cap, into a new
+ * array *@m (malloc'ed, the caller frees; NULL when *@nm is 0) of *@nm points.
+ * Return: 0, or -ENOMEM (*@m NULL, *@nm 0).
+ */
+int taugrid_full(enum avar_grid_kind kind, unsigned per_decade, const double *taus, size_t ntaus,
+                 double tau0, uint64_t m_max, uint64_t **m, size_t *nm, struct taugrid_note *note);
 
 /**
  * taugrid_note_text() - @note in words into @buf (@size bytes), e.g. "--taus: 7680

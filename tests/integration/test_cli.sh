@@ -61,8 +61,8 @@ PY
 check "--fit slope runs and says so" [ "$(json "$T_DIR/slope.json" 'r["fit"]')" = slope ]
 "$A" --scene config/quick.ini --log "$T_DIR/q.log" --estimator non-overlapping --taus decade \
   --report "$T_DIR/nonov.json" --quiet
-check "non-overlapping estimator on a decade grid: first m are 1 2 5 10" \
-  [ "$(json "$T_DIR/nonov.json" '[p["m"] for p in r["gyros"][0]["avar"]][:4]')" = "[1, 2, 5, 10]" ]
+check "non-overlapping estimator on a decade grid (1-2-4): first m are 1 2 4 10" \
+  [ "$(json "$T_DIR/nonov.json" '[p["m"] for p in r["gyros"][0]["avar"]][:4]')" = "[1, 2, 4, 10]" ]
 
 # Bad input: exit 2 and a message naming the place.
 printf 'rate\n0.1\n0.2\ninf\n' >"$T_DIR/bad.csv"

@@ -469,7 +469,7 @@ static void test_avar_grids(void **state)
 {
     (void)state;
     const uint64_t oct[] = {1, 2, 4, 8, 16, 32, 64};
-    const uint64_t dec[] = {1, 2, 5, 10, 20, 50, 100};
+    const uint64_t dec[] = {1, 2, 4, 10, 20, 40, 100};
     const uint64_t pd4[] = {1, 2, 3, 6, 10, 18, 32, 56, 100};
     const uint64_t pd10[] = {1, 2, 3, 4, 5, 6, 8, 10};
     const uint64_t all[] = {1, 2, 3, 4, 5};
@@ -479,7 +479,8 @@ static void test_avar_grids(void **state)
     check_grid(AVAR_GRID_OCTAVE, 0, 1, oct, 1);
     check_grid(AVAR_GRID_DECADE, 0, 100, dec, 7);
     check_grid(AVAR_GRID_DECADE, 0, 99, dec, 6);
-    check_grid(AVAR_GRID_DECADE, 0, 4, dec, 2);
+    check_grid(AVAR_GRID_DECADE, 0, 4, dec, 3);
+    check_grid(AVAR_GRID_DECADE, 0, 3, dec, 2);
     check_grid(AVAR_GRID_PER_DECADE, 4, 100, pd4, 9);
     check_grid(AVAR_GRID_PER_DECADE, 10, 10, pd10, 8);
     check_grid(AVAR_GRID_PER_DECADE, 1, 100, (const uint64_t[]){1, 10, 100}, 3);
