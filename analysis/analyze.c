@@ -13,6 +13,7 @@
 
 #include "analysis/autofit.h"
 #include "analysis/bootstrap.h"
+#include "analysis/devtable.h"
 #include "analysis/edf.h"
 #include "analysis/gof.h"
 #include "analysis/model.h"
@@ -347,21 +348,28 @@ static int choose_family(const struct analyze_record *r, struct analyze_result *
     return 0;
 }
 
-static int estimate(const struct analyze_record *r, const struct analyze_options *opt,
-                    const struct model_decim *dm, struct analyze_result *res,
-                    struct fit_options *fo, uint64_t *m)
+/* The curve: the grid (taugrid.h) and the Allan variance at each of its points. */
+static int curve_points(const struct analyze_record *r, const struct analyze_options *opt,
+                        struct analyze_result *res, uint64_t *m)
 {
     uint64_t m_max = avar_default_m_max(r->n, opt->est);
     size_t nm = taugrid_build(opt->grid, opt->per_decade, opt->taus_s, opt->ntaus, r->tau0, m_max,
                               m, ANALYZE_MAX_POINTS, &res->grid);
-    int err;
-
     if (nm == 0)
         return -EDOM;
-    err = record_avar(r, opt->est, m, nm, res->pts);
-    if (err)
-        return err;
-    res->npts = nm;
+    int err = record_avar(r, opt->est, m, nm, res->pts);
+    if (!err)
+        res->npts = nm;
+    return err;
+}
+
+/* The coefficient fit of the curve in @res (its points from curve_points()). */
+static int estimate(const struct analyze_record *r, const struct analyze_options *opt,
+                    const struct model_decim *dm, struct analyze_result *res,
+                    struct fit_options *fo, const uint64_t *m)
+{
+    int err;
+
     res->floor_mask = floor_terms(r, opt);
     *fo = (struct fit_options){
         .mask = opt->mask | res->floor_mask,
@@ -382,23 +390,35 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
     return err;
 }
 
-/* EDF and 1-sigma deviation bounds of every curve point, noise type from the fitted model. */
+/*
+ * EDF and bounds of every curve point: the noise type identified at that m from the data
+ * (devtable.h: the same as the OADEV/ADEV table's), never from the fitted model, so that a
+ * tau's interval depends only on the record and its m, not on the other tau asked for. The
+ * bounds at the curve's confidence (analyze_options.curve_confidence; dev_lo, dev_hi at 1
+ * sigma for the fit's goodness of fit, res->curve_lo, curve_hi at the asked one).
+ */
 static void curve_bars(const struct analyze_record *r, const struct analyze_options *opt,
                        struct analyze_result *res)
 {
+    struct devtable_input in = {
+        .counts = r->counts, .rate = r->rate, .n = r->n, .lsb = r->lsb, .tau0 = r->tau0};
+    enum dev_kind kind = opt->est == AVAR_NON_OVERLAPPING ? DEV_ADEV : DEV_OADEV;
+    double conf = opt->curve_confidence > 0.0 ? opt->curve_confidence : ANALYZE_CURVE_CONFIDENCE;
+
+    res->curve_confidence = conf;
     for (size_t i = 0; i < res->npts; i++) {
         const struct avar_point *p = &res->pts[i];
-        struct term_shape sh = {res->fit.gm_tc_s, opt->shape.vib_hz};
-        int alpha = model_alpha_sh(res->fit.coef, res->mask, p->m, r->tau0, &sh);
-        double lo = NAN, hi = NAN;
-        res->edf[i] = edf_avar(alpha, p->m, r->n + 1, opt->est);
-        if (p->clusters &&
-            edf_interval(p->avar, res->edf[i], ANALYZE_CURVE_CONFIDENCE, &lo, &hi) == 0) {
-            lo = sqrt(lo);
-            hi = sqrt(hi);
-        }
-        res->dev_lo[i] = lo;
-        res->dev_hi[i] = hi;
+        struct devtable_row row = {
+            .kind = kind, .m = p->m, .terms = p->clusters, .dev = sqrt(p->avar)};
+        devtable_noise(&in, &row);
+        res->alpha[i] = row.alpha;
+        devtable_bounds(&in, ANALYZE_CURVE_CONFIDENCE, &row);
+        res->edf[i] = row.edf;
+        res->dev_lo[i] = row.lo;
+        res->dev_hi[i] = row.hi;
+        devtable_bounds(&in, conf, &row);
+        res->curve_lo[i] = row.lo;
+        res->curve_hi[i] = row.hi;
     }
 }
 
@@ -599,39 +619,21 @@ static bool record_valid(const struct analyze_record *r)
            r->device_lsb >= 0.0 && isfinite(r->device_lsb) && r->tau0 > 0.0 && isfinite(r->tau0);
 }
 
-int analyze_record(const struct analyze_record *r, const struct analyze_options *opt,
-                   const double *injected, struct analyze_result *res)
+/* The fit, its intervals and verdicts of the curve in @res (analyze_record()). */
+static int fit_and_judge(const struct analyze_record *r, const struct analyze_options *opt,
+                         const struct model_decim *dm, const double *injected,
+                         struct analyze_result *res, const uint64_t *m)
 {
-    uint64_t m[ANALYZE_MAX_POINTS];
     struct bootstrap_out bo;
     struct fit_options fo;
-    uint64_t used;
-    int err;
+    int err = estimate(r, opt, dm, res, &fo, m);
 
-    if (!record_valid(r) || !opt || !res || opt->mask == 0 || (opt->mask & ~TERM_ALL))
-        return -EINVAL;
-    memset(res, 0, sizeof *res);
-    res->samples = r->n;
-    res->family_m = opt->family_m > 1 ? opt->family_m : 1;
-    res->verdict_level = verdict_level(opt);
-    res->mean_dps = record_mean(r, &used);
-    res->missing = r->n - used;
-    if (used < 16)
-        return -EDOM;
-    struct model_decim dm;
-    double read_hz = opt->read_rate_hz > 0.0 ? opt->read_rate_hz : 1.0 / r->tau0;
-    bool reads = opt->int_rate_hz > read_hz;
-    if (reads && model_decim_init(&dm, opt->int_rate_hz, read_hz, opt->filter_m) != 0)
-        return -EINVAL;
-    res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
-    err = estimate(r, opt, reads ? &dm : NULL, res, &fo, m);
     if (err == -ERANGE && !record_constant(r))
         return -ENODATA; /* a periodic part cancelled at every tau, not a constant record */
     if (err == -ERANGE && constant_bound(r, opt, injected, res))
         return 0;
     if (err)
         return err;
-    curve_bars(r, opt, res);
     err = intervals_gof(r, opt, &fo, m, res, &bo);
     if (err)
         return err;
@@ -643,6 +645,39 @@ int analyze_record(const struct analyze_record *r, const struct analyze_options 
     judge_misfit(res);
     stationarity_of(r, opt, res);
     return 0;
+}
+
+int analyze_record(const struct analyze_record *r, const struct analyze_options *opt,
+                   const double *injected, struct analyze_result *res)
+{
+    uint64_t m[ANALYZE_MAX_POINTS];
+    uint64_t used;
+
+    if (!record_valid(r) || !opt || !res || opt->mask == 0 || (opt->mask & ~TERM_ALL))
+        return -EINVAL;
+    memset(res, 0, sizeof *res);
+    res->samples = r->n;
+    res->family_m = opt->family_m > 1 ? opt->family_m : 1;
+    res->verdict_level = verdict_level(opt);
+    res->mean_dps = record_mean(r, &used);
+    res->missing = r->n - used;
+    if (used < 2)
+        return -EDOM;
+    struct model_decim dm;
+    double read_hz = opt->read_rate_hz > 0.0 ? opt->read_rate_hz : 1.0 / r->tau0;
+    bool reads = opt->int_rate_hz > read_hz;
+    if (reads && model_decim_init(&dm, opt->int_rate_hz, read_hz, opt->filter_m) != 0)
+        return -EINVAL;
+    res->n_gain = reads ? model_decim_n_gain(&dm) : 1.0;
+    int err = curve_points(r, opt, res, m);
+    if (err)
+        return err;
+    curve_bars(r, opt, res);
+    if (opt->curve_only)
+        return 0;
+    err = fit_and_judge(r, opt, reads ? &dm : NULL, injected, res, m);
+    res->fit_error = err;
+    return err;
 }
 
 int analyze_gyro(const int16_t *c, size_t n, double lsb, double tau0,

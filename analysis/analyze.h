@@ -168,11 +168,15 @@ struct analyze_options {
                                 N_eff may be the exact rounded value (above) */
     double offset_dps;       /* deg/s, with offset_known */
     const volatile sig_atomic_t *stop; /* set by a signal: the bootstrap stops, -EINTR */
-    bool family;                       /* ANALYZE_FIT_AUTO of a record at its internal rate whose
-                                          filter is not known (a characterization): the model family
-                                          (filter M 0..7, a Gauss-Markov term G) is chosen first by
-                                          family_choose() (family.h), then the terms within it are
-                                          selected with filter_m = the chosen M (filter_m ignored) */
+    bool curve_only;                   /* the curve alone (pts, EDF, bounds): no fit, no bootstrap,
+                                          no stationarity, no verdict (a deviation table alone) */
+    double curve_confidence; /* of the curve's bounds curve_lo, curve_hi (--confidence when
+                                given); 0: ANALYZE_CURVE_CONFIDENCE */
+    bool family;             /* ANALYZE_FIT_AUTO of a record at its internal rate whose
+                                filter is not known (a characterization): the model family
+                                (filter M 0..7, a Gauss-Markov term G) is chosen first by
+                                family_choose() (family.h), then the terms within it are
+                                selected with filter_m = the chosen M (filter_m ignored) */
 };
 
 /** One term's outcome. */
@@ -201,10 +205,17 @@ struct analyze_term {
 struct analyze_result {
     size_t npts;
     struct avar_point pts[ANALYZE_MAX_POINTS];
-    double edf[ANALYZE_MAX_POINTS];    /* Greenhall-Riley EDF, noise type from the fitted model */
-    double dev_lo[ANALYZE_MAX_POINTS]; /* ANALYZE_CURVE_CONFIDENCE bounds of the DEVIATION, deg/s */
+    double edf[ANALYZE_MAX_POINTS];    /* Greenhall-Riley EDF, noise type identified at each m
+                                          from the data (devtable.h), not from the fit */
+    int alpha[ANALYZE_MAX_POINTS];     /* that noise type (edf.h's alpha) */
+    double dev_lo[ANALYZE_MAX_POINTS]; /* ANALYZE_CURVE_CONFIDENCE bounds of the DEVIATION, deg/s
+                                          (the fit's goodness of fit, the plot's band) */
     double dev_hi[ANALYZE_MAX_POINTS];
-    unsigned mask; /* the terms fitted (after --fit auto's selection) */
+    double curve_lo[ANALYZE_MAX_POINTS]; /* the bounds at curve_confidence (--avar-out, JSON) */
+    double curve_hi[ANALYZE_MAX_POINTS];
+    double curve_confidence; /* analyze_options.curve_confidence or the default */
+    int fit_error;           /* 0, or the fit's error: the curve is kept (npts > 0) */
+    unsigned mask;           /* the terms fitted (after --fit auto's selection) */
     struct fit_result fit;
     struct analyze_term term[TERM_COUNT];
     struct analyze_term gm_tc; /* G's correlation time, s (present with G) */
@@ -254,6 +265,9 @@ double analyze_effective_n_reads(double n_injected, double n_gain, double lsb, d
  * analyze_record() - the whole analysis of one record (counts or rates).
  * @injected: as for analyze_gyro(). N_eff includes the rounding noise lsb^2 tau0/12
  * whenever rec->lsb > 0 (counts, or rates of known resolution).
+ * The curve (res->pts, EDF, bounds) is formed first and kept when the fit fails: on an
+ * error with res->npts > 0 only the coefficients are missing (res->fit_error). From 2
+ * samples (the grid may be empty: -EDOM). opt->curve_only: the curve alone, return 0.
  * Return: as analyze_gyro().
  */
 int analyze_record(const struct analyze_record *rec, const struct analyze_options *opt,

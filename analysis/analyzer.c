@@ -86,6 +86,8 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .sat_counts = g ? g->sat_counts : ADIS_SAT_MAX,
         .shape = g ? g->shape : (struct term_shape){.vib_hz = opt->vib_hz},
         .stop = opt->stop,
+        .curve_only = opt->curve_only,
+        .curve_confidence = opt->curve_confidence,
     };
 }
 
@@ -193,6 +195,58 @@ static bool saturation_text(const struct scene_gyro *g, const struct stream_gyro
     return true;
 }
 
+/*
+ * What an analysis that returned @err left for gyro @i: with the curve formed (the fit
+ * failed, analyze.h) the curve is reported and the fit said failed (rep->fit_failed), else
+ * the gyro could not be analyzed. A curve-only analysis (opt->curve_only) has no error.
+ * Return: whether the curve is kept.
+ */
+static bool keep_curve(struct analyzer_results *res, size_t i, int err, struct report *rep)
+{
+    struct report_gyro *rg = &rep->g[i];
+    if (!err) {
+        if (res->r[i].npts && res->r[i].mask == 0)
+            rg->curve = &res->r[i]; /* curve only */
+        return rg->curve != NULL;
+    }
+    if (res->r[i].npts == 0)
+        return false;
+    snprintf(res->error[i], sizeof res->error[i],
+             "coefficient fit failed: %s (the curve and "
+             "the deviation tables are kept)",
+             analyze_error(err));
+    rg->error = res->error[i];
+    rg->curve = &res->r[i];
+    rep->fit_failed = 1;
+    return true;
+}
+
+/* Gyro @i's deviation tables (analyzer_options.dev_kinds) of @in; a failure is its error. */
+static void gyro_table(const struct analyzer_options *opt, const struct devtable_input *in,
+                       struct analyzer_results *res, size_t i, struct report *rep)
+{
+    struct devtable_grid grid = {opt->grid, opt->per_decade, opt->taus_s, opt->ntaus};
+    double conf = opt->curve_confidence > 0.0 ? opt->curve_confidence : ANALYZE_CURVE_CONFIDENCE;
+    if (!opt->dev_kinds)
+        return;
+    int err = devtable_build(in, opt->dev_kinds, &grid, conf, &res->table[i]);
+    if (err) {
+        snprintf(res->error[i], sizeof res->error[i], "deviation table: %s",
+                 err == -EDOM ? "TOTDEV and Theo1 need a record without lost samples"
+                              : strerror(-err));
+        rep->g[i].error = res->error[i];
+        rep->failed = 1;
+        return;
+    }
+    rep->g[i].table = &res->table[i];
+}
+
+void analyzer_results_free(struct analyzer_results *res)
+{
+    for (size_t i = 0; i < STREAM_MAX_GYROS; i++)
+        devtable_free(&res->table[i]);
+}
+
 static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
                      const struct analyzer_options *opt, struct analyzer_results *res,
                      struct report *rep)
@@ -214,6 +268,11 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
         return;
     }
     int err = analyze_scene_gyro(sc, g, sg, &ao, &res->r[i], res->error[i], sizeof res->error[i]);
+    struct devtable_input in = {.counts = sg->counts, .n = sg->n, .lsb = rg->lsb, .tau0 = rg->tau0};
+    if (err != -EBADMSG && !g->profile[0])
+        gyro_table(opt, &in, res, i, rep);
+    if (err != -EBADMSG && keep_curve(res, i, err, rep))
+        return;
     if (err == -EBADMSG) {
         rg->error = res->error[i]; /* the profile could not be read: message already set */
         return;
@@ -234,7 +293,9 @@ static enum verdict combine(const struct report *rep)
 {
     bool any_fail = false, all_pass = true, all_none = true, any_inc = false;
     for (size_t i = 0; i < rep->ngyros; i++) {
-        enum verdict v = rep->g[i].ar ? rep->g[i].ar->verdict : VERDICT_FAIL;
+        enum verdict v = rep->g[i].ar      ? rep->g[i].ar->verdict
+                         : rep->g[i].curve ? VERDICT_NONE
+                                           : VERDICT_FAIL;
         any_fail = any_fail || v == VERDICT_FAIL;
         any_inc = any_inc || v == VERDICT_INCONCLUSIVE;
         all_pass = all_pass && v == VERDICT_PASS;
@@ -280,6 +341,16 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
     rg->tau0 = rec->tau0;
     rg->lsb = rec->counts ? rec->lsb : 0.0;
     int err = analyze_record(rec, &ao, g && g->terms ? g->coef : NULL, &res->r[0]);
+    struct devtable_input in = {
+        .counts = rec->counts, .rate = rec->rate, .n = rec->n, .lsb = rec->lsb, .tau0 = rec->tau0};
+    if (opt->phase) {
+        in = (struct devtable_input){.phase = opt->phase, .n = opt->n_phase, .tau0 = rec->tau0};
+    }
+    gyro_table(opt, &in, res, 0, rep);
+    if (keep_curve(res, 0, err, rep)) {
+        rep->verdict = VERDICT_NONE;
+        return 0;
+    }
     if (err) {
         snprintf(res->error[0], sizeof res->error[0], "%s", analyze_error(err));
         rg->error = res->error[0];
@@ -303,7 +374,7 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {
         run_gyro(sc, i, &st->g[i], opt, res, rep);
-        if (!rep->g[i].ar)
+        if (!rep->g[i].ar && !rep->g[i].curve)
             rep->failed = 1;
     }
     rep->verdict = combine(rep);
@@ -357,5 +428,7 @@ int analyzer_exit_code(const struct report *rep)
 {
     if (rep->failed)
         return 3;
+    if (rep->fit_failed)
+        return 1;
     return rep->verdict == VERDICT_PASS || rep->verdict == VERDICT_NONE ? 0 : 1;
 }

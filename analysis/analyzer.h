@@ -6,6 +6,7 @@
 #define GB_ANALYZER_H
 
 #include "analysis/analyze.h"
+#include "analysis/devtable.h"
 #include "analysis/report.h"
 #include "core/scene.h"
 #include "analysis/stream.h"
@@ -30,14 +31,25 @@ struct analyzer_options {
     double vib_hz;      /* V's frequency, Hz, when there is no scene gyro (--vib-hz) */
     const volatile sig_atomic_t *stop; /* set by a signal: each gyro's bootstrap stops
                                           (its error: "stopped by a signal") */
+    bool curve_only;                   /* no coefficient fit: the curve (and tables) alone */
+    double curve_confidence;           /* of the curve's and the tables' bounds; 0: 68.3 % */
+    unsigned dev_kinds;  /* deviation tables (devtable.h: bit k = dev_kind k), 0: none */
+    const double *phase; /* a file record given as phase or angle: its n_phase samples,
+                            the tables' input (the record is their differences) */
+    size_t n_phase;
 };
 
 /** Per-gyro results, caller-owned (large: keep it off the stack or static in main). */
 struct analyzer_results {
     struct analyze_result r[STREAM_MAX_GYROS];
     char error[STREAM_MAX_GYROS][512];
-    char warning[STREAM_MAX_GYROS][256]; /* report_gyro.warning's text */
+    char warning[STREAM_MAX_GYROS][256];     /* report_gyro.warning's text */
+    struct devtable table[STREAM_MAX_GYROS]; /* analyzer_options.dev_kinds' tables
+                                                (analyzer_results_free()) */
 };
+
+/** analyzer_results_free() - the tables of @res (the rest is not allocated). */
+void analyzer_results_free(struct analyzer_results *res);
 
 /**
  * analyzer_run() - analyze every gyro of @sc in @st into @res and fill @rep.

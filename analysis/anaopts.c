@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "core/cli.h"
+#include "analysis/devtable.h"
 #include "core/terms.h"
 
 /* An option group's answer for an option that is not one of its own. */
@@ -17,69 +18,78 @@
 
 void anaopts_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: gyro-analyze --scene SCENE.ini (--iface IFACE | --log FILE) [options]\n"
-            "       gyro-analyze (--csv FILE | --raw FILE --format F) --rate HZ --unit U\n"
-            "                    [--lsb DPS] [--column K|NAME] [--scene SCENE.ini --gyro NAME]\n"
-            "  -s, --scene FILE       the scene: gyros, CAN ids, injected terms\n"
-            "  -i, --iface IFACE      capture live on a SocketCAN interface (e.g. vcan0)\n"
-            "  -l, --log FILE         read a can-utils log (candump -L format) instead\n"
-            "      --csv FILE         one rate sample per line, any logger; empty, nan, NA: lost\n"
-            "      --column K|NAME    the rate column by number or header name (needed when\n"
-            "                         the file has several numeric columns)\n"
-            "      --time-column K|NAME|none  the time column, s (default: a header field named\n"
-            "                         t, time or timestamp): its gaps become lost samples, a\n"
-            "                         --rate it contradicts is an error\n"
-            "      --raw FILE         little-endian binary samples, --format s16|s32|f32|f64\n"
-            "      --rate HZ          sample rate of a --csv/--raw record\n"
-            "      --unit U           deg/s, rad/s, deg/h or LSB (with --lsb DPS: deg/s per LSB)\n"
-            "      --gyro NAME        compare a --csv/--raw record with this scene gyro\n"
-            "      --fit METHOD       scene (the scene's terms, NNLS; default), auto (terms kept\n"
-            "                         by a significance test; default without a scene), slope\n"
-            "                         (IEEE/MATLAB slope lines, for comparison)\n"
-            "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default the\n"
-            "                         five N,K,B,R,Q); also G (Gauss-Markov: sigma deg/s, its\n"
-            "                         Tc in s fitted) and V (vibration: peak amplitude deg/s)\n"
-            "      --vib-hz HZ        V's known frequency for --terms with V\n"
-            "  -r, --report FILE      write the JSON report there\n"
-            "      --avar-out FILE    write the Allan-variance curves as CSV\n"
-            "      --decode-out FILE  with --log: each frame of the scene as DBC-named signals,\n"
-            "                         one line per frame (analysis/decode.h), for DBC checks\n"
-            "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
-            "      --json             the JSON report on stdout instead of the table\n"
-            "      --filter M         characterization: the part ran SENS_AVG M (2^M taps);\n"
-            "                         without it M (and a Gauss-Markov term) is chosen\n"
-            "      --typical S.ini[:G] characterization: typical values beside the estimates\n"
-            "                         from scene S (gyro G); 'none'; default: the ADIS16250's\n"
-            "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
-            "                         its band, fit, terms and truth; the moving average\n"
-            "      --seed N           the run's seed, for the report (default: the scene's)\n"
-            "      --taus GRID        tau grid: octave (default), decade (1-2-5), K/decade,\n"
-            "                         all, or a list of tau in seconds (0.1,1,10); the stop is\n"
-            "                         m <= n/4 (overlapping) or n/2 (non-overlapping)\n"
-            "      --estimator E      overlapping (default) or non-overlapping\n"
-            "      --confidence C     of the coefficient intervals (default 0.95)\n"
-            "      --bootstrap R      bootstrap replicas for the intervals (default 200)\n"
-            "      --idle SEC         stop when the bus is quiet this long (default 5)\n"
-            "      --start-timeout SEC  give up when no frame comes (default 30)\n"
-            "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
-            "      --ready-fd FD      write one byte to FD once the socket is bound\n"
-            "      --save FILE        live: save every frame received as a candump -L log\n"
-            "                         (kernel receive times, 6 digits), written per batch;\n"
-            "                         a write error stops the capture (exit 3)\n"
-            "      --progress         live: a progress line on stderr even when it is not a\n"
-            "                         terminal (default: only on a terminal, not with -q)\n"
-            "      --speed X          the sender paced at X times real time (gyro-sim --speed;\n"
-            "                         default 1): J1939 ARI losses are receive-time gaps of\n"
-            "                         more than 1.5 periods of tau0 / X\n"
-            "      --fast             the sender was unpaced (gyro-sim --fast): ARI losses only\n"
-            "                         from the end-of-run frame's count\n"
-            "  -q, --quiet            no table on stdout, no progress line\n"
-            "  -h, --help, --version\n"
-            "exit: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene error, 3 I/O or bus\n"
-            "      (or --save failed), 4 stopped by SIGINT/SIGTERM (partial report written)\n"
-            "examples: gyro-analyze --scene config/quick.ini --iface vcan0 --report out.json\n"
-            "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");
+    fprintf(
+        f, "usage: gyro-analyze --scene SCENE.ini (--iface IFACE | --log FILE) [options]\n"
+           "       gyro-analyze (--csv FILE | --raw FILE --format F) --rate HZ --unit U\n"
+           "                    [--lsb DPS] [--column K|NAME] [--scene SCENE.ini --gyro NAME]\n"
+           "  -s, --scene FILE       the scene: gyros, CAN ids, injected terms\n"
+           "  -i, --iface IFACE      capture live on a SocketCAN interface (e.g. vcan0)\n"
+           "  -l, --log FILE         read a can-utils log (candump -L format) instead\n"
+           "      --csv FILE         one rate sample per line, any logger; empty, nan, NA: lost\n"
+           "      --column K|NAME    the rate column by number or header name (needed when\n"
+           "                         the file has several numeric columns)\n"
+           "      --time-column K|NAME|none  the time column, s (default: a header field named\n"
+           "                         t, time or timestamp): its gaps become lost samples, a\n"
+           "                         --rate it contradicts is an error\n"
+           "      --raw FILE         little-endian binary samples, --format s16|s32|f32|f64\n"
+           "      --rate HZ          sample rate of a --csv/--raw record\n"
+           "      --unit U           deg/s, rad/s, deg/h, LSB (with --lsb DPS: deg/s per LSB) or\n"
+           "                         1 (dimensionless: labels without deg, no typical values)\n"
+           "      --input KIND       rate (default), angle (in the rate unit times s, e.g. deg)\n"
+           "                         or phase (time error in s: dimensionless frequency)\n"
+           "      --gyro NAME        compare a --csv/--raw record with this scene gyro\n"
+           "      --fit METHOD       scene (the scene's terms, NNLS; default), auto (terms kept\n"
+           "                         by a significance test; default without a scene), slope\n"
+           "                         (IEEE/MATLAB slope lines, for comparison)\n"
+           "      --terms LIST       candidate terms without a scene, e.g. N,K,B (default the\n"
+           "                         five N,K,B,R,Q); also G (Gauss-Markov: sigma deg/s, its\n"
+           "                         Tc in s fitted) and V (vibration: peak amplitude deg/s)\n"
+           "      --vib-hz HZ        V's known frequency for --terms with V\n"
+           "  -r, --report FILE      write the JSON report there\n"
+           "      --avar-out FILE    write the Allan-variance curves as CSV\n"
+           "      --deviation LIST   deviation tables: adev, oadev, mdev, tdev, hdev, ohdev,\n"
+           "                         totdev, theo1 or all (comma separated); alone (without\n"
+           "                         --fit, --terms, --scene ...) no coefficient fit is made\n"
+           "      --dev-out FILE     write the deviation tables as CSV (docs/reports.md)\n"
+           "      --decode-out FILE  with --log: each frame of the scene as DBC-named signals,\n"
+           "                         one line per frame (analysis/decode.h), for DBC checks\n"
+           "      --junit FILE       write JUnit XML (one testcase per gyro and term) for CI\n"
+           "      --json             the JSON report on stdout instead of the table\n"
+           "      --filter M         characterization: the part ran SENS_AVG M (2^M taps);\n"
+           "                         without it M (and a Gauss-Markov term) is chosen\n"
+           "      --typical S.ini[:G] characterization: typical values beside the estimates\n"
+           "                         from scene S (gyro G); 'none'; default: the ADIS16250's\n"
+           "      --plot DIR         figures through gnuplot (PNG, SVG): Allan deviation with\n"
+           "                         its band, fit, terms and truth; the moving average\n"
+           "      --seed N           the run's seed, for the report (default: the scene's)\n"
+           "      --taus GRID        tau grid: octave (default), decade (1-2-4), K/decade,\n"
+           "                         all, or a list of tau in seconds (0.1,1,10; any number);\n"
+           "                         the stop is m <= n/4 (overlapping) or n/2 (non-overlapping),\n"
+           "                         a table's that of its deviation\n"
+           "      --estimator E      overlapping (default) or non-overlapping\n"
+           "      --confidence C     of the coefficient intervals (default 0.95); given, also\n"
+           "                         of the curve's and tables' bounds (default 0.683)\n"
+           "      --bootstrap R      bootstrap replicas for the intervals (default 200)\n"
+           "      --idle SEC         stop when the bus is quiet this long (default 5)\n"
+           "      --start-timeout SEC  give up when no frame comes (default 30)\n"
+           "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
+           "      --ready-fd FD      write one byte to FD once the socket is bound\n"
+           "      --save FILE        live: save every frame received as a candump -L log\n"
+           "                         (kernel receive times, 6 digits), written per batch;\n"
+           "                         a write error stops the capture (exit 3)\n"
+           "      --progress         live: a progress line on stderr even when it is not a\n"
+           "                         terminal (default: only on a terminal, not with -q)\n"
+           "      --speed X          the sender paced at X times real time (gyro-sim --speed;\n"
+           "                         default 1): J1939 ARI losses are receive-time gaps of\n"
+           "                         more than 1.5 periods of tau0 / X\n"
+           "      --fast             the sender was unpaced (gyro-sim --fast): ARI losses only\n"
+           "                         from the end-of-run frame's count\n"
+           "  -q, --quiet            no table on stdout, no progress line\n"
+           "  -h, --help, --version\n"
+           "exit: 0 all verdicts pass, 1 a verdict fails, 2 usage/scene error, 3 I/O or bus\n"
+           "      (or --save failed), 4 stopped by SIGINT/SIGTERM (partial report written)\n"
+           "examples: gyro-analyze --scene config/quick.ini --iface vcan0 --report out.json\n"
+           "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");
 }
 
 /* An explicit grid: tau values in seconds, comma separated, any number of them (into a new
@@ -190,8 +200,18 @@ enum {
     OPT_SAVE,
     OPT_PROGRESS,
     OPT_DECODE_OUT,
-    OPT_TIME_COLUMN
+    OPT_TIME_COLUMN,
+    OPT_DEVIATION,
+    OPT_DEV_OUT,
+    OPT_INPUT
 };
+
+/* --deviation: a list of deviations (devtable.h). */
+static int parse_deviation(const char *s, unsigned *kinds, struct cli_why *why)
+{
+    char msg[200];
+    return devtable_parse_kinds(s, kinds, msg, sizeof msg) ? cli_why_set(why, "%s", msg) : 0;
+}
 
 static int parse_terms(const char *s, unsigned *mask, struct cli_why *why)
 {
@@ -249,8 +269,18 @@ static int input_opt(int c, const char *arg, struct anaopts *cf, struct cli_why 
         return 0;
     case OPT_UNIT:
         return input_parse_unit(arg, &cf->in.unit)
-                   ? cli_why_set(why, "'%s' is not one of deg/s, rad/s, deg/h, LSB", arg)
+                   ? cli_why_set(why, "'%s' is not one of deg/s, rad/s, deg/h, LSB, 1", arg)
                    : 0;
+    case OPT_INPUT:
+        if (strcmp(arg, "rate") == 0)
+            cf->input_kind = ANAOPTS_INPUT_RATE;
+        else if (strcmp(arg, "angle") == 0)
+            cf->input_kind = ANAOPTS_INPUT_ANGLE;
+        else if (strcmp(arg, "phase") == 0)
+            cf->input_kind = ANAOPTS_INPUT_PHASE;
+        else
+            return cli_why_set(why, "'%s' is not one of rate, angle, phase", arg);
+        return 0;
     case OPT_LSB:
         return cli_double(arg, 1e-12, 1e6, &cf->in.lsb_dps, why);
     case OPT_COLUMN: /* a number, or a header name */
@@ -346,8 +376,12 @@ static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_w
             return cli_why_set(why, "'%s' is not one of overlapping, non-overlapping", arg);
         return 0;
     case OPT_CONF:
+        cf->has_confidence = 1;
         return parse_confidence(arg, &cf->ao.confidence, why);
+    case OPT_DEVIATION:
+        return parse_deviation(arg, &cf->ao.dev_kinds, why);
     case OPT_BOOT:
+        cf->has_bootstrap = 1;
         if (cli_ulong(arg, 20, 100000, &u, why))
             return -EINVAL;
         cf->ao.bootstrap = (unsigned)u;
@@ -389,6 +423,9 @@ static int output_opt(int c, const char *arg, struct anaopts *cf)
         return 0;
     case OPT_DECODE_OUT:
         cf->decode_out = arg;
+        return 0;
+    case OPT_DEV_OUT:
+        cf->dev_out = arg;
         return 0;
     case OPT_JUNIT:
         cf->junit = arg;
@@ -473,6 +510,14 @@ static int check_args(const struct anaopts *cf, int extra)
         fprintf(stderr, "gyro-analyze: --decode-out needs --log\n");
         return -EINVAL;
     }
+    if (cf->input_kind != ANAOPTS_INPUT_RATE && !cf->file) {
+        fprintf(stderr, "gyro-analyze: --input angle|phase is for a --csv/--raw record\n");
+        return -EINVAL;
+    }
+    if (cf->dev_out && !cf->ao.dev_kinds) {
+        fprintf(stderr, "gyro-analyze: --dev-out needs --deviation LIST (the tables to write)\n");
+        return -EINVAL;
+    }
     if (cf->file && cf->scene_path && !cf->gyro) {
         fprintf(stderr, "gyro-analyze: with --scene, a --csv/--raw record needs --gyro NAME\n");
         return -EINVAL;
@@ -551,6 +596,9 @@ static const struct option anaopts_longopts[] = {
     {"save", required_argument, 0, OPT_SAVE},
     {"progress", no_argument, 0, OPT_PROGRESS},
     {"decode-out", required_argument, 0, OPT_DECODE_OUT},
+    {"deviation", required_argument, 0, OPT_DEVIATION},
+    {"dev-out", required_argument, 0, OPT_DEV_OUT},
+    {"input", required_argument, 0, OPT_INPUT},
     {"version", no_argument, 0, OPT_VERSION},
     {0, 0, 0, 0}};
 
@@ -563,6 +611,12 @@ void anaopts_init(struct anaopts *cf)
                            .speed = 1.0,
                            .ao = {.confidence = 0.95, .bootstrap = 200}};
     input_options_default(&cf->in);
+}
+
+int anaopts_wants_fit(const struct anaopts *cf)
+{
+    return !cf->ao.dev_kinds || cf->has_fit || cf->has_terms || cf->scene_path || cf->has_filter ||
+           cf->has_bootstrap || cf->plot || cf->junit;
 }
 
 void anaopts_free(struct anaopts *cf)
@@ -584,5 +638,10 @@ int anaopts_parse(int argc, char **argv, struct anaopts *cf)
                                   .operands = anaopts_operands,
                                   .hint = "see --help",
                                   .usage_on_error = 1};
-    return cli_parse(&cl, argc, argv, cf);
+    int rc = cli_parse(&cl, argc, argv, cf);
+    if (rc == 0) {
+        cf->ao.curve_confidence = cf->has_confidence ? cf->ao.confidence : 0.0;
+        cf->ao.curve_only = !anaopts_wants_fit(cf);
+    }
+    return rc;
 }

@@ -13,6 +13,9 @@
 #include "analysis/input.h"
 #include "core/scene.h"
 
+/* --input: what the file's values are. */
+enum { ANAOPTS_INPUT_RATE = 0, ANAOPTS_INPUT_ANGLE, ANAOPTS_INPUT_PHASE };
+
 /** gyro-analyze's options. */
 struct anaopts {
     const char *scene_path, *iface, *log, *report, *avar_out, *junit, *plot;
@@ -36,6 +39,10 @@ struct anaopts {
     int fast;         /* the sender was unpaced: no ARI loss detection by time */
     int has_speed;    /* --speed given (it conflicts with --fast) */
     int has_fit, has_terms, has_filter; /* --fit, --terms, --filter given */
+    const char *dev_out; /* --dev-out FILE: the deviation tables as CSV (devtable.h) */
+    int input_kind;      /* --input: ANAOPTS_INPUT_RATE, _ANGLE or _PHASE */
+    int has_confidence;  /* --confidence given: it sets the curve's and tables' bounds too */
+    int has_bootstrap;   /* --bootstrap given */
     struct analyzer_options ao;
     double *taus; /* an explicit --taus list, any length (ao.taus_s points here; malloc'ed,
                      anaopts_free()) */
@@ -58,6 +65,13 @@ int anaopts_parse(int argc, char **argv, struct anaopts *cf);
  * when none has (it would become auto). Return: 0, or -EINVAL after a message on stderr.
  */
 int anaopts_check_scene(const struct anaopts *cf, const struct scene *sc);
+
+/**
+ * anaopts_wants_fit() - whether the coefficient fit runs: always without --deviation; with
+ * it (a table alone) only when asked for by --fit, --terms, --scene, --filter, --bootstrap,
+ * --plot or --junit.
+ */
+int anaopts_wants_fit(const struct anaopts *cf);
 
 /** anaopts_free() - what anaopts_parse() allocated in @cf (the --taus list). */
 void anaopts_free(struct anaopts *cf);

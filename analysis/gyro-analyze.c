@@ -132,6 +132,11 @@ static int write_outputs(const struct anaopts *cf, const struct report *rep)
                 outfile_strerror(err));
         return -1;
     }
+    if (cf->dev_out && (err = report_dev_csv(cf->dev_out, rep)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: cannot write the deviation tables: %s\n", cf->dev_out,
+                outfile_strerror(err));
+        return -1;
+    }
     if (cf->avar_out && (err = report_avar_csv(cf->avar_out, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the curves: %s\n", cf->avar_out,
                 outfile_strerror(err));
@@ -156,10 +161,17 @@ static int check_outputs(const struct anaopts *cf)
 {
     return check_output("--report", cf->report, 0) || check_output("--junit", cf->junit, 0) ||
                    check_output("--avar-out", cf->avar_out, 0) ||
+                   check_output("--dev-out", cf->dev_out, 0) ||
                    check_output("--decode-out", cf->decode_out, 0) ||
                    check_output("--save", cf->save, 0) || check_output("--plot", cf->plot, 1)
                ? 3
                : 0;
+}
+
+/* A dimensionless record: --unit 1, or phase (time error: fractional frequency). */
+static int dimensionless(const struct anaopts *cf)
+{
+    return cf->file && (cf->in.unit == INPUT_ONE || cf->input_kind == ANAOPTS_INPUT_PHASE);
 }
 
 /*
@@ -172,6 +184,10 @@ static int load_typical(const struct anaopts *cf, struct typical *t, int *use)
     const char *gyro = NULL;
 
     *use = !cf->typical || strcmp(cf->typical, "none") != 0;
+    if (!cf->typical && dimensionless(cf)) {
+        *use = 0; /* no gyro's typical values beside a dimensionless record */
+        return 0;
+    }
     if (!cf->typical) {
         typical_adis16250(t);
         return 0;
@@ -274,6 +290,7 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     if (write_outputs(cf, &rep))
         return 3;
     report_errors(source, &rep);
+    analyzer_results_free(&res);
     int code = analyzer_exit_code(&rep);
     return src_status && code < src_status ? src_status : code;
 }
@@ -317,6 +334,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return 3;
     }
     cf->in.stop = &stop_flag;
+    cf->in.any_magnitude = cf->input_kind != ANAOPTS_INPUT_RATE || cf->in.unit == INPUT_ONE;
     if (g) /* a rate beyond the scene gyro's saturation is absurd for it */
         cf->in.max_dps = (g->sat_counts + 0.5) * g->lsb_dps;
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
@@ -331,14 +349,26 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return r == -EIO ? 3 : 2;
     }
     file_note(cf, &in);
+    double *phase = NULL;
+    size_t n_phase = 0;
+    if (cf->input_kind != ANAOPTS_INPUT_RATE &&
+        (r = input_phase_to_rate(&in, 1.0 / cf->rate_hz, &phase, &n_phase)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file,
+                r == -EDOM ? "an angle or phase record needs 2 points at least" : strerror(-r));
+        input_record_free(&in);
+        return r == -EDOM ? 2 : 3;
+    }
+    cf->ao.phase = phase;
+    cf->ao.n_phase = n_phase;
     struct analyze_record rec = {.counts = in.counts,
                                  .rate = in.rate,
                                  .n = in.n,
                                  .lsb = in.lsb_dps,
                                  .tau0 = 1.0 / cf->rate_hz};
-    if (analyzer_record_check(&rec, g, err, sizeof err)) { /* absurd values: no report */
-        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err);
+    if (!dimensionless(cf) && analyzer_record_check(&rec, g, err, sizeof err)) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err); /* absurd values: no report */
         input_record_free(&in);
+        free(phase);
         return 2;
     }
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
@@ -348,6 +378,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
     int use_typ = 0;
     if (!sc && load_typical(cf, &typ, &use_typ)) {
         input_record_free(&in);
+        free(phase);
         return 2;
     }
     analysis_begin(cf);
@@ -356,9 +387,12 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
     if (use_typ)
         rep.g[0].typical = &typ;
     rep.partial = cut;
+    rep.unit = dimensionless(cf) ? "1" : "deg/s";
     r = write_outputs(cf, &rep) ? 3 : cut ? CAPTURE_PARTIAL : analyzer_exit_code(&rep);
     report_errors(source, &rep);
+    analyzer_results_free(&res);
     input_record_free(&in);
+    free(phase);
     return r;
 }
 

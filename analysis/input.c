@@ -29,7 +29,7 @@
 
 _Static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE 754 binary32/binary64 needed");
 
-static const char *const unit_names[] = {"deg/s", "rad/s", "deg/h", "LSB"};
+static const char *const unit_names[] = {"deg/s", "rad/s", "deg/h", "LSB", "1"};
 static const char *const format_names[] = {"csv", "s16", "s32", "f32", "f64"};
 
 void input_seterr(char *err, size_t errsz, const char *fmt, ...)
@@ -91,6 +91,39 @@ const char *input_format_name(enum input_format f)
 {
     size_t i = (size_t)f;
     return i < sizeof format_names / sizeof format_names[0] ? format_names[i] : NULL;
+}
+
+int input_phase_to_rate(struct input_record *rec, double tau0, double **phase, size_t *n_phase)
+{
+    *phase = NULL;
+    *n_phase = 0;
+    if (!rec || !(tau0 > 0.0) || rec->n < 2)
+        return -EDOM;
+    size_t n = rec->n - 1;
+    rec->missing = 0;
+    if (rec->counts) { /* differences of counts within 14 bits of each other: exact */
+        for (size_t k = 0; k < n; k++) {
+            int16_t a = rec->counts[k], b = rec->counts[k + 1];
+            rec->counts[k] =
+                a == AVAR_MISSING || b == AVAR_MISSING ? AVAR_MISSING : (int16_t)(b - a);
+            rec->missing += rec->counts[k] == AVAR_MISSING;
+        }
+        rec->lsb_dps /= tau0;
+        rec->n = n;
+        return 0;
+    }
+    double *y = malloc(n * sizeof *y);
+    if (!y)
+        return -ENOMEM;
+    for (size_t k = 0; k < n; k++) {
+        y[k] = (rec->rate[k + 1] - rec->rate[k]) / tau0; /* NaN from a lost point */
+        rec->missing += isnan(y[k]) ? 1u : 0u;
+    }
+    *phase = rec->rate;
+    *n_phase = rec->n;
+    rec->rate = y;
+    rec->n = n;
+    return 0;
 }
 
 void input_record_free(struct input_record *rec)
@@ -249,7 +282,8 @@ int input_put_value(struct input_reader *rd, double v, const char **why)
         *why = "overflows on conversion to deg/s";
         return -EINVAL;
     }
-    if ((fabs(y) > rd->max_dps || (y != 0.0 && fabs(y) < INPUT_TINY_DPS)) && rd->absurd++ == 0) {
+    if (!rd->opt->any_magnitude &&
+        (fabs(y) > rd->max_dps || (y != 0.0 && fabs(y) < INPUT_TINY_DPS)) && rd->absurd++ == 0) {
         rd->absurd_at = rd->opt->format == INPUT_CSV ? rd->rec->lines : rd->rec->n;
         rd->absurd_dps = y;
     }

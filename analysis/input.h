@@ -80,8 +80,9 @@
 #ifndef GB_INPUT_H
 #define GB_INPUT_H
 
-#include <stddef.h>
 #include <signal.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -101,6 +102,8 @@ enum input_unit {
     INPUT_RAD_S,     /* rad/s */
     INPUT_DEG_H,     /* deg/h */
     INPUT_LSB,       /* device counts: integers, one count = lsb_dps deg/s */
+    INPUT_ONE,       /* "1": dimensionless (fractional frequency, or any unit): as read,
+                        labelled without deg; no bound on the magnitude */
 };
 
 /** The encoding of the file. */
@@ -127,10 +130,12 @@ struct input_options {
     const char *column_name;           /* CSV: the column by its header name (column 0), or NULL */
     const char *time_column;           /* CSV: the time column, a 1-based number or a header name;
                                           "none": none; NULL: by header name (above) */
-    double rate_hz; /* the rate the record is said to have, 0 = not given: with a time column,
-                       steps become gaps or contradictions */
-    double max_dps; /* |rate| above it is absurd (a scene gyro's saturation, deg/s); 0 =
-                       INPUT_ABSURD_DPS */
+    double rate_hz;     /* the rate the record is said to have, 0 = not given: with a time column,
+                           steps become gaps or contradictions */
+    double max_dps;     /* |rate| above it is absurd (a scene gyro's saturation, deg/s); 0 =
+                           INPUT_ABSURD_DPS */
+    bool any_magnitude; /* no absurd-value check: the values are no rates (angle or phase
+                           samples, input_phase_to_rate()) or dimensionless (INPUT_ONE) */
 };
 
 /**
@@ -211,6 +216,16 @@ const char *input_format_name(enum input_format f);
  */
 int input_read(FILE *f, const char *name, const struct input_options *opt, struct input_record *rec,
                char *err, size_t errsz);
+
+/**
+ * input_phase_to_rate() - @rec read as phase or angle samples (x_k every @tau0, in the rate
+ * unit times s: deg for an angle, s for a time error) becomes its n - 1 rates
+ * (x_{k+1} - x_k) / tau0, a lost point losing both rates it enters. Counts stay exact
+ * counts (their differences; lsb_dps divided by tau0); a rate record's phase is handed
+ * over in *@phase (malloc'ed, the caller frees; *@n_phase points), NULL for counts.
+ * Return: 0; -EDOM fewer than 2 points or tau0 not > 0; -ENOMEM.
+ */
+int input_phase_to_rate(struct input_record *rec, double tau0, double **phase, size_t *n_phase);
 
 /**
  * input_record_free() - free @rec's arrays and zero it. NULL and an already freed or

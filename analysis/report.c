@@ -212,7 +212,34 @@ static void text_family(FILE *f, const struct analyze_result *ar)
             FAMILY_PENALTY_DEFAULT, ar->family.margin);
 }
 
-static void text_gyro(FILE *f, const struct report_gyro *g)
+static void text_samples(FILE *f, const struct report_gyro *g, const struct analyze_result *ar,
+                         const char *unit)
+{
+    fprintf(f, "    samples %llu (%llu missing), mean %.6g %s, tau0 %.6g s",
+            (unsigned long long)ar->samples, (unsigned long long)ar->missing, ar->mean_dps, unit,
+            g->tau0);
+    if (g->lsb > 0.0)
+        fprintf(f, ", LSB %.5g %s", g->lsb, unit);
+    fprintf(f, "\n");
+}
+
+/* A gyro without a fit: the error, or the curve and the tables alone (no fit asked for, or
+ * the fit failed). */
+static void text_no_fit(FILE *f, const struct report_gyro *g, const char *unit)
+{
+    if (!g->curve && !g->table) {
+        fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
+        return;
+    }
+    if (g->error)
+        fprintf(f, "    %s\n", g->error);
+    if (g->curve)
+        text_samples(f, g, g->curve, unit);
+    if (g->table)
+        devtable_text(f, unit, g->table);
+}
+
+static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
 {
     const struct stream_gyro *s = g->sg;
     if (s && s->ari)
@@ -234,17 +261,12 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     if (s && s->has_hk)
         text_hk(f, g);
     if (!g->ar) {
-        fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
+        text_no_fit(f, g, unit);
         return;
     }
     if (g->warning)
         fprintf(f, "    warning: %s\n", g->warning);
-    fprintf(f, "    samples %llu (%llu missing), mean %.6g deg/s, tau0 %.6g s",
-            (unsigned long long)g->ar->samples, (unsigned long long)g->ar->missing, g->ar->mean_dps,
-            g->tau0);
-    if (g->lsb > 0.0)
-        fprintf(f, ", LSB %.5g deg/s", g->lsb);
-    fprintf(f, "\n");
+    text_samples(f, g, g->ar, unit);
     if (g->ar->n_gain != 1.0 && g->ar->term[TERM_N].present)
         fprintf(f,
                 "    host reads: N at the read rate, effective N^2 = N^2 x %.5g + LSB^2 tau0/12 "
@@ -278,6 +300,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     text_gof(f, &g->ar->gof);
     text_stationarity(f, g->ar);
     text_grid(f, g);
+    if (g->table)
+        devtable_text(f, unit, g->table);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
 
@@ -356,7 +380,7 @@ int report_text(FILE *f, const struct report *r)
                 r->peak_rss_kib, (double)r->peak_rss_kib * 1024.0 / (double)total_samples(r),
                 (unsigned long long)total_samples(r));
     for (size_t i = 0; i < r->ngyros; i++)
-        text_gyro(f, &r->g[i]);
+        text_gyro(f, &r->g[i], r->unit ? r->unit : "deg/s");
     fprintf(f, "verdict: %s\n", report_overall(r));
     fflush(f);
     return ferror(f) ? -EIO : 0;
@@ -451,8 +475,8 @@ static json_t *json_avar(const struct analyze_result *ar)
             a, json_pack("{s:o,s:I,s:I,s:o,s:o,s:o,s:[o,o]}", "tau_s", json_real(p->tau_s), "m",
                          (json_int_t)p->m, "clusters", (json_int_t)p->clusters, "avar",
                          real_or_null(p->avar), "adev", real_or_null(sqrt(p->avar)), "edf",
-                         real_or_null(ar->edf[i]), "ci", real_or_null(ar->dev_lo[i]),
-                         real_or_null(ar->dev_hi[i])));
+                         real_or_null(ar->edf[i]), "ci", real_or_null(ar->curve_lo[i]),
+                         real_or_null(ar->curve_hi[i])));
     }
     return a;
 }
@@ -569,7 +593,23 @@ static json_t *json_family(const struct analyze_result *ar)
     return o;
 }
 
-static json_t *json_gyro(const struct report_gyro *g)
+/* A gyro without a fit (text_no_fit()): the curve and the tables, or only the error. */
+static void json_no_fit(json_t *o, const struct report_gyro *g, const char *unit)
+{
+    bool kept = g->curve || g->table;
+    json_object_set_new(o, "verdict", json_string(kept && !g->error ? "none" : "error"));
+    json_object_set_new(o, "fit_failed", json_boolean(kept && g->error));
+    if (g->curve) {
+        json_object_set_new(o, "samples", json_integer((json_int_t)g->curve->samples));
+        json_object_set_new(o, "missing_samples", json_integer((json_int_t)g->curve->missing));
+        json_object_set_new(o, "mean_dps", real_or_null(g->curve->mean_dps));
+        json_object_set_new(o, "avar", json_avar(g->curve));
+    }
+    if (g->table)
+        json_object_set_new(o, "deviations", devtable_json(unit, g->table));
+}
+
+static json_t *json_gyro(const struct report_gyro *g, const char *unit)
 {
     json_t *o = json_counters(g);
     if (g->sg && g->sg->ari) {
@@ -601,9 +641,11 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "error", g->error ? json_string(g->error) : json_null());
     json_object_set_new(o, "warning", g->warning ? json_string(g->warning) : json_null());
     if (!g->ar) {
-        json_object_set_new(o, "verdict", json_string("error"));
+        json_no_fit(o, g, unit);
         return o;
     }
+    if (g->table)
+        json_object_set_new(o, "deviations", devtable_json(unit, g->table));
     json_object_set_new(o, "samples", json_integer((json_int_t)g->ar->samples));
     json_object_set_new(o, "missing_samples", json_integer((json_int_t)g->ar->missing));
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
@@ -692,7 +734,7 @@ static json_t *json_report(const struct report *r)
     json_object_set_new(root, "bus", json_bus(r));
     json_t *gyros = json_array();
     for (size_t i = 0; i < r->ngyros; i++)
-        json_array_append_new(gyros, json_gyro(&r->g[i]));
+        json_array_append_new(gyros, json_gyro(&r->g[i], r->unit ? r->unit : "deg/s"));
     json_object_set_new(root, "gyros", gyros);
     return root;
 }
@@ -731,12 +773,12 @@ int report_json_write(const char *path, const struct report *r)
 
 static void csv_gyro(FILE *f, const struct report_gyro *g)
 {
-    const struct analyze_result *ar = g->ar;
+    const struct analyze_result *ar = g->ar ? g->ar : g->curve;
     for (size_t i = 0; ar && i < ar->npts; i++) {
         const struct avar_point *p = &ar->pts[i];
         fprintf(f, "%s,%.17g,%llu,%llu,%.17g,%.17g,%.10g,%.10g,%.10g\n", g->name, p->tau_s,
                 (unsigned long long)p->m, (unsigned long long)p->clusters, p->avar, sqrt(p->avar),
-                ar->edf[i], ar->dev_lo[i], ar->dev_hi[i]);
+                ar->edf[i], ar->curve_lo[i], ar->curve_hi[i]);
     }
 }
 
@@ -750,5 +792,18 @@ int report_avar_csv(const char *path, const struct report *r)
     fprintf(of.f, "gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi\n");
     for (size_t i = 0; i < r->ngyros; i++)
         csv_gyro(of.f, &r->g[i]);
+    return outfile_commit(&of);
+}
+
+int report_dev_csv(const char *path, const struct report *r)
+{
+    struct outfile of;
+    int err = outfile_open(&of, path);
+
+    if (err)
+        return err;
+    devtable_csv_head(of.f);
+    for (size_t i = 0; i < r->ngyros; i++)
+        devtable_csv_rows(of.f, r->g[i].name, r->unit ? r->unit : "deg/s", r->g[i].table);
     return outfile_commit(&of);
 }

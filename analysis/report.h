@@ -80,6 +80,7 @@
 #include <stdio.h>
 
 #include "analysis/analyze.h"
+#include "analysis/devtable.h"
 #include "core/canif.h"
 #include "analysis/stream.h"
 #include "analysis/typical.h"
@@ -96,8 +97,11 @@ struct report_gyro {
                                         left out), or NULL: text "warning:" line, JSON
                                         "warning" (null when none) */
     double tau0, lsb;
-    const struct typical *typical; /* characterization: typical values beside the
-                                      estimates, or NULL */
+    const struct typical *typical;      /* characterization: typical values beside the
+                                           estimates, or NULL */
+    const struct analyze_result *curve; /* no fit (curve only, or the fit failed: error set):
+                                           the AVAR curve alone, else NULL */
+    const struct devtable *table;       /* the deviation tables (--deviation), or NULL */
 };
 
 /** The whole report. */
@@ -118,6 +122,8 @@ struct report {
     unsigned family_m;   /* the terms the run judges (Sidak, analyze.h); 0: no verdicts */
     double family_level; /* the level each is judged at: confidence^(1 / family_m) */
     int failed;          /* some gyro could not be analyzed */
+    int fit_failed;      /* some gyro's coefficient fit failed (its curve and tables kept) */
+    const char *unit;    /* the rate unit's label ("deg/s", "1": dimensionless); NULL: deg/s */
     const char *partial; /* the capture was cut short: why ("SIGINT", "SIGTERM", "save
                             failed"), or NULL (complete) */
     long peak_rss_kib;   /* the analyzer's peak resident set (getrusage), KiB; 0: not
@@ -146,5 +152,11 @@ int report_json_write(const char *path, const struct report *r);
  * through outfile.h. Return: 0 or -errno.
  */
 int report_avar_csv(const char *path, const struct report *r);
+
+/**
+ * report_dev_csv() - every gyro's deviation tables (report_gyro.table) to @path as CSV
+ * (devtable_csv_head(); docs/reports.md), through outfile.h. Return: 0 or -errno.
+ */
+int report_dev_csv(const char *path, const struct report *r);
 
 #endif

@@ -1,0 +1,281 @@
+/*
+ * devtable.c - deviation tables (devtable.h).
+ */
+#include "analysis/devtable.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "analysis/edf.h"
+
+int devtable_parse_kinds(const char *list, unsigned *kinds, char *why, size_t whysz)
+{
+    char buf[160], *save = NULL;
+
+    *kinds = 0;
+    if (strlen(list) >= sizeof buf) {
+        snprintf(why, whysz, "too long");
+        return -EINVAL;
+    }
+    strcpy(buf, list);
+    for (char *w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
+        int k = dev_from_name(w);
+        if (strcasecmp(w, "all") == 0) {
+            *kinds |= (1u << DEV_KINDS) - 1u;
+            continue;
+        }
+        if (k < 0) {
+            snprintf(why, whysz,
+                     "'%s' is not a deviation (adev, oadev, mdev, tdev, hdev, ohdev, "
+                     "totdev, theo1 or all)",
+                     w);
+            return -EINVAL;
+        }
+        *kinds |= 1u << k;
+    }
+    if (!*kinds)
+        snprintf(why, whysz, "no deviation named");
+    return *kinds ? 0 : -EINVAL;
+}
+
+/* Rate samples of the record (n phase points: n - 1). */
+static uint64_t rate_samples(const struct devtable_input *in)
+{
+    return in->phase ? (in->n ? in->n - 1 : 0) : in->n;
+}
+
+void devtable_noise(const struct devtable_input *in, struct devtable_row *row)
+{
+    /* No noise identification on this branch yet (analysis/noiseid.h comes from another
+     * part of issue 14): white FM is assumed and said so in the method column. */
+    (void)in;
+    row->alpha = row->terms ? 0 : DEVTABLE_NO_ALPHA;
+    row->method = row->terms ? "assumed" : "none";
+}
+
+/* The EDF of @row (NaN where none is defined for its kind and noise). */
+static double row_edf(const struct devtable_input *in, const struct devtable_row *row)
+{
+    uint64_t n_phase = rate_samples(in) + 1;
+
+    if (row->alpha == DEVTABLE_NO_ALPHA || !row->terms)
+        return NAN;
+    switch (row->kind) {
+    case DEV_ADEV:
+        return edf_greenhall(row->alpha, 2, false, false, row->m, n_phase);
+    case DEV_OADEV:
+        return edf_greenhall(row->alpha, 2, false, true, row->m, n_phase);
+    case DEV_MDEV:
+    case DEV_TDEV:
+        return edf_greenhall(row->alpha, 2, true, true, row->m, n_phase);
+    case DEV_HDEV:
+        return edf_greenhall(row->alpha, 3, false, false, row->m, n_phase);
+    case DEV_OHDEV:
+        return edf_greenhall(row->alpha, 3, false, true, row->m, n_phase);
+    case DEV_TOTDEV:
+        return edf_totdev(row->alpha, row->m, n_phase);
+    case DEV_THEO1:
+        return edf_theo1(row->alpha, row->m, n_phase);
+    default:
+        return NAN;
+    }
+}
+
+void devtable_bounds(const struct devtable_input *in, double confidence, struct devtable_row *row)
+{
+    double lo, hi;
+
+    row->edf = row_edf(in, row);
+    row->lo = row->hi = NAN;
+    if (isfinite(row->edf) && isfinite(row->dev) &&
+        edf_interval(row->dev * row->dev, row->edf, confidence, &lo, &hi) == 0) {
+        row->lo = sqrt(lo);
+        row->hi = sqrt(hi);
+    }
+}
+
+/* The m of kind @k on grid @g: named grids up to Stable32's stop, lists up to the
+ * estimator's limit; Theo1 even only. */
+static int kind_grid(const struct devtable_input *in, enum dev_kind k,
+                     const struct devtable_grid *g, struct devtable *t, uint64_t **m, size_t *nm)
+{
+    uint64_t n = rate_samples(in);
+    uint64_t m_max = g->ntaus ? dev_m_max(k, n) : dev_m_stop(k, n);
+    double tau_m = dev_tau_factor(k) * in->tau0; /* tau per unit of m */
+    int err =
+        taugrid_full(g->kind, g->per_decade, g->taus_s, g->ntaus, tau_m, m_max, m, nm, &t->note[k]);
+    if (err || k != DEV_THEO1)
+        return err;
+    size_t u = 0;
+    for (size_t i = 0; i < *nm; i++) {
+        if ((*m)[i] % 2 == 0)
+            (*m)[u++] = (*m)[i];
+        else
+            t->odd[k]++;
+    }
+    *nm = u;
+    return 0;
+}
+
+/* The deviation of kind @k at @nm points @m of the record. */
+static int kind_points(const struct devtable_input *in, enum dev_kind k, const uint64_t *m,
+                       size_t nm, struct dev_point *pts)
+{
+    if (in->counts)
+        return dev_counts(k, in->counts, in->n, in->lsb, in->tau0, m, nm, pts);
+    if (in->rate)
+        return dev_rate(k, in->rate, in->n, in->tau0, m, nm, pts);
+    return dev_phase(k, in->phase, in->n, in->tau0, m, nm, pts);
+}
+
+/* Rows of kind @k appended to @t (room for them made here). */
+static int kind_rows(const struct devtable_input *in, enum dev_kind k,
+                     const struct devtable_grid *g, struct devtable *t)
+{
+    uint64_t *m;
+    size_t nm;
+    int err = kind_grid(in, k, g, t, &m, &nm);
+    if (err || nm == 0) {
+        free(m);
+        return err;
+    }
+    struct dev_point *pts = malloc(nm * sizeof *pts);
+    struct devtable_row *rows = realloc(t->rows, (t->nrows + nm) * sizeof *rows);
+    if (rows)
+        t->rows = rows;
+    err = !pts || !rows ? -ENOMEM : kind_points(in, k, m, nm, pts);
+    for (size_t i = 0; !err && i < nm; i++) {
+        struct devtable_row *r = &t->rows[t->nrows++];
+        *r = (struct devtable_row){.kind = k,
+                                   .m = pts[i].m,
+                                   .tau_s = pts[i].tau_s,
+                                   .terms = pts[i].terms,
+                                   .dev = sqrt(pts[i].var)};
+        devtable_noise(in, r);
+        devtable_bounds(in, t->confidence, r);
+    }
+    free(pts);
+    free(m);
+    return err;
+}
+
+int devtable_build(const struct devtable_input *in, unsigned kinds, const struct devtable_grid *g,
+                   double confidence, struct devtable *t)
+{
+    if (!in || !g || !t || !(in->tau0 > 0.0) || !(confidence > 0.0 && confidence < 1.0) ||
+        (!in->counts && !in->rate && !in->phase) || (in->counts && !(in->lsb > 0.0)))
+        return -EINVAL;
+    *t = (struct devtable){.confidence = confidence, .kinds = kinds, .tau0 = in->tau0};
+    for (int k = 0; k < DEV_KINDS; k++) {
+        if (!(kinds & (1u << k)))
+            continue;
+        int err = kind_rows(in, (enum dev_kind)k, g, t);
+        if (err) {
+            devtable_free(t);
+            return err;
+        }
+    }
+    return 0;
+}
+
+void devtable_free(struct devtable *t)
+{
+    if (!t)
+        return;
+    free(t->rows);
+    memset(t, 0, sizeof *t);
+}
+
+const char *devtable_note_text(const struct devtable *t, char *buf, size_t size)
+{
+    size_t o = 0;
+    char part[400];
+
+    buf[0] = '\0';
+    for (int k = 0; k < DEV_KINDS; k++) {
+        if (!(t->kinds & (1u << k)))
+            continue;
+        taugrid_note_text(&t->note[k], t->tau0 * dev_tau_factor((enum dev_kind)k), part,
+                          sizeof part);
+        if (t->odd[k]) {
+            size_t l = strlen(part);
+            snprintf(part + l, sizeof part - l, "%s%zu odd m left out (Theo1 needs even m)",
+                     l ? ", " : "", t->odd[k]);
+        }
+        if (part[0] && o < size) {
+            int w = snprintf(buf + o, size - o, "%s%s: %s", o ? "; " : "",
+                             dev_name((enum dev_kind)k), part);
+            o += w > 0 ? (size_t)w : 0;
+        }
+    }
+    return buf;
+}
+
+/* The alpha column: the integer, or empty. */
+static const char *alpha_text(int alpha, char *buf, size_t size)
+{
+    if (alpha == DEVTABLE_NO_ALPHA)
+        buf[0] = '\0';
+    else
+        snprintf(buf, size, "%d", alpha);
+    return buf;
+}
+
+void devtable_csv_head(FILE *f)
+{
+    fprintf(f, "gyro,kind,tau_s,m,n,alpha,alpha_method,edf,dev,dev_lo,dev_hi,confidence,unit\n");
+}
+
+void devtable_csv_rows(FILE *f, const char *name, const char *unit, const struct devtable *t)
+{
+    char a[16];
+    for (size_t i = 0; t && i < t->nrows; i++) {
+        const struct devtable_row *r = &t->rows[i];
+        fprintf(f, "%s,%s,%.17g,%llu,%llu,%s,%s,%.10g,%.17g,%.10g,%.10g,%.6g,%s\n", name,
+                dev_name(r->kind), r->tau_s, (unsigned long long)r->m, (unsigned long long)r->terms,
+                alpha_text(r->alpha, a, sizeof a), r->method, r->edf, r->dev, r->lo, r->hi,
+                t->confidence, unit);
+    }
+}
+
+void devtable_text(FILE *f, const char *unit, const struct devtable *t)
+{
+    char a[16];
+    fprintf(f, "    deviations (%s; bounds at %.4g %%, noise type identified at each tau):\n", unit,
+            100.0 * t->confidence);
+    fprintf(f, "      %-7s %12s %10s %10s %5s %-9s %10s %12s %12s %12s\n", "kind", "tau_s", "m",
+            "n", "alpha", "method", "edf", "dev", "lo", "hi");
+    for (size_t i = 0; i < t->nrows; i++) {
+        const struct devtable_row *r = &t->rows[i];
+        fprintf(f, "      %-7s %12.6g %10llu %10llu %5s %-9s %10.4g %12.6g %12.6g %12.6g\n",
+                dev_name(r->kind), r->tau_s, (unsigned long long)r->m, (unsigned long long)r->terms,
+                alpha_text(r->alpha, a, sizeof a), r->method, r->edf, r->dev, r->lo, r->hi);
+    }
+}
+
+/* A double, or null when not finite. */
+static json_t *num(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+json_t *devtable_json(const char *unit, const struct devtable *t)
+{
+    json_t *rows = json_array();
+    for (size_t i = 0; rows && i < t->nrows; i++) {
+        const struct devtable_row *r = &t->rows[i];
+        json_array_append_new(
+            rows,
+            json_pack("{s:s,s:o,s:I,s:I,s:o,s:s,s:o,s:o,s:[o,o]}", "kind", dev_name(r->kind),
+                      "tau_s", num(r->tau_s), "m", (json_int_t)r->m, "n", (json_int_t)r->terms,
+                      "alpha", r->alpha == DEVTABLE_NO_ALPHA ? json_null() : json_integer(r->alpha),
+                      "alpha_method", r->method, "edf", num(r->edf), "dev", num(r->dev), "ci",
+                      num(r->lo), num(r->hi)));
+    }
+    return json_pack("{s:o,s:s,s:o}", "confidence", json_real(t->confidence), "unit", unit, "rows",
+                     rows ? rows : json_null());
+}
