@@ -201,14 +201,16 @@ static bool saturation_text(const struct scene_gyro *g, const struct stream_gyro
  * the gyro could not be analyzed. A curve-only analysis (opt->curve_only) has no error.
  * Return: whether the curve is kept.
  */
-static bool keep_curve(struct analyzer_results *res, size_t i, int err, struct report *rep)
+static bool keep_curve(struct analyzer_results *res, size_t i, int err, bool curve_only,
+                       struct report *rep)
 {
     struct report_gyro *rg = &rep->g[i];
-    if (!err) {
-        if (res->r[i].npts && res->r[i].mask == 0)
-            rg->curve = &res->r[i]; /* curve only */
-        return rg->curve != NULL;
+    if (curve_only && (!err || err == -EDOM)) { /* -EDOM: no tau for the curve, a table may */
+        rg->curve = res->r[i].npts ? &res->r[i] : NULL;
+        return true;
     }
+    if (!err)
+        return false;
     if (res->r[i].npts == 0)
         return false;
     snprintf(res->error[i], sizeof res->error[i],
@@ -271,7 +273,7 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
     struct devtable_input in = {.counts = sg->counts, .n = sg->n, .lsb = rg->lsb, .tau0 = rg->tau0};
     if (err != -EBADMSG && !g->profile[0])
         gyro_table(opt, &in, res, i, rep);
-    if (err != -EBADMSG && keep_curve(res, i, err, rep))
+    if (err != -EBADMSG && keep_curve(res, i, err, ao.curve_only, rep))
         return;
     if (err == -EBADMSG) {
         rg->error = res->error[i]; /* the profile could not be read: message already set */
@@ -347,7 +349,7 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
         in = (struct devtable_input){.phase = opt->phase, .n = opt->n_phase, .tau0 = rec->tau0};
     }
     gyro_table(opt, &in, res, 0, rep);
-    if (keep_curve(res, 0, err, rep)) {
+    if (keep_curve(res, 0, err, ao.curve_only, rep)) {
         rep->verdict = VERDICT_NONE;
         return 0;
     }

@@ -97,7 +97,7 @@ int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_p
 
 /**
  * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails, is unidentifiable or
- * inconclusive,
+ * inconclusive, or a gyro's coefficient fit failed (its curve kept: report.fit_failed),
  * 3 a gyro could not be analyzed (no data).
  */
 int analyzer_exit_code(const struct report *rep);

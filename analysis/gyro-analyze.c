@@ -3,7 +3,8 @@
  * read a candump -L log), estimate the Allan variance exactly from the integer counts,
  * fit the scene's noise terms, and check them against what the scene injected.
  *
- * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable;
+ * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable, or a
+ * coefficient fit failed (its curve and tables written);
  * 2 usage or scene error; 3 I/O or bus error (including a gyro with no data, and a --save
  * file that could not be written, an output path refused: a link, a missing directory,
  * checked before the work); 4 stopped by SIGINT or SIGTERM: the capture or the reading of a

@@ -190,12 +190,22 @@ static void text_grid(FILE *f, const struct report_gyro *g)
 }
 
 /* --fit auto's dropped candidates: "T < bound unit (dropped by --fit auto, ...)". */
-static void text_dropped(FILE *f, const struct analyze_result *ar)
+/* Term @t's unit for a record in @unit: terms.h's for deg/s; for a dimensionless rate ("1",
+ * fractional frequency) the same powers of s without deg (deg/sqrt(s) = (deg/s) sqrt(s)). */
+static const char *unit_of(enum term t, const char *unit)
+{
+    static const char *const one[TERM_COUNT] = {
+        [TERM_N] = "sqrt(s)", [TERM_K] = "1/sqrt(s)", [TERM_B] = "1", [TERM_R] = "1/s",
+        [TERM_Q] = "s",       [TERM_G] = "1",         [TERM_V] = "1"};
+    return strcmp(unit, "1") == 0 && (unsigned)t < TERM_COUNT ? one[t] : term_unit(t);
+}
+
+static void text_dropped(FILE *f, const struct analyze_result *ar, const char *unit)
 {
     for (int t = 0; t < TERM_COUNT; t++)
         if (ar->dropped_mask & TERM_BIT(t))
             fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
-                    term_name((enum term)t), ar->drop_bound[t], term_unit((enum term)t));
+                    term_name((enum term)t), ar->drop_bound[t], unit_of((enum term)t, unit));
 }
 
 /* A characterization's chosen model family (family.h), one line. */
@@ -215,9 +225,10 @@ static void text_family(FILE *f, const struct analyze_result *ar)
 static void text_samples(FILE *f, const struct report_gyro *g, const struct analyze_result *ar,
                          const char *unit)
 {
-    fprintf(f, "    samples %llu (%llu missing), mean %.6g %s, tau0 %.6g s",
-            (unsigned long long)ar->samples, (unsigned long long)ar->missing, ar->mean_dps, unit,
-            g->tau0);
+    bool one = strcmp(unit, "1") == 0;
+    fprintf(f, "    samples %llu (%llu missing), mean %.6g%s%s, tau0 %.6g s",
+            (unsigned long long)ar->samples, (unsigned long long)ar->missing, ar->mean_dps,
+            one ? " (dimensionless)" : " ", one ? "" : unit, g->tau0);
     if (g->lsb > 0.0)
         fprintf(f, ", LSB %.5g %s", g->lsb, unit);
     fprintf(f, "\n");
@@ -277,7 +288,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
     text_table_head(f, vcol);
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
-            text_term_row(f, term_name((enum term)t), term_unit((enum term)t), &g->ar->term[t],
+            text_term_row(f, term_name((enum term)t), unit_of((enum term)t, unit), &g->ar->term[t],
                           vcol);
             text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
         }
@@ -287,8 +298,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
                     "    %s_q device floor (rounding, fitted as a nuisance, not verdicted): %.4g "
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
-                    g->ar->floor[t].hi, term_unit((enum term)t));
-    text_dropped(f, g->ar);
+                    g->ar->floor[t].hi, unit_of((enum term)t, unit));
+    text_dropped(f, g->ar, unit);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
         if (!g->ar->fit.gm_tc_inside)
@@ -724,6 +735,8 @@ static json_t *json_report(const struct report *r)
                              (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
                              "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
                              "bootstrap_replicas", (int)r->bootstrap);
+    if (r->unit && strcmp(r->unit, "deg/s") != 0) /* a record in another unit: say it */
+        json_object_set_new(root, "rate_unit", json_string(r->unit));
     json_object_set_new(root, "family",
                         r->family_m > 0 ? json_pack("{s:s,s:i,s:f}", "rule", "sidak", "m",
                                                     (int)r->family_m, "level", r->family_level)

@@ -65,13 +65,17 @@
  *   }, ...]
  * }
  * "avar" is in (deg/s)^2 and "adev" in deg/s (rate convention); "ci" bounds the deviation at
- * 68.3 % (chi-square with the Greenhall-Riley EDF, noise type from the fitted model).
+ * 68.3 %, or at --confidence when given (chi-square with the Greenhall-Riley EDF, noise type
+ * identified at each tau from the data, devtable.h). A gyro without a fit (a table alone,
+ * or a failed fit: "fit_failed": true, "error") has "verdict": "none", its "avar" and its
+ * "deviations" (devtable_json(), docs/reports.md); "rate_unit": "1" at the top for a
+ * dimensionless record.
  * Only present terms appear. Records that did not come from a CAN bus (CSV, raw files)
  * have no "bus" object (null) and no frame counters. "fit" is "scene", "auto" or "slope".
  *
  * The --avar-out CSV: one header line, then one line per gyro and tau:
  *   gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi
- * avar in (deg/s)^2, adev and ci_* in deg/s (the 68.3 % bounds of the deviation).
+ * avar in (deg/s)^2, adev and ci_* in deg/s (the bounds of the deviation, as "ci" above).
  */
 #ifndef GB_REPORT_H
 #define GB_REPORT_H
