@@ -323,7 +323,7 @@ static void report_head(struct report *rep, const char *scene, const struct anal
     rep->seed = opt->seed;
     rep->confidence = opt->confidence;
     rep->bootstrap = opt->bootstrap;
-    rep->fit = fit_name(opt->fit);
+    rep->fit = opt->curve_only ? "none" : fit_name(opt->fit);
     rep->drops = -1;
 }
 
@@ -337,7 +337,7 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
     report_head(rep, sc && g ? sc->name : "(none)", opt);
     family_of(sc, g, opt->confidence, rep);
     ao.family_m = rep->family_m;
-    rep->fit = fit_name(ao.fit);
+    rep->fit = opt->curve_only ? "none" : fit_name(ao.fit);
     rep->ngyros = 1;
     rg->name = g ? g->name : name;
     rg->tau0 = rec->tau0;

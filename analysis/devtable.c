@@ -5,12 +5,12 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
 #include "analysis/edf.h"
+#include "analysis/noiseid.h"
 
 int devtable_parse_kinds(const char *list, unsigned *kinds, char *why, size_t whysz)
 {
@@ -48,41 +48,33 @@ static uint64_t rate_samples(const struct devtable_input *in)
     return in->phase ? (in->n ? in->n - 1 : 0) : in->n;
 }
 
+/* Noise identification's difference order: 3 for the Hadamard deviations, else 2. */
+static int d_max(enum dev_kind k)
+{
+    return k == DEV_HDEV || k == DEV_OHDEV ? 3 : 2;
+}
+
 void devtable_noise(const struct devtable_input *in, struct devtable_row *row)
 {
-    /* No noise identification on this branch yet (analysis/noiseid.h comes from another
-     * part of issue 14): white FM is assumed and said so in the method column. */
-    (void)in;
-    row->alpha = row->terms ? 0 : DEVTABLE_NO_ALPHA;
-    row->method = row->terms ? "assumed" : "none";
+    struct noiseid id = {.method = NOISEID_NONE};
+    int err = -ERANGE;
+
+    if (in->counts)
+        err = noiseid_counts(in->counts, in->n, row->m, d_max(row->kind), &id);
+    else if (in->rate)
+        err = noiseid_rate(in->rate, in->n, row->m, d_max(row->kind), &id);
+    else if (in->phase)
+        err = noiseid_phase(in->phase, in->n, row->m, d_max(row->kind), &id);
+    row->alpha = err || id.method == NOISEID_NONE ? DEVTABLE_NO_ALPHA : id.alpha;
+    row->method = noiseid_method_name(err ? NOISEID_NONE : id.method);
 }
 
 /* The EDF of @row (NaN where none is defined for its kind and noise). */
 static double row_edf(const struct devtable_input *in, const struct devtable_row *row)
 {
-    uint64_t n_phase = rate_samples(in) + 1;
-
     if (row->alpha == DEVTABLE_NO_ALPHA || !row->terms)
         return NAN;
-    switch (row->kind) {
-    case DEV_ADEV:
-        return edf_greenhall(row->alpha, 2, false, false, row->m, n_phase);
-    case DEV_OADEV:
-        return edf_greenhall(row->alpha, 2, false, true, row->m, n_phase);
-    case DEV_MDEV:
-    case DEV_TDEV:
-        return edf_greenhall(row->alpha, 2, true, true, row->m, n_phase);
-    case DEV_HDEV:
-        return edf_greenhall(row->alpha, 3, false, false, row->m, n_phase);
-    case DEV_OHDEV:
-        return edf_greenhall(row->alpha, 3, false, true, row->m, n_phase);
-    case DEV_TOTDEV:
-        return edf_totdev(row->alpha, row->m, n_phase);
-    case DEV_THEO1:
-        return edf_theo1(row->alpha, row->m, n_phase);
-    default:
-        return NAN;
-    }
+    return edf_dev(row->kind, row->alpha, row->m, rate_samples(in) + 1);
 }
 
 void devtable_bounds(const struct devtable_input *in, double confidence, struct devtable_row *row)
@@ -105,6 +97,8 @@ static int kind_grid(const struct devtable_input *in, enum dev_kind k,
 {
     uint64_t n = rate_samples(in);
     uint64_t m_max = g->ntaus ? dev_m_max(k, n) : dev_m_stop(k, n);
+    if (!g->ntaus && m_max == 0 && dev_m_max(k, n) > 0)
+        m_max = k == DEV_THEO1 ? 2 : 1; /* a short record: the first m, never none */
     double tau_m = dev_tau_factor(k) * in->tau0; /* tau per unit of m */
     int err =
         taugrid_full(g->kind, g->per_decade, g->taus_s, g->ntaus, tau_m, m_max, m, nm, &t->note[k]);

@@ -18,7 +18,8 @@
  * m of a named grid are left out (counted in devtable.odd).
  *
  * Noise type and EDF (devtable_noise(), devtable_bounds()): the noise type alpha at each m
- * is identified from the data alone (noiseid.h when present, see devtable.c), never from
+ * is identified from the data alone (noiseid.h, with the deviation's difference order: 3
+ * for HDEV and OHDEV, else 2; "none" and no EDF where it cannot tell), never from
  * a fitted model or the other tau of the grid; the EDF is Greenhall-Riley's for the
  * deviation (edf.h) from alpha, m and the number of phase points only. So a tau's interval
  * does not depend on which other tau were asked for. Bounds: [sqrt(edf var /

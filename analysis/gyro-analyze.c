@@ -219,6 +219,9 @@ static void report_errors(const char *source, const struct report *rep)
         if (g->warning)
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: %s\n", source, g->name,
                     g->warning);
+        if (g->table && devtable_note_text(g->table, note, sizeof note)[0])
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: tables: %s\n", source, g->name,
+                    note);
         if (g->ar && taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: --taus: %s\n", source, g->name,
                     note);

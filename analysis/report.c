@@ -365,7 +365,11 @@ static void text_bus(FILE *f, const struct report *r)
 
 int report_text(FILE *f, const struct report *r)
 {
-    fprintf(f,
+    if (r->fit && strcmp(r->fit, "none") == 0) /* tables alone (--deviation): no fit */
+        fprintf(f, "gyrobench: scene %s, source %s, %zu gyro%s, no coefficient fit\n", r->scene,
+                r->source, r->ngyros, r->ngyros == 1 ? "" : "s");
+    else
+        fprintf(f,
             "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
             "(parametric bootstrap, %u replicas)\n",
             r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",

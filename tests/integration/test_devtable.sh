@@ -6,9 +6,10 @@
 # bounds, --input angle equal to the rate, a failed coefficient fit that keeps the curve,
 # and a tau's interval independent of the other tau asked for. Host only, no bus; ~5 s.
 #
-# Tolerances: a deviation agrees with a published value when it rounds to it at the
-# printed digits (|ours - published| <= 0.5 unit of the last printed digit, plus 1e-12
-# relative for the decimal-binary conversions); the bounds of Stable32's PHASE.DAT run
+# Tolerances: a deviation agrees with a published value within one unit of its last
+# printed digit (plus 1e-12 relative for the decimal-binary conversions): the sources
+# round inconsistently in the last digit (NBS14 10-point at m = 1, where HDEV = OHDEV by
+# definition: 70.80608 and 70.80607 printed; ours 70.806071); the bounds of Stable32's PHASE.DAT run
 # within 1e-3 relative where our noise type is the one Stable32 identified, and that type
 # equal at >= 95 % of the tau (issue 14's targets).
 set -u
@@ -36,6 +37,15 @@ table p1k $D/nbs14_1000pt_phase.txt --input phase --taus 1,2,4,8,10,16,32,64,100
 check "NBS14 1000-point phase: runs (exit 0)" [ $? -eq 0 ]
 table f1k $D/nbs14_1000pt_freq.txt --unit 1 --taus 1,2,4,8,10,16,32,64,100,128,256,1000
 check "NBS14 1000-point frequency: runs (exit 0)" [ $? -eq 0 ]
+# Theo1's tau is 0.75 m tau0: the published m = 10, 100, 1000 are tau 7.5, 75, 750 s.
+for n in p1k f1k; do
+  f=$D/nbs14_1000pt_phase.txt a="--input phase"
+  [ $n = f1k ] && f=$D/nbs14_1000pt_freq.txt a="--unit 1"
+  "$A" --csv $f --rate 1 $a --deviation theo1 --taus 7.5,75,750 --dev-out "$T_DIR/$n-t.csv" -q
+  tail -n +2 "$T_DIR/$n-t.csv" >>"$T_DIR/$n.csv"
+done
+check "Theo1 at tau 7.5, 75, 750 s: m = 10, 100, 1000" \
+  [ "$(cut -d, -f4 "$T_DIR/p1k-t.csv" | tail -n +2 | tr '\n' ' ')" = "10 100 1000 " ]
 
 # compare.py: every published row whose deviation the table has, against the tables.
 cat >"$T_DIR/compare.py" <<'PY'
@@ -54,7 +64,7 @@ def within_digits(ours, text):
     mant = t.split("e")[0].split("E")[0]
     dec = len(mant.split(".")[1]) if "." in mant else 0
     exp = int(t.lower().split("e")[1]) if "e" in t.lower() else 0
-    half = 0.5 * 10.0 ** (exp - dec)
+    half = 10.0 ** (exp - dec)
     return abs(ours - float(t)) <= half + 1e-12 * abs(float(t))
 tables = {n: load(n) for n in ("p10", "f10", "c10", "p1k", "f1k")}
 kinds = {k for t in tables.values() for (k, _) in t}
@@ -151,7 +161,7 @@ check "a tau beyond the estimator's limit: said (hdev, 30 s of a 40 s record)" \
   -q 2>"$T_DIR/rnd.err"
 check "a tau rounded to m: said" grep -q "rounded to a multiple of tau0" "$T_DIR/rnd.err"
 
-printf '1.5\n-0.5\n' >"$T_DIR/two.csv"
+printf '1.5\n-0.5\n' >"$T_DIR/two.csv" # ADEV m = 1 from 2 rates (3 phase points)
 "$A" --csv "$T_DIR/two.csv" --rate 1 --unit 1 --deviation adev --dev-out "$T_DIR/two.out" -q
 check "a 2-sample record: one ADEV row (m = 1, 1 term, dev = |y1 - y0|/sqrt 2)" \
   python3 -c "import csv,sys; r=list(csv.DictReader(open('$T_DIR/two.out'))); sys.exit(0 if len(r)==1 and r[0]['m']=='1' and r[0]['n']=='1' and abs(float(r[0]['dev'])-2/2**0.5)<1e-15 else 1)"
