@@ -87,7 +87,7 @@ void anaopts_usage(FILE *f)
            "  -q, --quiet            no table on stdout, no progress line\n"
            "  -h, --help, --version\n"
            "exit: 0 all verdicts pass, 1 a verdict fails (or a fit failed: curve and tables\n"
-            "      written), 2 usage/scene error, 3 I/O or bus\n"
+           "      written), 2 usage/scene error, 3 I/O or bus\n"
            "      (or --save failed), 4 stopped by SIGINT/SIGTERM (partial report written)\n"
            "examples: gyro-analyze --scene config/quick.ini --iface vcan0 --report out.json\n"
            "          gyro-analyze --csv bench.csv --rate 50 --unit deg/s --avar-out avar.csv\n");

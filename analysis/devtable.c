@@ -11,6 +11,7 @@
 
 #include "analysis/edf.h"
 #include "analysis/noiseid.h"
+#include "core/outfile.h"
 
 int devtable_parse_kinds(const char *list, unsigned *kinds, char *why, size_t whysz)
 {
@@ -98,7 +99,7 @@ static int kind_grid(const struct devtable_input *in, enum dev_kind k,
     uint64_t n = rate_samples(in);
     uint64_t m_max = g->ntaus ? dev_m_max(k, n) : dev_m_stop(k, n);
     if (!g->ntaus && m_max == 0 && dev_m_max(k, n) > 0)
-        m_max = k == DEV_THEO1 ? 2 : 1; /* a short record: the first m, never none */
+        m_max = k == DEV_THEO1 ? 2 : 1;          /* a short record: the first m, never none */
     double tau_m = dev_tau_factor(k) * in->tau0; /* tau per unit of m */
     int err =
         taugrid_full(g->kind, g->per_decade, g->taus_s, g->ntaus, tau_m, m_max, m, nm, &t->note[k]);
@@ -272,4 +273,26 @@ json_t *devtable_json(const char *unit, const struct devtable *t)
     }
     return json_pack("{s:o,s:s,s:o}", "confidence", json_real(t->confidence), "unit", unit, "rows",
                      rows ? rows : json_null());
+}
+
+const char *devtable_term_unit(enum term t, const char *unit)
+{
+    static const char *const one[TERM_COUNT] = {
+        [TERM_N] = "sqrt(s)", [TERM_K] = "1/sqrt(s)", [TERM_B] = "1", [TERM_R] = "1/s",
+        [TERM_Q] = "s",       [TERM_G] = "1",         [TERM_V] = "1"};
+    return strcmp(unit, "1") == 0 && (unsigned)t < TERM_COUNT ? one[t] : term_unit(t);
+}
+
+int devtable_csv_write(const char *path, const char *const *names,
+                       const struct devtable *const *tables, size_t n, const char *unit)
+{
+    struct outfile of;
+    int err = outfile_open(&of, path);
+
+    if (err)
+        return err;
+    devtable_csv_head(of.f);
+    for (size_t i = 0; i < n; i++)
+        devtable_csv_rows(of.f, names[i], unit, tables[i]);
+    return outfile_commit(&of);
 }

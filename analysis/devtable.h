@@ -37,6 +37,7 @@
 #include "analysis/avar.h"
 #include "analysis/dev.h"
 #include "analysis/taugrid.h"
+#include "core/terms.h"
 
 /* No noise type identified (too few terms): the row's alpha. */
 #define DEVTABLE_NO_ALPHA 99
@@ -126,5 +127,19 @@ void devtable_text(FILE *f, const char *unit, const struct devtable *t);
 
 /** devtable_json() - @t as a JSON object (docs/reports.md), or NULL without memory. */
 json_t *devtable_json(const char *unit, const struct devtable *t);
+
+/**
+ * devtable_term_unit() - term @t's unit for a record whose rate unit is @unit: terms.h's
+ * for deg/s; for a dimensionless rate ("1", fractional frequency) the same powers of s
+ * without deg (deg/sqrt(s) = (deg/s) sqrt(s) -> sqrt(s)).
+ */
+const char *devtable_term_unit(enum term t, const char *unit);
+
+/**
+ * devtable_csv_write() - the tables @tables[i] (NULL: none) of the @n gyros @names[i] to
+ * @path as CSV (devtable_csv_head()), through outfile.h. Return: 0 or -errno.
+ */
+int devtable_csv_write(const char *path, const char *const *names,
+                       const struct devtable *const *tables, size_t n, const char *unit);
 
 #endif

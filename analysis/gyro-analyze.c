@@ -107,6 +107,18 @@ static int open_stream(const struct anaopts *cf, const struct scene *sc, struct 
     return analyzer_stream_open(sc, st, cf->fast ? 0.0 : sc->read_tau_s / cf->speed);
 }
 
+/* --dev-out: every gyro's deviation tables as CSV. Return: 0 or -errno. */
+static int write_tables(const char *path, const struct report *rep)
+{
+    const char *names[STREAM_MAX_GYROS];
+    const struct devtable *tables[STREAM_MAX_GYROS];
+    for (size_t i = 0; i < rep->ngyros; i++) {
+        names[i] = rep->g[i].name;
+        tables[i] = rep->g[i].table;
+    }
+    return devtable_csv_write(path, names, tables, rep->ngyros, rep->unit ? rep->unit : "deg/s");
+}
+
 /* The report and the curves, to the files asked for. Return: 0, or -1 after a message. */
 static int write_outputs(const struct anaopts *cf, const struct report *rep)
 {
@@ -133,7 +145,7 @@ static int write_outputs(const struct anaopts *cf, const struct report *rep)
                 outfile_strerror(err));
         return -1;
     }
-    if (cf->dev_out && (err = report_dev_csv(cf->dev_out, rep)) != 0) {
+    if (cf->dev_out && (err = write_tables(cf->dev_out, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the deviation tables: %s\n", cf->dev_out,
                 outfile_strerror(err));
         return -1;

@@ -190,22 +190,13 @@ static void text_grid(FILE *f, const struct report_gyro *g)
 }
 
 /* --fit auto's dropped candidates: "T < bound unit (dropped by --fit auto, ...)". */
-/* Term @t's unit for a record in @unit: terms.h's for deg/s; for a dimensionless rate ("1",
- * fractional frequency) the same powers of s without deg (deg/sqrt(s) = (deg/s) sqrt(s)). */
-static const char *unit_of(enum term t, const char *unit)
-{
-    static const char *const one[TERM_COUNT] = {
-        [TERM_N] = "sqrt(s)", [TERM_K] = "1/sqrt(s)", [TERM_B] = "1", [TERM_R] = "1/s",
-        [TERM_Q] = "s",       [TERM_G] = "1",         [TERM_V] = "1"};
-    return strcmp(unit, "1") == 0 && (unsigned)t < TERM_COUNT ? one[t] : term_unit(t);
-}
-
 static void text_dropped(FILE *f, const struct analyze_result *ar, const char *unit)
 {
     for (int t = 0; t < TERM_COUNT; t++)
         if (ar->dropped_mask & TERM_BIT(t))
             fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
-                    term_name((enum term)t), ar->drop_bound[t], unit_of((enum term)t, unit));
+                    term_name((enum term)t), ar->drop_bound[t],
+                    devtable_term_unit((enum term)t, unit));
 }
 
 /* A characterization's chosen model family (family.h), one line. */
@@ -288,8 +279,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
     text_table_head(f, vcol);
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
-            text_term_row(f, term_name((enum term)t), unit_of((enum term)t, unit), &g->ar->term[t],
-                          vcol);
+            text_term_row(f, term_name((enum term)t), devtable_term_unit((enum term)t, unit),
+                          &g->ar->term[t], vcol);
             text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
         }
     for (int t = 0; t < TERM_COUNT; t++)
@@ -298,7 +289,7 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
                     "    %s_q device floor (rounding, fitted as a nuisance, not verdicted): %.4g "
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
-                    g->ar->floor[t].hi, unit_of((enum term)t, unit));
+                    g->ar->floor[t].hi, devtable_term_unit((enum term)t, unit));
     text_dropped(f, g->ar, unit);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
@@ -370,10 +361,11 @@ int report_text(FILE *f, const struct report *r)
                 r->source, r->ngyros, r->ngyros == 1 ? "" : "s");
     else
         fprintf(f,
-            "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
-            "(parametric bootstrap, %u replicas)\n",
-            r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
-            r->fit ? r->fit : "scene", 100.0 * r->confidence, r->bootstrap);
+                "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
+                "(parametric bootstrap, %u replicas)\n",
+                r->scene, (unsigned long long)r->seed, r->source, r->ngyros,
+                r->ngyros == 1 ? "" : "s", r->fit ? r->fit : "scene", 100.0 * r->confidence,
+                r->bootstrap);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
     if (r->family_m > 0)
         fprintf(f,
@@ -809,18 +801,5 @@ int report_avar_csv(const char *path, const struct report *r)
     fprintf(of.f, "gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi\n");
     for (size_t i = 0; i < r->ngyros; i++)
         csv_gyro(of.f, &r->g[i]);
-    return outfile_commit(&of);
-}
-
-int report_dev_csv(const char *path, const struct report *r)
-{
-    struct outfile of;
-    int err = outfile_open(&of, path);
-
-    if (err)
-        return err;
-    devtable_csv_head(of.f);
-    for (size_t i = 0; i < r->ngyros; i++)
-        devtable_csv_rows(of.f, r->g[i].name, r->unit ? r->unit : "deg/s", r->g[i].table);
     return outfile_commit(&of);
 }

@@ -157,10 +157,4 @@ int report_json_write(const char *path, const struct report *r);
  */
 int report_avar_csv(const char *path, const struct report *r);
 
-/**
- * report_dev_csv() - every gyro's deviation tables (report_gyro.table) to @path as CSV
- * (devtable_csv_head(); docs/reports.md), through outfile.h. Return: 0 or -errno.
- */
-int report_dev_csv(const char *path, const struct report *r);
-
 #endif
