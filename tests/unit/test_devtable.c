@@ -85,7 +85,7 @@ static void test_devtable_two_samples_one_row(void **state)
     assert_int_equal(t.nrows, 1);
     assert_int_equal(t.rows[0].m, 1);
     assert_int_equal(t.rows[0].terms, 1);
-    assert_double_equal(t.rows[0].dev, sqrt(2.0), 1e-15);
+    assert_true(fabs(t.rows[0].dev - sqrt(2.0)) < 1e-15);
     assert_int_equal(t.rows[0].alpha, DEVTABLE_NO_ALPHA); /* nothing to identify from */
     assert_true(isnan(t.rows[0].lo));
     devtable_free(&t);
