@@ -127,6 +127,22 @@ static int kind_points(const struct devtable_input *in, enum dev_kind k, const u
     return dev_phase(k, in->phase, in->n, in->tau0, m, nm, pts);
 }
 
+/* @row's noise: that of an earlier row of the same m and difference order when there is
+ * one (the identification depends on nothing else: one O(n) pass per m, not per kind). */
+static void noise_cached(const struct devtable_input *in, const struct devtable *t,
+                         struct devtable_row *row)
+{
+    for (size_t i = 0; row->terms && i + 1 < t->nrows; i++) {
+        const struct devtable_row *o = &t->rows[i];
+        if (o->m == row->m && o->terms && d_max(o->kind) == d_max(row->kind)) {
+            row->alpha = o->alpha;
+            row->method = o->method;
+            return;
+        }
+    }
+    devtable_noise(in, row);
+}
+
 /* Rows of kind @k appended to @t (room for them made here). */
 static int kind_rows(const struct devtable_input *in, enum dev_kind k,
                      const struct devtable_grid *g, struct devtable *t)
@@ -150,7 +166,7 @@ static int kind_rows(const struct devtable_input *in, enum dev_kind k,
                                    .tau_s = pts[i].tau_s,
                                    .terms = pts[i].terms,
                                    .dev = sqrt(pts[i].var)};
-        devtable_noise(in, r);
+        noise_cached(in, t, r);
         devtable_bounds(in, t->confidence, r);
     }
     free(pts);
