@@ -13,8 +13,8 @@
 #include "analysis/input.h"
 #include "core/scene.h"
 
-/* The most tau values of an explicit --taus list. */
-#define ANAOPTS_MAX_TAUS 128
+/* --input: what the file's values are. */
+enum { ANAOPTS_INPUT_RATE = 0, ANAOPTS_INPUT_ANGLE, ANAOPTS_INPUT_PHASE };
 
 /** gyro-analyze's options. */
 struct anaopts {
@@ -39,8 +39,13 @@ struct anaopts {
     int fast;         /* the sender was unpaced: no ARI loss detection by time */
     int has_speed;    /* --speed given (it conflicts with --fast) */
     int has_fit, has_terms, has_filter; /* --fit, --terms, --filter given */
+    const char *dev_out; /* --dev-out FILE: the deviation tables as CSV (devtable.h) */
+    int input_kind;      /* --input: ANAOPTS_INPUT_RATE, _ANGLE or _PHASE */
+    int has_confidence;  /* --confidence given: it sets the curve's and tables' bounds too */
+    int has_bootstrap;   /* --bootstrap given */
     struct analyzer_options ao;
-    double taus[ANAOPTS_MAX_TAUS]; /* an explicit --taus list (ao.taus_s points here) */
+    double *taus; /* an explicit --taus list, any length (ao.taus_s points here; malloc'ed,
+                     anaopts_free()) */
 };
 
 /** anaopts_init() - the defaults: no source, 5 s idle, 30 s start, 8 MiB buffer, ... */
@@ -60,6 +65,16 @@ int anaopts_parse(int argc, char **argv, struct anaopts *cf);
  * when none has (it would become auto). Return: 0, or -EINVAL after a message on stderr.
  */
 int anaopts_check_scene(const struct anaopts *cf, const struct scene *sc);
+
+/**
+ * anaopts_wants_fit() - whether the coefficient fit runs: always without --deviation; with
+ * it (a table alone) only when asked for by --fit, --terms, --scene, --filter, --bootstrap,
+ * --plot or --junit.
+ */
+int anaopts_wants_fit(const struct anaopts *cf);
+
+/** anaopts_free() - what anaopts_parse() allocated in @cf (the --taus list). */
+void anaopts_free(struct anaopts *cf);
 
 /** anaopts_usage() - the --help text to @f. */
 void anaopts_usage(FILE *f);

@@ -3,7 +3,8 @@
  * read a candump -L log), estimate the Allan variance exactly from the integer counts,
  * fit the scene's noise terms, and check them against what the scene injected.
  *
- * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable;
+ * Exit status: 0 every verdict passes; 1 a verdict fails or a term is unidentifiable, or a
+ * coefficient fit failed (its curve and tables written);
  * 2 usage or scene error; 3 I/O or bus error (including a gyro with no data, and a --save
  * file that could not be written, an output path refused: a link, a missing directory,
  * checked before the work); 4 stopped by SIGINT or SIGTERM: the capture or the reading of a
@@ -106,6 +107,18 @@ static int open_stream(const struct anaopts *cf, const struct scene *sc, struct 
     return analyzer_stream_open(sc, st, cf->fast ? 0.0 : sc->read_tau_s / cf->speed);
 }
 
+/* --dev-out: every gyro's deviation tables as CSV. Return: 0 or -errno. */
+static int write_tables(const char *path, const struct report *rep)
+{
+    const char *names[STREAM_MAX_GYROS];
+    const struct devtable *tables[STREAM_MAX_GYROS];
+    for (size_t i = 0; i < rep->ngyros; i++) {
+        names[i] = rep->g[i].name;
+        tables[i] = rep->g[i].table;
+    }
+    return devtable_csv_write(path, names, tables, rep->ngyros, rep->unit ? rep->unit : "deg/s");
+}
+
 /* The report and the curves, to the files asked for. Return: 0, or -1 after a message. */
 static int write_outputs(const struct anaopts *cf, const struct report *rep)
 {
@@ -129,6 +142,11 @@ static int write_outputs(const struct anaopts *cf, const struct report *rep)
     }
     if (cf->report && (err = report_json_write(cf->report, rep)) != 0) {
         fprintf(stderr, "gyro-analyze: %s: cannot write the report: %s\n", cf->report,
+                outfile_strerror(err));
+        return -1;
+    }
+    if (cf->dev_out && (err = write_tables(cf->dev_out, rep)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: cannot write the deviation tables: %s\n", cf->dev_out,
                 outfile_strerror(err));
         return -1;
     }
@@ -156,10 +174,17 @@ static int check_outputs(const struct anaopts *cf)
 {
     return check_output("--report", cf->report, 0) || check_output("--junit", cf->junit, 0) ||
                    check_output("--avar-out", cf->avar_out, 0) ||
+                   check_output("--dev-out", cf->dev_out, 0) ||
                    check_output("--decode-out", cf->decode_out, 0) ||
                    check_output("--save", cf->save, 0) || check_output("--plot", cf->plot, 1)
                ? 3
                : 0;
+}
+
+/* A dimensionless record: --unit 1, or phase (time error: fractional frequency). */
+static int dimensionless(const struct anaopts *cf)
+{
+    return cf->file && (cf->in.unit == INPUT_ONE || cf->input_kind == ANAOPTS_INPUT_PHASE);
 }
 
 /*
@@ -172,6 +197,10 @@ static int load_typical(const struct anaopts *cf, struct typical *t, int *use)
     const char *gyro = NULL;
 
     *use = !cf->typical || strcmp(cf->typical, "none") != 0;
+    if (!cf->typical && dimensionless(cf)) {
+        *use = 0; /* no gyro's typical values beside a dimensionless record */
+        return 0;
+    }
     if (!cf->typical) {
         typical_adis16250(t);
         return 0;
@@ -202,6 +231,9 @@ static void report_errors(const char *source, const struct report *rep)
         if (g->warning)
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: %s\n", source, g->name,
                     g->warning);
+        if (g->table && devtable_note_text(g->table, note, sizeof note)[0])
+            fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: tables: %s\n", source, g->name,
+                    note);
         if (g->ar && taugrid_note_text(&g->ar->grid, g->tau0, note, sizeof note)[0])
             fprintf(stderr, "gyro-analyze: %s: gyro %s: warning: --taus: %s\n", source, g->name,
                     note);
@@ -274,6 +306,7 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     if (write_outputs(cf, &rep))
         return 3;
     report_errors(source, &rep);
+    analyzer_results_free(&res);
     int code = analyzer_exit_code(&rep);
     return src_status && code < src_status ? src_status : code;
 }
@@ -317,6 +350,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return 3;
     }
     cf->in.stop = &stop_flag;
+    cf->in.any_magnitude = cf->input_kind != ANAOPTS_INPUT_RATE || cf->in.unit == INPUT_ONE;
     if (g) /* a rate beyond the scene gyro's saturation is absurd for it */
         cf->in.max_dps = (g->sat_counts + 0.5) * g->lsb_dps;
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
@@ -331,14 +365,26 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return r == -EIO ? 3 : 2;
     }
     file_note(cf, &in);
+    double *phase = NULL;
+    size_t n_phase = 0;
+    if (cf->input_kind != ANAOPTS_INPUT_RATE &&
+        (r = input_phase_to_rate(&in, 1.0 / cf->rate_hz, &phase, &n_phase)) != 0) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file,
+                r == -EDOM ? "an angle or phase record needs 2 points at least" : strerror(-r));
+        input_record_free(&in);
+        return r == -EDOM ? 2 : 3;
+    }
+    cf->ao.phase = phase;
+    cf->ao.n_phase = n_phase;
     struct analyze_record rec = {.counts = in.counts,
                                  .rate = in.rate,
                                  .n = in.n,
                                  .lsb = in.lsb_dps,
                                  .tau0 = 1.0 / cf->rate_hz};
-    if (analyzer_record_check(&rec, g, err, sizeof err)) { /* absurd values: no report */
-        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err);
+    if (!dimensionless(cf) && analyzer_record_check(&rec, g, err, sizeof err)) {
+        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err); /* absurd values: no report */
         input_record_free(&in);
+        free(phase);
         return 2;
     }
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
@@ -348,6 +394,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
     int use_typ = 0;
     if (!sc && load_typical(cf, &typ, &use_typ)) {
         input_record_free(&in);
+        free(phase);
         return 2;
     }
     analysis_begin(cf);
@@ -356,9 +403,12 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
     if (use_typ)
         rep.g[0].typical = &typ;
     rep.partial = cut;
+    rep.unit = dimensionless(cf) ? "1" : "deg/s";
     r = write_outputs(cf, &rep) ? 3 : cut ? CAPTURE_PARTIAL : analyzer_exit_code(&rep);
     report_errors(source, &rep);
+    analyzer_results_free(&res);
     input_record_free(&in);
+    free(phase);
     return r;
 }
 
@@ -434,30 +484,41 @@ out_free_stream:
     return status;
 }
 
+/* The run after the options: the scene, the output paths, the record or the bus. */
+static int run(struct anaopts *cf, struct scene *sc)
+{
+    char err[SCENE_ERR_MAX];
+    int rc;
+
+    if (cf->scene_path && scene_load(cf->scene_path, sc, err, sizeof err)) {
+        fprintf(stderr, "gyro-analyze: %s\n", err);
+        return 2;
+    }
+    if (cf->scene_path && anaopts_check_scene(cf, sc)) {
+        anaopts_usage(stderr);
+        return 2;
+    }
+    if ((rc = check_outputs(cf)) != 0)
+        return rc;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    if (cf->file)
+        return analyze_file(cf, cf->scene_path ? sc : NULL);
+    return analyze_bus(cf, sc);
+}
+
 int main(int argc, char **argv)
 {
     static struct scene sc;
     static struct anaopts cf;
-    char err[SCENE_ERR_MAX];
 
     gsl_set_error_handler_off();
     anaopts_init(&cf);
     int rc = anaopts_parse(argc, argv, &cf);
-    if (rc)
-        return cli_exit_status(rc);
-    if (cf.scene_path && scene_load(cf.scene_path, &sc, err, sizeof err)) {
-        fprintf(stderr, "gyro-analyze: %s\n", err);
-        return 2;
-    }
-    if (cf.scene_path && anaopts_check_scene(&cf, &sc)) {
-        anaopts_usage(stderr);
-        return 2;
-    }
-    if ((rc = check_outputs(&cf)) != 0)
-        return rc;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    if (cf.file)
-        return analyze_file(&cf, cf.scene_path ? &sc : NULL);
-    return analyze_bus(&cf, &sc);
+    if (!rc)
+        rc = run(&cf, &sc);
+    else
+        rc = cli_exit_status(rc);
+    anaopts_free(&cf);
+    return rc;
 }
