@@ -11,6 +11,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "analysis/avarall.h"
 #include "analysis/autofit.h"
 #include "analysis/bootstrap.h"
 #include "analysis/edf.h"
@@ -252,6 +253,10 @@ static void judge_misfit(struct analyze_result *res)
 static int record_avar(const struct analyze_record *r, enum avar_estimator est, const uint64_t *m,
                        size_t nm, struct avar_point *pts)
 {
+    /* a dense overlapping grid (--taus all once the cap allows): every m at once (avarall.h),
+     * the same values bit for bit, where the cost model says it is faster */
+    if (r->counts && est == AVAR_OVERLAPPING && avarall_faster(r->n, m, nm))
+        return avarall_counts(r->counts, r->n, r->lsb, r->tau0, m, nm, pts);
     if (r->counts)
         return avar_counts(r->counts, r->n, r->lsb, r->tau0, est, m, nm, pts);
     return avar_rate(r->rate, r->n, r->tau0, est, m, nm, pts);
