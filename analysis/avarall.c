@@ -354,9 +354,11 @@ int avarall_sums(const int16_t *c, size_t n, uint64_t m_max, uint64_t (*sum)[3])
     return err;
 }
 
-/* Cost model constants, ns (measured: bench_perf --only all, see avarall.h). */
-#define COST_TAU_NS 0.35 /* per-tau kernel, per cluster */
-#define COST_ALL_NS 6.0  /* all-tau, per transform point per stage */
+/* Cost model constants, ns of CPU, measured in one run of `bench_perf --only all` (1e6
+ * counts, load ~20 on 2 cores): per-tau 96 s for 1.875e11 clusters; all-tau 1.94 s for the
+ * 6.4e8 units of the model below. Only their ratio decides. */
+#define COST_TAU_NS 0.51 /* per-tau kernel, per cluster */
+#define COST_ALL_NS 3.0  /* all-tau, per model unit (about one butterfly) */
 
 bool avarall_faster(size_t n, const uint64_t *m, size_t nm)
 {

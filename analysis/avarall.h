@@ -24,9 +24,14 @@
  * 128 bits, so sum D_k^2 is the exact integer, and avar_counts_value() rounds it: every
  * value equals avar_counts() bit for bit (test_avarall).
  *
- * Cost (measured, one core, `build/rel/bench_perf --only all`, docs/benchmarks.md):
- * 1e6 counts, every m up to n/4 (250,000 taus): see docs/benchmarks.md; the per-tau
- * kernel takes ~0.3 ns per cluster per tau. Memory: about 60 bytes per sample.
+ * Cost, per prime: the autocorrelation takes 3 transforms of L >= N + 2
+ * m_max points, each triangle 3 transforms of 2q points per q x q square, bt / 2q squares
+ * at each of log2(bt) levels (bt >= m_max + 1 a power of two). Measured (one thread,
+ * `build/rel/bench_perf --only all`, 2 shared cores at load ~20, docs/benchmarks.md):
+ * 1e6 counts, every m up to n/4 (250,000 taus): 1.94 s of CPU (20.9 s wall under that
+ * load), against 96 s of CPU for the per-tau kernel (extrapolated from every 1000th m):
+ * 49x. Memory: about 130 bytes per sample (int64 phase, 128-bit prefix sums and
+ * autocorrelation, two transform buffers of L words).
  *
  * Lost samples (AVAR_MISSING) break the identity (clusters are dropped one by one):
  * avarall_counts() then falls back to the per-tau kernel, avar_counts().
@@ -63,8 +68,9 @@ int avarall_counts(const int16_t *c, size_t n, double lsb, double tau0, const ui
 
 /**
  * avarall_faster() - whether avarall_counts() is expected to beat the per-tau kernel for
- * these cluster sizes on n counts: a cost model, per-tau ~0.35 ns per cluster against
- * ~3 ns per NTT butterfly (constants measured with bench_perf --only all).
+ * these cluster sizes on n counts: a cost model, per-tau 0.51 ns per cluster against
+ * 3 ns per NTT butterfly (constants measured with bench_perf --only all; their ratio
+ * decides). E.g. 1e6 counts: 250,000 taus go all-tau, 128 log-spaced ones stay per-tau.
  */
 bool avarall_faster(size_t n, const uint64_t *m, size_t nm);
 

@@ -2,7 +2,8 @@
  * bench_perf.c - speed of gyrobench's cores, each side by side with a reference and a bound
  * measured in the same run (`make bench`; plain text tables on stdout).
  *
- *   build/rel/bench_perf [--sizes 1e7,1e8] [--runs R] [--sim-samples N] [--only avar|sim]
+ *   build/rel/bench_perf [--sizes 1e7,1e8] [--runs R] [--sim-samples N] [--all-n N]
+ *                        [--only avar|sim|all]
  *
  * 1. Allan variance, overlapping, octave grid m = 1, 2, 4, .. <= n/4, of n int16 counts
  *    (14-bit: triangular on [-8191, 8191], splitmix64, seed 1), three ways:
@@ -23,6 +24,8 @@
  *    terms against the sum of their parts (an absent term costs nothing); whole scenes
  *    through simrun_step() (noise, device model, frame encoding; no bus), also with every
  *    term but N removed from the scene text.
+ * 3. All tau: every m up to n/4 of --all-n counts (default 1e6: 250,000 taus), the exact
+ *    all-tau avarall_counts() against the per-tau kernel (sampled, see all_section()).
  * Every figure is the median of R runs (default 5; sizes >= 1e9: one run) timed with
  * clock_gettime(CLOCK_MONOTONIC). Exit 0, 1 when a measurement failed, 2 bad argument.
  */
@@ -42,6 +45,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "analysis/avar.h"
+#include "analysis/avarall.h"
 #include "measure.h"
 #include "sim/noise.h"
 #include "core/scene.h"
@@ -58,7 +62,8 @@ struct config {
     size_t nsizes;
     int runs;
     uint64_t sim_samples;
-    int do_avar, do_sim;
+    int do_avar, do_sim, do_all;
+    uint64_t all_n;
 };
 
 static double now_s(void)
@@ -613,6 +618,49 @@ static void machine(void)
            sysconf(_SC_NPROCESSORS_ONLN), model, load[0]);
 }
 
+/* 3. All tau (--only all): every m = 1..n/4 of n counts, avarall_counts() against the
+ * per-tau kernel avar_counts(); the per-tau time is measured on every ALL_STRIDE-th m and
+ * scaled by the clusters of all m over those measured (its cost is linear in clusters),
+ * and those m are compared bit for bit. CPU and wall time (the machine may be shared). */
+#define ALL_STRIDE 1000
+
+static int all_section(size_t n)
+{
+    size_t nm = (size_t)avar_default_m_max(n, AVAR_OVERLAPPING), bad = 0;
+    int16_t *c = malloc(n * sizeof *c);
+    uint64_t *m = malloc(nm * sizeof *m);
+    struct avar_point *a = malloc(nm * sizeof *a), b;
+    if (!c || !m || !a || nm == 0) {
+        free(c), free(m), free(a);
+        return 1;
+    }
+    fill_counts(c, n);
+    for (size_t i = 0; i < nm; i++)
+        m[i] = i + 1;
+    double w0 = now_s(), c0 = measure_cpu_s();
+    int err = avarall_counts(c, n, LSB_DPS, TAU0_S, m, nm, a);
+    double w1 = now_s(), c1 = measure_cpu_s(), part = 0.0, all = 0.0;
+    for (size_t i = 0; !err && i < nm; i++) {
+        all += (double)(n - 2 * m[i] + 1);
+        if (i % ALL_STRIDE)
+            continue;
+        part += (double)(n - 2 * m[i] + 1);
+        err = avar_counts(c, n, LSB_DPS, TAU0_S, AVAR_OVERLAPPING, &m[i], 1, &b);
+        bad += memcmp(&b.avar, &a[i].avar, sizeof b.avar) != 0 || b.clusters != a[i].clusters;
+    }
+    double w2 = now_s(), c2 = measure_cpu_s(), k = all / part;
+    printf("\n3. all tau: n = %.0e counts, %zu taus (m = 1..n/4), overlapping, exact\n", (double)n,
+           nm);
+    printf("   per-tau avar_counts()  %9.2f s CPU %9.2f s wall (every %dth m measured, x %.0f)\n",
+           k * (c2 - c1), k * (w2 - w1), ALL_STRIDE, k);
+    printf("   avarall_counts()       %9.2f s CPU %9.2f s wall  (%.0fx faster; %zu of %zu m "
+           "compared: %zu differ)\n",
+           c1 - c0, w1 - w0, (c2 - c1) * k / (c1 - c0), (nm + ALL_STRIDE - 1) / ALL_STRIDE, nm,
+           bad);
+    free(c), free(m), free(a);
+    return err || bad;
+}
+
 static int parse_sizes(const char *s, struct config *cf)
 {
     cf->nsizes = 0;
@@ -637,11 +685,15 @@ static int parse_args(int argc, char **argv, struct config *cf)
             ;
         else if (strcmp(a, "--runs") == 0 && atoi(v) >= 1 && atoi(v) <= MAX_RUNS)
             cf->runs = atoi(v);
+        else if (strcmp(a, "--all-n") == 0 && strtod(v, NULL) >= 8)
+            cf->all_n = (uint64_t)strtod(v, NULL);
         else if (strcmp(a, "--sim-samples") == 0 && strtod(v, NULL) >= SIMRUN_BLOCK)
             cf->sim_samples = (uint64_t)strtod(v, NULL);
-        else if (strcmp(a, "--only") == 0 && (!strcmp(v, "avar") || !strcmp(v, "sim"))) {
-            cf->do_avar = v[0] == 'a';
-            cf->do_sim = v[0] == 's';
+        else if (strcmp(a, "--only") == 0 &&
+                 (!strcmp(v, "avar") || !strcmp(v, "sim") || !strcmp(v, "all"))) {
+            cf->do_avar = !strcmp(v, "avar");
+            cf->do_sim = !strcmp(v, "sim");
+            cf->do_all = !strcmp(v, "all");
         } else
             return -EINVAL;
         i++;
@@ -656,12 +708,14 @@ int main(int argc, char **argv)
                         .runs = 5,
                         .sim_samples = 10000000,
                         .do_avar = 1,
-                        .do_sim = 1};
+                        .do_sim = 1,
+                        .do_all = 1,
+                        .all_n = 1000000};
     gsl_set_error_handler_off();
     if (parse_args(argc, argv, &cf)) {
         fprintf(stderr,
                 "usage: bench_perf [--sizes 1e7,1e8] [--runs R (1..%d)] "
-                "[--sim-samples N] [--only avar|sim]\n",
+                "[--sim-samples N] [--all-n N] [--only avar|sim|all]\n",
                 MAX_RUNS);
         return 2;
     }
@@ -673,5 +727,7 @@ int main(int argc, char **argv)
     }
     if (cf.do_sim)
         fails += sim_section(&cf);
+    if (cf.do_all)
+        fails += all_section((size_t)cf.all_n);
     return fails ? 1 : 0;
 }
