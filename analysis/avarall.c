@@ -141,9 +141,9 @@ static inline uint64_t mod_of(const struct mod *md, int64_t v)
 }
 
 /*
- * out[d] = sum_{t<h} x[t] y[t + d] mod p for d < nout, with x of @h and y of @ny entries
- * (zero beyond), in a cyclic transform of @l points (l >= h + max(ny, h + nout) - 1 is
- * not needed: l >= h - 1 + nout and l >= ny suffice, wrapped terms land below h - 1).
+ * out[d] = sum_{t<h} x[t] y[t + d] mod p for d < nout, x of @h and y of @ny entries (zero
+ * beyond): the convolution of x reversed with y, read at h - 1 + d, in a cyclic transform
+ * of @l >= max(ny, h - 1 + nout) points (wrapped terms land below h - 1).
  * @fa, @fb: scratch of @l entries.
  */
 static void corr_mod(const struct mod *md, const int64_t *x, size_t h, const int64_t *y, size_t ny,
