@@ -356,6 +356,8 @@ static int exact_staircase(const struct analyze_options *opt, const struct analy
     *fo = ex;
     res->fit = fr;
     res->floor_mask = 0;
+    memset(res->floor, 0, sizeof res->floor);
+    res->floor_round_lsb = r->lsb;
     return 0;
 }
 

@@ -239,6 +239,9 @@ struct analyze_result {
     double verdict_level; /* confidence^(1 / family_m): the level of vlo, vhi */
     double n_gain;        /* N_eff^2 = n_gain N^2 + rounding: r s for a read record, else 1 */
     unsigned floor_mask;  /* nuisance terms fitted for the device floor (N, B) */
+    double floor_round_lsb; /* > 0: the device floor is instead the exact rounding staircase
+                               of K (fit_options.round_lsb, this LSB), in the model, not
+                               fitted (analyze.c exact_staircase()); 0: not used */
     struct analyze_term floor[TERM_COUNT]; /* the device floor's N_q, B_q (present with
                                               floor_mask): estimate and interval in
                                               terms.h units; never verdicted */

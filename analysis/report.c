@@ -290,6 +290,11 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
                     g->ar->floor[t].hi, devtable_term_unit((enum term)t, unit));
+    if (g->ar->floor_round_lsb > 0.0)
+        fprintf(f,
+                "    device floor: K's rounding staircase at LSB %.6g, exact (fit.h), in the model, "
+                "not fitted\n",
+                g->ar->floor_round_lsb);
     text_dropped(f, g->ar, unit);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
@@ -672,6 +677,11 @@ static json_t *json_gyro(const struct report_gyro *g, const char *unit)
     json_object_set_new(o, "terms", terms);
     if (g->ar->floor_mask) /* the device floor, nuisance terms: no verdict */
         json_object_set_new(o, "device_floor", json_floor(g->ar));
+    else if (g->ar->floor_round_lsb > 0.0) /* the exact staircase, in the model */
+        json_object_set_new(o, "device_floor",
+                            json_pack("{s:{s:s,s:f}}", "staircase", "model",
+                                      "exact rounding of a rate random walk (fit.h)", "lsb",
+                                      g->ar->floor_round_lsb));
     json_object_set_new(o, "tau_grid", json_grid(g));
     if (g->ar->dropped_mask) /* --fit auto: upper bounds of the terms it dropped */
         json_object_set_new(o, "dropped", json_dropped(g->ar));

@@ -39,8 +39,11 @@ for n in konly nsub nsubbias; do
   p=$(grep -c '^pass$' "$T_DIR/$n.v")
   check "$n: 20 seeds, >= 16 pass (got $p: $(sort "$T_DIR/$n.v" | uniq -c | tr -s ' \n' ' '))" [ "$p" -ge 16 ]
 done
-check "konly: the device floor is reported, not verdicted" \
-  [ "$(json "$T_DIR/konly.json" '",".join(sorted(r["gyros"][0]["device_floor"])) + "," + ",".join(r["gyros"][0]["terms"])')" = "B,N,K" ]
+# K alone moving >= 0.02 LSB per sample: the exact staircase (analyze.c exact_staircase())
+# is the floor, in the model; otherwise the fitted nuisance terms N_q, B_q.
+fl=$(json "$T_DIR/konly.json" '",".join(sorted(r["gyros"][0]["device_floor"])) + "," + ",".join(r["gyros"][0]["terms"])')
+check "konly: the device floor is reported, not verdicted (got $fl)" \
+  [ "$fl" = "staircase,K" -o "$fl" = "B,N,K" ]
 check "nsub: effective N is the exact rounded value 0.000680, not Sheppard's 0.001657" \
   [ "$(json "$T_DIR/nsub.json" '"%.4g" % r["gyros"][0]["terms"]["N"]["effective"]')" = "0.00068" ]
 

@@ -60,8 +60,11 @@ static void fill(void)
         ar.edf[i] = 20000.0 / (double)m;
         ar.dev_lo[i] = 0.99 * sqrt(ar.pts[i].avar);
         ar.dev_hi[i] = 1.01 * sqrt(ar.pts[i].avar);
+        ar.curve_lo[i] = 0.98 * sqrt(ar.pts[i].avar); /* at curve_confidence (JSON "ci") */
+        ar.curve_hi[i] = 1.02 * sqrt(ar.pts[i].avar);
     }
     ar.dev_hi[2] = NAN; /* a bound that could not be determined */
+    ar.curve_hi[2] = NAN;
     ar.samples = 30720;
     ar.missing = 2;
     ar.mean_dps = 1.11343;
@@ -261,9 +264,9 @@ static void test_report_json_schema(void **state)
         json_t *ci = get(p, "ci");
         assert_true(json_is_array(ci));
         assert_int_equal(json_array_size(ci), 2);
-        assert_rel(json_number_value(json_array_get(ci, 0)), ar.dev_lo[i], 1e-9);
-        if (isfinite(ar.dev_hi[i]))
-            assert_rel(json_number_value(json_array_get(ci, 1)), ar.dev_hi[i], 1e-9);
+        assert_rel(json_number_value(json_array_get(ci, 0)), ar.curve_lo[i], 1e-9);
+        if (isfinite(ar.curve_hi[i]))
+            assert_rel(json_number_value(json_array_get(ci, 1)), ar.curve_hi[i], 1e-9);
         else
             assert_true(json_is_null(json_array_get(ci, 1)));
     }
