@@ -15,6 +15,7 @@
  */
 #include "analysis/dev.h"
 #include "analysis/avar.h"
+#include "analysis/avarall.h"
 #include "analysis/avar_simd.h"
 #include "analysis/dev_impl.h"
 
@@ -558,7 +559,10 @@ static int counts_allan(enum dev_kind kind, const int16_t *c, size_t n, double l
     if (!ap)
         return -ENOMEM;
     enum avar_estimator est = kind == DEV_ADEV ? AVAR_NON_OVERLAPPING : AVAR_OVERLAPPING;
-    int err = avar_counts(c, n, lsb, tau0, est, m, nm, ap);
+    /* a dense OADEV grid (a table at --taus all): every m at once, bit for bit (avarall.h) */
+    int err = est == AVAR_OVERLAPPING && avarall_faster(n, m, nm)
+                  ? avarall_counts(c, n, lsb, tau0, m, nm, ap)
+                  : avar_counts(c, n, lsb, tau0, est, m, nm, ap);
     for (size_t i = 0; !err && i < nm; i++)
         out[i] = dev_make_point(kind, m[i], tau0, ap[i].clusters, ap[i].avar);
     free(ap);
