@@ -190,12 +190,13 @@ static void text_grid(FILE *f, const struct report_gyro *g)
 }
 
 /* --fit auto's dropped candidates: "T < bound unit (dropped by --fit auto, ...)". */
-static void text_dropped(FILE *f, const struct analyze_result *ar)
+static void text_dropped(FILE *f, const struct analyze_result *ar, const char *unit)
 {
     for (int t = 0; t < TERM_COUNT; t++)
         if (ar->dropped_mask & TERM_BIT(t))
             fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
-                    term_name((enum term)t), ar->drop_bound[t], term_unit((enum term)t));
+                    term_name((enum term)t), ar->drop_bound[t],
+                    devtable_term_unit((enum term)t, unit));
 }
 
 /* A characterization's chosen model family (family.h), one line. */
@@ -212,7 +213,35 @@ static void text_family(FILE *f, const struct analyze_result *ar)
             FAMILY_PENALTY_DEFAULT, ar->family.margin);
 }
 
-static void text_gyro(FILE *f, const struct report_gyro *g)
+static void text_samples(FILE *f, const struct report_gyro *g, const struct analyze_result *ar,
+                         const char *unit)
+{
+    bool one = strcmp(unit, "1") == 0;
+    fprintf(f, "    samples %llu (%llu missing), mean %.6g%s%s, tau0 %.6g s",
+            (unsigned long long)ar->samples, (unsigned long long)ar->missing, ar->mean_dps,
+            one ? " (dimensionless)" : " ", one ? "" : unit, g->tau0);
+    if (g->lsb > 0.0)
+        fprintf(f, ", LSB %.5g %s", g->lsb, unit);
+    fprintf(f, "\n");
+}
+
+/* A gyro without a fit: the error, or the curve and the tables alone (no fit asked for, or
+ * the fit failed). */
+static void text_no_fit(FILE *f, const struct report_gyro *g, const char *unit)
+{
+    if (!g->curve && !g->table) {
+        fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
+        return;
+    }
+    if (g->error)
+        fprintf(f, "    %s\n", g->error);
+    if (g->curve)
+        text_samples(f, g, g->curve, unit);
+    if (g->table)
+        devtable_text(f, unit, g->table);
+}
+
+static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
 {
     const struct stream_gyro *s = g->sg;
     if (s && s->ari)
@@ -234,17 +263,12 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     if (s && s->has_hk)
         text_hk(f, g);
     if (!g->ar) {
-        fprintf(f, "    analysis failed: %s\n", g->error ? g->error : "unknown error");
+        text_no_fit(f, g, unit);
         return;
     }
     if (g->warning)
         fprintf(f, "    warning: %s\n", g->warning);
-    fprintf(f, "    samples %llu (%llu missing), mean %.6g deg/s, tau0 %.6g s",
-            (unsigned long long)g->ar->samples, (unsigned long long)g->ar->missing, g->ar->mean_dps,
-            g->tau0);
-    if (g->lsb > 0.0)
-        fprintf(f, ", LSB %.5g deg/s", g->lsb);
-    fprintf(f, "\n");
+    text_samples(f, g, g->ar, unit);
     if (g->ar->n_gain != 1.0 && g->ar->term[TERM_N].present)
         fprintf(f,
                 "    host reads: N at the read rate, effective N^2 = N^2 x %.5g + LSB^2 tau0/12 "
@@ -255,8 +279,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     text_table_head(f, vcol);
     for (int t = 0; t < TERM_COUNT; t++)
         if (g->ar->term[t].present) {
-            text_term_row(f, term_name((enum term)t), term_unit((enum term)t), &g->ar->term[t],
-                          vcol);
+            text_term_row(f, term_name((enum term)t), devtable_term_unit((enum term)t, unit),
+                          &g->ar->term[t], vcol);
             text_typical(f, (enum term)t, &g->ar->term[t], g->typical);
         }
     for (int t = 0; t < TERM_COUNT; t++)
@@ -265,8 +289,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
                     "    %s_q device floor (rounding, fitted as a nuisance, not verdicted): %.4g "
                     "[%.4g, %.4g] %s\n",
                     term_name((enum term)t), g->ar->floor[t].estimate, g->ar->floor[t].lo,
-                    g->ar->floor[t].hi, term_unit((enum term)t));
-    text_dropped(f, g->ar);
+                    g->ar->floor[t].hi, devtable_term_unit((enum term)t, unit));
+    text_dropped(f, g->ar, unit);
     if (g->ar->gm_tc.present) {
         text_term_row(f, "Tc", "s (G's correlation time)", &g->ar->gm_tc, vcol);
         if (!g->ar->fit.gm_tc_inside)
@@ -278,6 +302,8 @@ static void text_gyro(FILE *f, const struct report_gyro *g)
     text_gof(f, &g->ar->gof);
     text_stationarity(f, g->ar);
     text_grid(f, g);
+    if (g->table)
+        devtable_text(f, unit, g->table);
     fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
 }
 
@@ -330,11 +356,16 @@ static void text_bus(FILE *f, const struct report *r)
 
 int report_text(FILE *f, const struct report *r)
 {
-    fprintf(f,
-            "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
-            "(parametric bootstrap, %u replicas)\n",
-            r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
-            r->fit ? r->fit : "scene", 100.0 * r->confidence, r->bootstrap);
+    if (r->fit && strcmp(r->fit, "none") == 0) /* tables alone (--deviation): no fit */
+        fprintf(f, "gyrobench: scene %s, source %s, %zu gyro%s, no coefficient fit\n", r->scene,
+                r->source, r->ngyros, r->ngyros == 1 ? "" : "s");
+    else
+        fprintf(f,
+                "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
+                "(parametric bootstrap, %u replicas)\n",
+                r->scene, (unsigned long long)r->seed, r->source, r->ngyros,
+                r->ngyros == 1 ? "" : "s", r->fit ? r->fit : "scene", 100.0 * r->confidence,
+                r->bootstrap);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
     if (r->family_m > 0)
         fprintf(f,
@@ -356,7 +387,7 @@ int report_text(FILE *f, const struct report *r)
                 r->peak_rss_kib, (double)r->peak_rss_kib * 1024.0 / (double)total_samples(r),
                 (unsigned long long)total_samples(r));
     for (size_t i = 0; i < r->ngyros; i++)
-        text_gyro(f, &r->g[i]);
+        text_gyro(f, &r->g[i], r->unit ? r->unit : "deg/s");
     fprintf(f, "verdict: %s\n", report_overall(r));
     fflush(f);
     return ferror(f) ? -EIO : 0;
@@ -451,8 +482,8 @@ static json_t *json_avar(const struct analyze_result *ar)
             a, json_pack("{s:o,s:I,s:I,s:o,s:o,s:o,s:[o,o]}", "tau_s", json_real(p->tau_s), "m",
                          (json_int_t)p->m, "clusters", (json_int_t)p->clusters, "avar",
                          real_or_null(p->avar), "adev", real_or_null(sqrt(p->avar)), "edf",
-                         real_or_null(ar->edf[i]), "ci", real_or_null(ar->dev_lo[i]),
-                         real_or_null(ar->dev_hi[i])));
+                         real_or_null(ar->edf[i]), "ci", real_or_null(ar->curve_lo[i]),
+                         real_or_null(ar->curve_hi[i])));
     }
     return a;
 }
@@ -569,7 +600,23 @@ static json_t *json_family(const struct analyze_result *ar)
     return o;
 }
 
-static json_t *json_gyro(const struct report_gyro *g)
+/* A gyro without a fit (text_no_fit()): the curve and the tables, or only the error. */
+static void json_no_fit(json_t *o, const struct report_gyro *g, const char *unit)
+{
+    bool kept = g->curve || g->table;
+    json_object_set_new(o, "verdict", json_string(kept && !g->error ? "none" : "error"));
+    json_object_set_new(o, "fit_failed", json_boolean(kept && g->error));
+    if (g->curve) {
+        json_object_set_new(o, "samples", json_integer((json_int_t)g->curve->samples));
+        json_object_set_new(o, "missing_samples", json_integer((json_int_t)g->curve->missing));
+        json_object_set_new(o, "mean_dps", real_or_null(g->curve->mean_dps));
+        json_object_set_new(o, "avar", json_avar(g->curve));
+    }
+    if (g->table)
+        json_object_set_new(o, "deviations", devtable_json(unit, g->table));
+}
+
+static json_t *json_gyro(const struct report_gyro *g, const char *unit)
 {
     json_t *o = json_counters(g);
     if (g->sg && g->sg->ari) {
@@ -601,9 +648,11 @@ static json_t *json_gyro(const struct report_gyro *g)
     json_object_set_new(o, "error", g->error ? json_string(g->error) : json_null());
     json_object_set_new(o, "warning", g->warning ? json_string(g->warning) : json_null());
     if (!g->ar) {
-        json_object_set_new(o, "verdict", json_string("error"));
+        json_no_fit(o, g, unit);
         return o;
     }
+    if (g->table)
+        json_object_set_new(o, "deviations", devtable_json(unit, g->table));
     json_object_set_new(o, "samples", json_integer((json_int_t)g->ar->samples));
     json_object_set_new(o, "missing_samples", json_integer((json_int_t)g->ar->missing));
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
@@ -682,6 +731,8 @@ static json_t *json_report(const struct report *r)
                              (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
                              "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
                              "bootstrap_replicas", (int)r->bootstrap);
+    if (r->unit && strcmp(r->unit, "deg/s") != 0) /* a record in another unit: say it */
+        json_object_set_new(root, "rate_unit", json_string(r->unit));
     json_object_set_new(root, "family",
                         r->family_m > 0 ? json_pack("{s:s,s:i,s:f}", "rule", "sidak", "m",
                                                     (int)r->family_m, "level", r->family_level)
@@ -692,7 +743,7 @@ static json_t *json_report(const struct report *r)
     json_object_set_new(root, "bus", json_bus(r));
     json_t *gyros = json_array();
     for (size_t i = 0; i < r->ngyros; i++)
-        json_array_append_new(gyros, json_gyro(&r->g[i]));
+        json_array_append_new(gyros, json_gyro(&r->g[i], r->unit ? r->unit : "deg/s"));
     json_object_set_new(root, "gyros", gyros);
     return root;
 }
@@ -731,12 +782,12 @@ int report_json_write(const char *path, const struct report *r)
 
 static void csv_gyro(FILE *f, const struct report_gyro *g)
 {
-    const struct analyze_result *ar = g->ar;
+    const struct analyze_result *ar = g->ar ? g->ar : g->curve;
     for (size_t i = 0; ar && i < ar->npts; i++) {
         const struct avar_point *p = &ar->pts[i];
         fprintf(f, "%s,%.17g,%llu,%llu,%.17g,%.17g,%.10g,%.10g,%.10g\n", g->name, p->tau_s,
                 (unsigned long long)p->m, (unsigned long long)p->clusters, p->avar, sqrt(p->avar),
-                ar->edf[i], ar->dev_lo[i], ar->dev_hi[i]);
+                ar->edf[i], ar->curve_lo[i], ar->curve_hi[i]);
     }
 }
 

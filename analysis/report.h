@@ -65,13 +65,17 @@
  *   }, ...]
  * }
  * "avar" is in (deg/s)^2 and "adev" in deg/s (rate convention); "ci" bounds the deviation at
- * 68.3 % (chi-square with the Greenhall-Riley EDF, noise type from the fitted model).
+ * 68.3 %, or at --confidence when given (chi-square with the Greenhall-Riley EDF, noise type
+ * identified at each tau from the data, devtable.h). A gyro without a fit (a table alone,
+ * or a failed fit: "fit_failed": true, "error") has "verdict": "none", its "avar" and its
+ * "deviations" (devtable_json(), docs/reports.md); "rate_unit": "1" at the top for a
+ * dimensionless record.
  * Only present terms appear. Records that did not come from a CAN bus (CSV, raw files)
  * have no "bus" object (null) and no frame counters. "fit" is "scene", "auto" or "slope".
  *
  * The --avar-out CSV: one header line, then one line per gyro and tau:
  *   gyro,tau_s,m,clusters,avar,adev,edf,ci_lo,ci_hi
- * avar in (deg/s)^2, adev and ci_* in deg/s (the 68.3 % bounds of the deviation).
+ * avar in (deg/s)^2, adev and ci_* in deg/s (the bounds of the deviation, as "ci" above).
  */
 #ifndef GB_REPORT_H
 #define GB_REPORT_H
@@ -80,6 +84,7 @@
 #include <stdio.h>
 
 #include "analysis/analyze.h"
+#include "analysis/devtable.h"
 #include "core/canif.h"
 #include "analysis/stream.h"
 #include "analysis/typical.h"
@@ -96,8 +101,11 @@ struct report_gyro {
                                         left out), or NULL: text "warning:" line, JSON
                                         "warning" (null when none) */
     double tau0, lsb;
-    const struct typical *typical; /* characterization: typical values beside the
-                                      estimates, or NULL */
+    const struct typical *typical;      /* characterization: typical values beside the
+                                           estimates, or NULL */
+    const struct analyze_result *curve; /* no fit (curve only, or the fit failed: error set):
+                                           the AVAR curve alone, else NULL */
+    const struct devtable *table;       /* the deviation tables (--deviation), or NULL */
 };
 
 /** The whole report. */
@@ -118,6 +126,8 @@ struct report {
     unsigned family_m;   /* the terms the run judges (Sidak, analyze.h); 0: no verdicts */
     double family_level; /* the level each is judged at: confidence^(1 / family_m) */
     int failed;          /* some gyro could not be analyzed */
+    int fit_failed;      /* some gyro's coefficient fit failed (its curve and tables kept) */
+    const char *unit;    /* the rate unit's label ("deg/s", "1": dimensionless); NULL: deg/s */
     const char *partial; /* the capture was cut short: why ("SIGINT", "SIGTERM", "save
                             failed"), or NULL (complete) */
     long peak_rss_kib;   /* the analyzer's peak resident set (getrusage), KiB; 0: not
