@@ -31,6 +31,8 @@ const char *verdict_name(enum verdict v)
         return "unidentifiable";
     case VERDICT_INCONCLUSIVE:
         return "inconclusive";
+    case VERDICT_NOT_JUDGED:
+        return "not judged";
     default:
         return "none";
     }
@@ -289,12 +291,32 @@ static int auto_fit(const struct analyze_options *opt, const struct analyze_reco
     return fo->mask ? 0 : -EDOM;
 }
 
+/* --fit auto of an estimates-only run (analyze.h): select_terms() alone, no replicas; N
+ * forced in for a record with a resolution (refitted when the selection left it out). */
+static int auto_fit_plain(const struct analyze_record *r, struct analyze_result *res,
+                          struct fit_options *fo)
+{
+    unsigned mask;
+    int err = select_terms(res->pts, res->npts, r->tau0, fo, ANALYZE_AUTO_ALPHA, &mask, &res->fit);
+    unsigned forced = r->counts || r->lsb > 0.0 ? TERM_BIT(TERM_N) | res->floor_mask : 0u;
+
+    if (err)
+        return err;
+    res->dropped_mask = fo->mask & ~(mask | forced);
+    for (int t = 0; t < TERM_COUNT; t++)
+        res->drop_bound[t] = res->dropped_mask & TERM_BIT(t) ? NAN : 0.0; /* no replicas */
+    fo->mask = mask | forced;
+    return mask == fo->mask ? 0 : fit_nnls(res->pts, res->npts, r->tau0, fo, &res->fit);
+}
+
 /* The coefficients by the chosen method; fo->mask ends as the terms fitted. */
 static int fit_curve(const struct analyze_options *opt, const struct analyze_record *r,
                      const uint64_t *m, struct analyze_result *res, struct fit_options *fo)
 {
     unsigned found;
 
+    if (opt->fit == ANALYZE_FIT_AUTO && opt->intervals == ANALYZE_INTERVALS_NONE)
+        return auto_fit_plain(r, res, fo);
     if (opt->fit == ANALYZE_FIT_AUTO)
         return auto_fit(opt, r, m, res, fo);
     if (opt->fit == ANALYZE_FIT_SLOPE) {
@@ -619,6 +641,35 @@ static bool record_valid(const struct analyze_record *r)
            r->device_lsb >= 0.0 && isfinite(r->device_lsb) && r->tau0 > 0.0 && isfinite(r->tau0);
 }
 
+/* Estimates only (analyze.h): every fitted term with NaN intervals; a term with an
+ * injected value not judged, and the gyro then inconclusive. */
+static void estimates_only(struct analyze_result *res, const double *injected,
+                           const struct analyze_record *r, const struct analyze_options *opt)
+{
+    struct bootstrap_out bo;
+
+    for (int t = 0; t < TERM_COUNT; t++)
+        bo.lo[t] = bo.hi[t] = bo.vlo[t] = bo.vhi[t] = NAN;
+    bo.tc_lo = bo.tc_hi = bo.tc_vlo = bo.tc_vhi = NAN;
+    fill_terms(res, &bo);
+    res->intervals = ANALYZE_INTERVALS_NONE;
+    res->vib_hz = (res->mask & TERM_BIT(TERM_V)) ? opt->shape.vib_hz : 0.0;
+    res->verdict = VERDICT_NONE;
+    for (int t = 0; t <= TERM_COUNT; t++) {
+        struct analyze_term *at = t < TERM_COUNT ? &res->term[t] : &res->gm_tc;
+        if (!at->present || (t < TERM_COUNT && (res->floor_mask & TERM_BIT(t))))
+            continue;
+        bool inj = injected && (t < TERM_COUNT || opt->shape.gm_tc_s > 0.0);
+        at->has_injected = inj;
+        if (inj) {
+            at->injected = t < TERM_COUNT ? injected[t] : opt->shape.gm_tc_s;
+            at->effective = t == TERM_N ? effective_n(res, r, opt, injected[t]) : at->injected;
+            at->verdict = VERDICT_NOT_JUDGED;
+            res->verdict = VERDICT_INCONCLUSIVE;
+        }
+    }
+}
+
 /* The fit, its intervals and verdicts of the curve in @res (analyze_record()). */
 static int fit_and_judge(const struct analyze_record *r, const struct analyze_options *opt,
                          const struct model_decim *dm, const double *injected,
@@ -634,6 +685,10 @@ static int fit_and_judge(const struct analyze_record *r, const struct analyze_op
         return 0;
     if (err)
         return err;
+    if (opt->intervals == ANALYZE_INTERVALS_NONE) {
+        estimates_only(res, injected, r, opt);
+        return 0;
+    }
     err = intervals_gof(r, opt, &fo, m, res, &bo);
     if (err)
         return err;

@@ -53,6 +53,17 @@
  * reason "model misfit"), a fail stays fail, and the gyro's verdict is inconclusive
  * unless it is fail (or none: no injected values). Measured: docs/analysis.md.
  *
+ * Estimates only (analyze_options.intervals = ANALYZE_INTERVALS_NONE): the coefficients
+ * without intervals. No bootstrap, no goodness of fit against replicas, no stationarity
+ * analysis; the intervals (lo, hi, vlo, vhi, Tc's) are NaN. --fit auto then selects by
+ * select_terms() alone (select.h: the chi-square difference test at ANALYZE_AUTO_ALPHA, a
+ * penalized criterion of 6.63 per term), with N forced in for a record with a resolution
+ * (the device floor) but without autofit.h's Monte Carlo calibration: no replicas, so no
+ * bounds for the dropped candidates (drop_bound 0) and select.h's false-keep rates (0.15
+ * to 4.4 % per absent term, more on a sub-LSB staircase), not autofit.h's 2 %. A term with
+ * an injected value is VERDICT_NOT_JUDGED, and the gyro's verdict inconclusive (none
+ * without injected values): no interval, nothing is judged.
+ *
  * Host reads (opt->int_rate_hz > 1 / tau0: the device sampled faster than the record):
  * the basis is model_basis_decim() and N is reported at the read rate (model.h):
  * N_eff^2 = N^2 r s + lsb^2 tau_read / 12, r = f_int / f_read, s the filter's overlap
@@ -117,6 +128,14 @@ enum verdict {
     VERDICT_FAIL,
     VERDICT_UNIDENTIFIABLE,
     VERDICT_INCONCLUSIVE, /* an estimate outside its own interval: the model misfits */
+    VERDICT_NOT_JUDGED,   /* a term of an estimates-only run (ANALYZE_INTERVALS_NONE): an
+                             injected value but no interval to judge it on */
+};
+
+/** How the coefficients' intervals are formed (an enum: closed-form ones will join). */
+enum analyze_intervals {
+    ANALYZE_INTERVALS_BOOTSTRAP = 0, /* the parametric bootstrap (bootstrap.h): the default */
+    ANALYZE_INTERVALS_NONE,          /* estimates only (below, "Estimates only") */
 };
 
 /** How the coefficients are estimated. */
@@ -149,24 +168,25 @@ struct analyze_options {
                              rounded to the nearest m >= 1 and kept when m <= the stop */
     size_t ntaus;
     enum avar_estimator est;
-    double confidence;       /* of the coefficient intervals, e.g. 0.95 */
-    unsigned family_m;       /* terms the run judges (every gyro's): the verdict's level is
-                                confidence^(1/family_m); 0 or 1: confidence */
-    unsigned bootstrap;      /* replicas, >= 20 */
-    uint64_t seed;           /* of the bootstrap */
-    unsigned filter_m;       /* device SENS_AVG M of the record */
-    int sat_counts;          /* device saturation, LSB */
-    struct term_shape shape; /* vib_hz: V's frequency, known, required with V in mask;
-                                gm_tc_s: G's injected Tc for its verdict (0: none); the
-                                fit always estimates Tc */
-    double int_rate_hz;      /* a record of host reads slower than the device: its internal
-                                rate, Hz; 0: the record is at the internal rate */
-    double read_rate_hz;     /* its read rate exactly as the scene gives it (the K(j) of
-                                readout.h must match the sender's); 0: 1 / tau0 */
-    bool offset_known;       /* the device's input at the rounding has the constant offset
-                                offset_dps besides the scene's noise (no gain, no drift):
-                                N_eff may be the exact rounded value (above) */
-    double offset_dps;       /* deg/s, with offset_known */
+    double confidence;                /* of the coefficient intervals, e.g. 0.95 */
+    unsigned family_m;                /* terms the run judges (every gyro's): the verdict's level is
+                                         confidence^(1/family_m); 0 or 1: confidence */
+    enum analyze_intervals intervals; /* ANALYZE_INTERVALS_NONE: bootstrap is not used */
+    unsigned bootstrap;               /* replicas, >= 20 */
+    uint64_t seed;                    /* of the bootstrap */
+    unsigned filter_m;                /* device SENS_AVG M of the record */
+    int sat_counts;                   /* device saturation, LSB */
+    struct term_shape shape;          /* vib_hz: V's frequency, known, required with V in mask;
+                                         gm_tc_s: G's injected Tc for its verdict (0: none); the
+                                         fit always estimates Tc */
+    double int_rate_hz;               /* a record of host reads slower than the device: its internal
+                                         rate, Hz; 0: the record is at the internal rate */
+    double read_rate_hz;              /* its read rate exactly as the scene gives it (the K(j) of
+                                         readout.h must match the sender's); 0: 1 / tau0 */
+    bool offset_known;                /* the device's input at the rounding has the constant offset
+                                         offset_dps besides the scene's noise (no gain, no drift):
+                                         N_eff may be the exact rounded value (above) */
+    double offset_dps;                /* deg/s, with offset_known */
     const volatile sig_atomic_t *stop; /* set by a signal: the bootstrap stops, -EINTR */
     bool curve_only;                   /* the curve alone (pts, EDF, bounds): no fit, no bootstrap,
                                           no stationarity, no verdict (a deviation table alone) */
@@ -238,7 +258,8 @@ struct analyze_result {
                                               (above, gof.h) */
     bool has_family;                       /* analyze_options.family: the chosen family */
     struct family_result family;
-    bool has_stationarity; /* counts records: the paper's stationarity analysis */
+    enum analyze_intervals intervals; /* how the intervals were made (NONE: NaN, no verdict) */
+    bool has_stationarity;            /* counts records: the paper's stationarity analysis */
     struct stationarity_result stationarity;
 };
 

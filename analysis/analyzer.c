@@ -79,6 +79,7 @@ static struct analyze_options options_for(const struct analyzer_options *opt,
         .ntaus = opt->ntaus,
         .est = opt->est,
         .confidence = opt->confidence,
+        .intervals = opt->intervals,
         .bootstrap = opt->bootstrap,
         .seed = noise_seed(opt->seed ^ 0xB007u, i, TERM_N),
         .filter_m = g ? g->filter_m : opt->filter_m,
@@ -322,7 +323,8 @@ static void report_head(struct report *rep, const char *scene, const struct anal
     rep->source = opt->source;
     rep->seed = opt->seed;
     rep->confidence = opt->confidence;
-    rep->bootstrap = opt->bootstrap;
+    rep->bootstrap = opt->intervals == ANALYZE_INTERVALS_NONE ? 0 : opt->bootstrap;
+    rep->intervals = opt->intervals;
     rep->fit = opt->curve_only ? "none" : fit_name(opt->fit);
     rep->drops = -1;
 }
@@ -432,5 +434,7 @@ int analyzer_exit_code(const struct report *rep)
         return 3;
     if (rep->fit_failed)
         return 1;
+    if (rep->intervals == ANALYZE_INTERVALS_NONE && rep->verdict == VERDICT_INCONCLUSIVE)
+        return ANALYZER_EXIT_NOT_JUDGED; /* every judged term not judged: no interval */
     return rep->verdict == VERDICT_PASS || rep->verdict == VERDICT_NONE ? 0 : 1;
 }

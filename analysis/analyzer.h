@@ -21,6 +21,7 @@ struct analyzer_options {
     size_t ntaus;
     enum avar_estimator est;
     double confidence;
+    enum analyze_intervals intervals; /* --intervals: bootstrap (default) or none */
     unsigned bootstrap;
     uint64_t seed;      /* the run's seed (reported); the bootstrap derives its own */
     unsigned filter_m;  /* SENS_AVG M of a record without a scene gyro (--filter) */
@@ -98,8 +99,10 @@ int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_p
 /**
  * analyzer_exit_code() - 0 all verdicts pass, 1 a verdict fails, is unidentifiable or
  * inconclusive, or a gyro's coefficient fit failed (its curve kept: report.fit_failed),
- * 3 a gyro could not be analyzed (no data).
+ * 3 a gyro could not be analyzed (no data), ANALYZER_EXIT_NOT_JUDGED an estimates-only run
+ * (--intervals none) with injected values: nothing was judged, neither pass nor fail.
  */
+#define ANALYZER_EXIT_NOT_JUDGED 5
 int analyzer_exit_code(const struct report *rep);
 
 #endif

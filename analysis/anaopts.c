@@ -69,7 +69,10 @@ void anaopts_usage(FILE *f)
            "      --estimator E      overlapping (default) or non-overlapping\n"
            "      --confidence C     of the coefficient intervals (default 0.95); given, also\n"
            "                         of the curve's and tables' bounds (default 0.683)\n"
-           "      --bootstrap R      bootstrap replicas for the intervals (default 200)\n"
+           "      --bootstrap R      bootstrap replicas for the intervals (default 200);\n"
+           "                         0: none, as --intervals none\n"
+           "      --intervals I      bootstrap (default) or none: the estimates alone, no\n"
+           "                         intervals, no stationarity, not judged (exit 5)\n"
            "      --idle SEC         stop when the bus is quiet this long (default 5)\n"
            "      --start-timeout SEC  give up when no frame comes (default 30)\n"
            "      --rcvbuf BYTES     socket receive buffer (default 8388608)\n"
@@ -174,6 +177,7 @@ enum {
     OPT_EST,
     OPT_CONF,
     OPT_BOOT,
+    OPT_INTERVALS,
     OPT_IDLE,
     OPT_START,
     OPT_RCVBUF,
@@ -358,6 +362,52 @@ static int source_opt(int c, const char *arg, struct anaopts *cf, struct cli_why
     }
 }
 
+/* --bootstrap R: 0 (estimates only, as --intervals none) or from 20 replicas. */
+static int parse_bootstrap(const char *arg, struct anaopts *cf, struct cli_why *why)
+{
+    unsigned long u;
+    cf->has_bootstrap = 1;
+    if (cli_ulong(arg, 0, 100000, &u, why))
+        return -EINVAL;
+    if (u > 0 && u < 20)
+        return cli_why_set(why,
+                           "%lu replicas: R is 0 (no intervals, as --intervals none) or from 20 "
+                           "to 100000",
+                           u);
+    cf->ao.bootstrap = (unsigned)u;
+    return 0;
+}
+
+/* --intervals bootstrap|none (an enum: the closed-form intervals will join it). */
+static int parse_intervals(const char *arg, struct anaopts *cf, struct cli_why *why)
+{
+    cf->has_intervals = 1;
+    if (strcmp(arg, "bootstrap") == 0)
+        cf->ao.intervals = ANALYZE_INTERVALS_BOOTSTRAP;
+    else if (strcmp(arg, "none") == 0)
+        cf->ao.intervals = ANALYZE_INTERVALS_NONE;
+    else
+        return cli_why_set(why, "'%s' is not one of bootstrap, none", arg);
+    return 0;
+}
+
+/* --intervals against --bootstrap: a usage error naming both when they contradict. */
+static int check_intervals(const struct anaopts *cf)
+{
+    const char *what = NULL;
+    if (!cf->has_intervals || !cf->has_bootstrap)
+        return 0;
+    if (cf->ao.intervals == ANALYZE_INTERVALS_NONE && cf->ao.bootstrap > 0)
+        what = "--bootstrap R and --intervals none: replicas make intervals, none asks for "
+               "estimates only; give one (--bootstrap 0 is --intervals none)";
+    else if (cf->ao.intervals == ANALYZE_INTERVALS_BOOTSTRAP && cf->ao.bootstrap == 0)
+        what = "--bootstrap 0 and --intervals bootstrap: 0 replicas make no intervals; give "
+               "one";
+    if (what)
+        fprintf(stderr, "gyro-analyze: %s\n", what);
+    return what ? -EINVAL : 0;
+}
+
 /* The estimate and the fit: --seed, --taus, --estimator, --fit, --terms ... */
 static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_why *why)
 {
@@ -382,11 +432,9 @@ static int analysis_opt(int c, const char *arg, struct anaopts *cf, struct cli_w
     case OPT_DEVIATION:
         return parse_deviation(arg, &cf->ao.dev_kinds, why);
     case OPT_BOOT:
-        cf->has_bootstrap = 1;
-        if (cli_ulong(arg, 20, 100000, &u, why))
-            return -EINVAL;
-        cf->ao.bootstrap = (unsigned)u;
-        return 0;
+        return parse_bootstrap(arg, cf, why);
+    case OPT_INTERVALS:
+        return parse_intervals(arg, cf, why);
     case OPT_FIT:
         cf->has_fit = 1;
         return parse_fit(arg, &cf->ao.fit)
@@ -481,7 +529,7 @@ static int check_conflicts(const struct anaopts *cf)
 static int check_args(const struct anaopts *cf, int extra)
 {
     int sources = !!cf->iface + !!cf->log + !!cf->file;
-    if (check_conflicts(cf))
+    if (check_conflicts(cf) || check_intervals(cf))
         return -EINVAL;
     if (extra || sources != 1) {
         fprintf(stderr, "gyro-analyze: need exactly one of --iface, --log, --csv, --raw\n");
@@ -570,6 +618,7 @@ static const struct option anaopts_longopts[] = {
     {"estimator", required_argument, 0, OPT_EST},
     {"confidence", required_argument, 0, OPT_CONF},
     {"bootstrap", required_argument, 0, OPT_BOOT},
+    {"intervals", required_argument, 0, OPT_INTERVALS},
     {"idle", required_argument, 0, OPT_IDLE},
     {"start-timeout", required_argument, 0, OPT_START},
     {"rcvbuf", required_argument, 0, OPT_RCVBUF},
@@ -643,6 +692,8 @@ int anaopts_parse(int argc, char **argv, struct anaopts *cf)
     if (rc == 0) {
         cf->ao.curve_confidence = cf->has_confidence ? cf->ao.confidence : 0.0;
         cf->ao.curve_only = !anaopts_wants_fit(cf);
+        if (cf->has_bootstrap && cf->ao.bootstrap == 0) /* the synonym of --intervals none */
+            cf->ao.intervals = ANALYZE_INTERVALS_NONE;
     }
     return rc;
 }

@@ -43,6 +43,7 @@ struct anaopts {
     int input_kind;      /* --input: ANAOPTS_INPUT_RATE, _ANGLE or _PHASE */
     int has_confidence;  /* --confidence given: it sets the curve's and tables' bounds too */
     int has_bootstrap;   /* --bootstrap given */
+    int has_intervals;   /* --intervals given (ao.intervals; --bootstrap 0 sets none too) */
     struct analyzer_options ao;
     double *taus; /* an explicit --taus list, any length (ao.taus_s points here; malloc'ed,
                      anaopts_free()) */

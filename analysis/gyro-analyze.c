@@ -10,7 +10,9 @@
  * checked before the work); 4 stopped by SIGINT or SIGTERM: the capture or the reading of a
  * --log (what was read is analyzed, the report marked partial), the analysis (the
  * bootstrap stops between replicas; the report is partial, its cut gyros without a
- * verdict), or the reading of a --csv/--raw record (nothing analyzed, no report).
+ * verdict), or the reading of a --csv/--raw record (nothing analyzed, no report); 5 not
+ * judged: estimates only (--intervals none) of a record with injected values, neither
+ * pass nor fail.
  */
 #include <errno.h>
 #include <math.h>
@@ -308,7 +310,9 @@ static int finish(struct anaopts *cf, const struct scene *sc, struct stream *st,
     report_errors(source, &rep);
     analyzer_results_free(&res);
     int code = analyzer_exit_code(&rep);
-    return src_status && code < src_status ? src_status : code;
+    /* 3 and 4 win over 0, 1 and 5 (not judged: no verdict to keep) */
+    return src_status && (code < src_status || code == ANALYZER_EXIT_NOT_JUDGED) ? src_status
+                                                                                 : code;
 }
 
 /* What the reader chose and found, when there is something to say: lost samples, a

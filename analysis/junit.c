@@ -4,6 +4,7 @@
 #include "analysis/junit.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -32,7 +33,7 @@ static void count(const struct report *r, struct tally *t)
             t->tests++;
             t->failures += at->verdict == VERDICT_FAIL || at->verdict == VERDICT_UNIDENTIFIABLE ||
                            at->verdict == VERDICT_INCONCLUSIVE;
-            t->skipped += at->verdict == VERDICT_NONE;
+            t->skipped += at->verdict == VERDICT_NONE || at->verdict == VERDICT_NOT_JUDGED;
         }
     }
 }
@@ -160,9 +161,14 @@ static int term_outcome(xmlTextWriterPtr w, const struct subject *sj, const stru
 
     if (at->verdict == VERDICT_PASS)
         return 0;
-    if (at->verdict == VERDICT_NONE) {
-        snprintf(msg, sizeof msg, "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] (no injected value)",
-                 name, at->estimate, unit, 100 * confidence, at->lo, at->hi);
+    if (isnan(at->lo)) /* estimates only: skipped, judged or not (report.h's reason) */
+        snprintf(msg, sizeof msg, "%s = %.4g %s, not judged: %s", name, at->estimate, unit,
+                 REPORT_NOT_JUDGED);
+    if (isnan(at->lo) || at->verdict == VERDICT_NONE) {
+        if (!isnan(at->lo))
+            snprintf(msg, sizeof msg,
+                     "%s = %.4g %s, %.0f %% interval [%.4g, %.4g] (no injected value)", name,
+                     at->estimate, unit, 100 * confidence, at->lo, at->hi);
         return xmlTextWriterStartElement(w, BAD_CAST "skipped") < 0 ||
                        xmlTextWriterWriteAttribute(w, BAD_CAST "message", BAD_CAST msg) < 0 ||
                        xmlTextWriterEndElement(w) < 0
@@ -187,9 +193,12 @@ static int term_numbers(xmlTextWriterPtr w, const struct subject *sj, const stru
                         double confidence)
 {
     char msg[512];
-    int n =
-        snprintf(msg, sizeof msg, "%s (%s): estimate %.6g %s, %.0f %% interval [%.6g, %.6g]",
-                 sj->name, sj->describe, at->estimate, sj->unit, 100 * confidence, at->lo, at->hi);
+    int n = isnan(at->lo)
+                ? snprintf(msg, sizeof msg, "%s (%s): estimate %.6g %s, %s", sj->name, sj->describe,
+                           at->estimate, sj->unit, REPORT_NOT_JUDGED)
+                : snprintf(msg, sizeof msg,
+                           "%s (%s): estimate %.6g %s, %.0f %% interval [%.6g, %.6g]", sj->name,
+                           sj->describe, at->estimate, sj->unit, 100 * confidence, at->lo, at->hi);
     if (at->has_injected)
         snprintf(msg + n, sizeof msg - (size_t)n, ", injected %.6g, effective truth %.6g; %s",
                  at->injected, at->effective, verdict_name(at->verdict));

@@ -23,12 +23,49 @@ const char *report_overall(const struct report *r)
 
 /* ---- text ---- */
 
+/* An estimates-only gyro's (--intervals none) verdict: why inconclusive (analyze.h). */
+static const char *verdict_text(enum verdict v, enum analyze_intervals how, char *buf, size_t sz)
+{
+    if (how == ANALYZE_INTERVALS_NONE && v == VERDICT_INCONCLUSIVE)
+        snprintf(buf, sz, "%s: %s", verdict_name(v), REPORT_NOT_JUDGED);
+    else
+        snprintf(buf, sz, "%s", verdict_name(v));
+    return buf;
+}
+
+/* The run's head line with its intervals: the bootstrap's, or none (estimates only). */
+static void text_head(FILE *f, const struct report *r)
+{
+    if (r->intervals != ANALYZE_INTERVALS_NONE) {
+        fprintf(f,
+                "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
+                "(parametric bootstrap, %u replicas)\n",
+                r->scene, (unsigned long long)r->seed, r->source, r->ngyros,
+                r->ngyros == 1 ? "" : "s", r->fit ? r->fit : "scene", 100.0 * r->confidence,
+                r->bootstrap);
+        return;
+    }
+    fprintf(f,
+            "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, no intervals "
+            "(--intervals none: estimates only, nothing judged)\n",
+            r->scene, (unsigned long long)r->seed, r->source, r->ngyros, r->ngyros == 1 ? "" : "s",
+            r->fit ? r->fit : "scene");
+    if (r->fit && strcmp(r->fit, "auto") == 0)
+        fprintf(f, "fit auto: terms selected by the chi-square difference test alone (1 %%, "
+                   "select.h), without Monte Carlo replicas: no bounds for dropped terms\n");
+}
+
 /* A characterized term beside its typical value: the ratio says where the part stands. */
 static void text_typical(FILE *f, enum term t, const struct analyze_term *at,
                          const struct typical *typ)
 {
     if (!typ || at->has_injected || !isfinite(typ->coef[t]))
         return;
+    if (isnan(at->lo)) { /* estimates only (--intervals none) */
+        fprintf(f, "       %s: typical %.4g %s (%s): estimate / typical = %.3g\n", term_name(t),
+                typ->coef[t], term_unit(t), typ->source, at->estimate / typ->coef[t]);
+        return;
+    }
     fprintf(f, "       %s: typical %.4g %s (%s): estimate / typical = %.3g [%.3g, %.3g]\n",
             term_name(t), typ->coef[t], term_unit(t), typ->source, at->estimate / typ->coef[t],
             at->lo / typ->coef[t], at->hi / typ->coef[t]);
@@ -64,7 +101,9 @@ static void text_term_row(FILE *f, const char *name, const char *unit,
         snprintf(eff, sizeof eff, "%.4g", at->effective);
         snprintf(vci, sizeof vci, "[%.4g, %.4g]", at->vlo, at->vhi);
     }
-    snprintf(ci, sizeof ci, "[%.4g, %.4g]", at->lo, at->hi);
+    snprintf(ci, sizeof ci, isnan(at->lo) ? "-" : "[%.4g, %.4g]", at->lo, at->hi);
+    if (isnan(at->vlo)) /* estimates only (--intervals none) */
+        snprintf(vci, sizeof vci, "-");
     if (vcol)
         fprintf(f, "    %-2s %-11s %-11s %-11.4g %-24s %-24s %-15s %s\n", name, inj, eff,
                 at->estimate, ci, vci, verdict_name(at->verdict), unit);
@@ -193,7 +232,10 @@ static void text_grid(FILE *f, const struct report_gyro *g)
 static void text_dropped(FILE *f, const struct analyze_result *ar, const char *unit)
 {
     for (int t = 0; t < TERM_COUNT; t++)
-        if (ar->dropped_mask & TERM_BIT(t))
+        if ((ar->dropped_mask & TERM_BIT(t)) && isnan(ar->drop_bound[t]))
+            fprintf(f, "    %s not selected by --fit auto (no bound: no replicas)\n",
+                    term_name((enum term)t));
+        else if (ar->dropped_mask & TERM_BIT(t))
             fprintf(f, "    %s < %.4g %s (not selected by --fit auto; upper bound at ~95 %%)\n",
                     term_name((enum term)t), ar->drop_bound[t],
                     devtable_term_unit((enum term)t, unit));
@@ -299,12 +341,16 @@ static void text_gyro(FILE *f, const struct report_gyro *g, const char *unit)
     if (g->ar->term[TERM_V].present)
         fprintf(f, "       V: peak amplitude (RMS = V/sqrt(2)) at the known %.6g Hz\n",
                 g->ar->vib_hz);
-    text_gof(f, &g->ar->gof);
+    if (g->ar->intervals == ANALYZE_INTERVALS_NONE)
+        fprintf(f, "    fit: goodness of fit not tested (--intervals none: no replicas)\n");
+    else
+        text_gof(f, &g->ar->gof);
     text_stationarity(f, g->ar);
     text_grid(f, g);
     if (g->table)
         devtable_text(f, unit, g->table);
-    fprintf(f, "    verdict: %s\n", verdict_name(g->ar->verdict));
+    char vt[96];
+    fprintf(f, "    verdict: %s\n", verdict_text(g->ar->verdict, g->ar->intervals, vt, sizeof vt));
 }
 
 /* Samples of all gyros (timeline positions), for bytes per sample. */
@@ -360,14 +406,9 @@ int report_text(FILE *f, const struct report *r)
         fprintf(f, "gyrobench: scene %s, source %s, %zu gyro%s, no coefficient fit\n", r->scene,
                 r->source, r->ngyros, r->ngyros == 1 ? "" : "s");
     else
-        fprintf(f,
-                "gyrobench: scene %s, seed %llu, source %s, %zu gyro%s, fit %s, %.0f %% intervals "
-                "(parametric bootstrap, %u replicas)\n",
-                r->scene, (unsigned long long)r->seed, r->source, r->ngyros,
-                r->ngyros == 1 ? "" : "s", r->fit ? r->fit : "scene", 100.0 * r->confidence,
-                r->bootstrap);
+        text_head(f, r);
     fprintf(f, "units: rate convention; N is a density (per-sample sigma = N/sqrt(tau0))\n");
-    if (r->family_m > 0)
+    if (r->family_m > 0 && r->intervals != ANALYZE_INTERVALS_NONE)
         fprintf(f,
                 "verdicts: family-wise (Sidak), m = %u term%s, each judged on its %.4g %% "
                 "interval (the verdict interval): a correct run fails at most %.0f %%\n",
@@ -388,7 +429,9 @@ int report_text(FILE *f, const struct report *r)
                 (unsigned long long)total_samples(r));
     for (size_t i = 0; i < r->ngyros; i++)
         text_gyro(f, &r->g[i], r->unit ? r->unit : "deg/s");
-    fprintf(f, "verdict: %s\n", report_overall(r));
+    char vt[96];
+    fprintf(f, "verdict: %s\n",
+            r->failed ? report_overall(r) : verdict_text(r->verdict, r->intervals, vt, sizeof vt));
     fflush(f);
     return ferror(f) ? -EIO : 0;
 }
@@ -420,6 +463,8 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
             ? json_pack("{s:s,s:f}", "with", term_name((enum term)at->corr_with), "corr", at->corr)
             : json_null());
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
+    if (at->verdict == VERDICT_NOT_JUDGED)
+        json_object_set_new(o, "reason", json_string(REPORT_NOT_JUDGED));
     if (at->verdict == VERDICT_INCONCLUSIVE)
         json_object_set_new(
             o, "reason",
@@ -658,6 +703,8 @@ static json_t *json_gyro(const struct report_gyro *g, const char *unit)
     json_object_set_new(o, "mean_dps", real_or_null(g->ar->mean_dps));
     json_object_set_new(o, "n_gain", json_real(g->ar->n_gain)); /* N_eff^2 / N^2 before rounding */
     json_object_set_new(o, "verdict", json_string(verdict_name(g->ar->verdict)));
+    if (g->ar->intervals == ANALYZE_INTERVALS_NONE && g->ar->verdict == VERDICT_INCONCLUSIVE)
+        json_object_set_new(o, "verdict_reason", json_string(REPORT_NOT_JUDGED));
     json_object_set_new(o, "misfit", json_boolean(g->ar->gof.misfit));
     json_object_set_new(o, "misfit_reason", json_misfit_reason(&g->ar->gof));
     json_object_set_new(o, "fit_quality", json_gof(&g->ar->gof));
@@ -731,6 +778,8 @@ static json_t *json_report(const struct report *r)
                              (json_int_t)r->seed, "source", r->source, "verdict", report_overall(r),
                              "fit", r->fit ? r->fit : "scene", "confidence", r->confidence,
                              "bootstrap_replicas", (int)r->bootstrap);
+    json_object_set_new(root, "intervals",
+                        json_string(r->intervals == ANALYZE_INTERVALS_NONE ? "none" : "bootstrap"));
     if (r->unit && strcmp(r->unit, "deg/s") != 0) /* a record in another unit: say it */
         json_object_set_new(root, "rate_unit", json_string(r->unit));
     json_object_set_new(root, "family",

@@ -108,6 +108,9 @@ struct report_gyro {
     const struct devtable *table;       /* the deviation tables (--deviation), or NULL */
 };
 
+/* Why an estimates-only run (--intervals none) judges nothing (text, JSON, JUnit). */
+#define REPORT_NOT_JUDGED "no intervals (--intervals none)"
+
 /** The whole report. */
 struct report {
     const char *scene;
@@ -115,6 +118,7 @@ struct report {
     uint64_t seed;
     double confidence;
     unsigned bootstrap;
+    enum analyze_intervals intervals;      /* ANALYZE_INTERVALS_NONE: estimates only (analyze.h) */
     const struct stream *st;               /* NULL for records from files */
     const char *fit;                       /* "scene", "auto" or "slope" */
     int64_t drops;                         /* socket drops, < 0 when not applicable */

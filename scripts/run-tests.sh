@@ -82,6 +82,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh
   run_script devtable tests/integration/test_devtable.sh
+  run_script nointervals tests/integration/test_nointervals.sh
   echo "== what a log cannot say: a wrong --speed, a cut capture, bad timestamps, ASC"
   run_script unseen tests/integration/test_unseen.sh
   run_script autofit tests/integration/test_autofit.sh
