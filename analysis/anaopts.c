@@ -371,8 +371,8 @@ static int parse_bootstrap(const char *arg, struct anaopts *cf, struct cli_why *
         return -EINVAL;
     if (u > 0 && u < 20)
         return cli_why_set(why,
-                           "%lu replicas: R is 0 (no intervals, as --intervals none) or from 20 "
-                           "to 100000",
+                           "%lu is below the minimum of 20 (or 0: no intervals, as --intervals "
+                           "none)",
                            u);
     cf->ao.bootstrap = (unsigned)u;
     return 0;

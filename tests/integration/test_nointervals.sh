@@ -72,7 +72,7 @@ check "--bootstrap 100 --intervals none refused (exit 2)" exited_saying $? 2 "$T
 "$A" --scene config/quick.ini --log "$LOG" --intervals bootstrap --bootstrap 0 >/dev/null 2>"$T_DIR/c2.err"
 check "--intervals bootstrap --bootstrap 0 refused (exit 2)" exited_saying $? 2 "$T_DIR/c2.err" '--bootstrap 0 and --intervals bootstrap'
 "$A" --scene config/quick.ini --log "$LOG" --bootstrap 10 >/dev/null 2>"$T_DIR/c3.err"
-check "--bootstrap 10 still refused (exit 2)" exited_saying $? 2 "$T_DIR/c3.err" 'R is 0 (no intervals, as --intervals none) or from 20'
+check "--bootstrap 10 still refused (exit 2)" exited_saying $? 2 "$T_DIR/c3.err" '10 is below the minimum of 20 (or 0: no intervals, as --intervals none)'
 "$A" --scene config/quick.ini --log "$LOG" --intervals gls >/dev/null 2>"$T_DIR/c4.err"
 check "--intervals gls: not (yet) one of them (exit 2)" exited_saying $? 2 "$T_DIR/c4.err" "'gls' is not one of bootstrap, none"
 
