@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/busnote.h"
 #include "core/adis_limits.h"
 #include "core/frame.h"
 #include "core/j1939.h"
@@ -193,11 +194,12 @@ static bool saturation_text(const struct scene_gyro *g, const struct stream_gyro
     return true;
 }
 
-static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
+static void run_gyro(const struct scene *sc, size_t i, const struct stream *st,
                      const struct analyzer_options *opt, struct analyzer_results *res,
                      struct report *rep)
 {
     const struct scene_gyro *g = &sc->gyro[i];
+    const struct stream_gyro *sg = &st->g[i];
     struct report_gyro *rg = &rep->g[i];
     struct analyze_options ao = options_for(opt, sc, g, (unsigned)i);
 
@@ -208,8 +210,11 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
     rg->tau0 = scene_record_tau0(sc);
     double dev_lsb;
     record_lsb(g, &rg->lsb, &dev_lsb);
-    if (sg->n == 0) {
-        snprintf(res->error[i], sizeof res->error[i], "no frames received");
+    if (sg->n == 0 || sg->frames == 0) { /* n > 0: the end-of-run count's missing ones */
+        char why[BUSNOTE_LEN];
+        bool hint = busnote_gyro_hint(st, i, why, sizeof why);
+        snprintf(res->error[i], sizeof res->error[i], "no frames received%s%s", hint ? ": " : "",
+                 hint ? why : "");
         rg->error = res->error[i];
         return;
     }
@@ -302,7 +307,7 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     rep->ngyros = sc->ngyros;
     family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {
-        run_gyro(sc, i, &st->g[i], opt, res, rep);
+        run_gyro(sc, i, st, opt, res, rep);
         if (!rep->g[i].ar)
             rep->failed = 1;
     }

@@ -6,6 +6,8 @@
 #include <linux/can.h>
 #include <math.h>
 
+#include "core/j1939.h"
+
 static double foreign_rate(const struct stream_foreign *f)
 {
     double dt = (double)(f->last_ts.tv_sec - f->first_ts.tv_sec) +
@@ -94,6 +96,115 @@ static void note_counts(const struct stream *st, const struct stream_gyro *g, co
                  (unsigned long long)scene);
 }
 
+/* The wire format gyro @g's frames should carry, for a message. */
+static const char *format_name(const struct stream_gyro *g)
+{
+    return g->ari ? "J1939 ARI" : g->batch ? "fd-batch" : "raw-mirror";
+}
+
+int busnote_format_text(const struct stream_gyro *g, char *buf, size_t n)
+{
+    uint64_t failed = g->crc_errors + g->bad_frames;
+    int digits = id_digits(g->can_id);
+    unsigned id = (unsigned)(g->can_id & CAN_EFF_MASK);
+
+    /* an ARI's bad_frames also counts valid frames whose reading is "not available" */
+    if (g->ari ? (g->frames || !g->bad_frames) : failed <= g->frames)
+        return 0;
+    if (g->ari)
+        snprintf(buf, n,
+                 "0x%0*X does not carry the J1939 ARI format: %llu frames of another length "
+                 "than 8, none valid",
+                 digits, id, (unsigned long long)g->bad_frames);
+    else
+        snprintf(buf, n,
+                 "0x%0*X does not carry the %s format: %llu of its %llu frames failed the CRC "
+                 "(%llu) or the layout (%llu: length, fields)%s",
+                 digits, id, format_name(g), (unsigned long long)failed,
+                 (unsigned long long)(failed + g->frames), (unsigned long long)g->crc_errors,
+                 (unsigned long long)g->bad_frames,
+                 g->frames ? " (two senders on one id?)"
+                           : " (another device on this id, or the wrong can_id or format?)");
+    return 1;
+}
+
+/* When foreign id @x is gyro @g's, in CAN FD frames, and @g sends classic raw frames. */
+static bool fd_text(const struct stream_foreign *x, const struct stream_gyro *g, char *buf,
+                    size_t n)
+{
+    if (!x->fd || g->can_id != x->id || g->batch || g->ari)
+        return false;
+    snprintf(buf, n,
+             "%llu CAN FD frames on its id 0x%0*X, where the scene expects classic raw-mirror "
+             "frames: format = fd-batch?",
+             (unsigned long long)x->frames, id_digits(x->id), (unsigned)(x->id & CAN_EFF_MASK));
+    return true;
+}
+
+/* CAN FD frames on the id of a gyro that sends classic frames: format = fd-batch? */
+static void note_fd_on_gyro(const struct stream *st, const char *const *names, struct busnote *bn)
+{
+    char why[BUSNOTE_LEN - 16], *t;
+
+    for (size_t k = 0; k < st->nforeign_ids; k++)
+        for (size_t i = 0; i < st->ngyros; i++)
+            if (fd_text(&st->foreign_ids[k], &st->g[i], why, sizeof why) && (t = next_note(bn)))
+                snprintf(t, BUSNOTE_LEN, "gyro %s: %s", names[i], why);
+}
+
+/* Whether @id is an ARI id (PGN 61482); its source address in *@sa. */
+static bool ari_sa(uint32_t id, unsigned *sa)
+{
+    struct j1939_idf f;
+
+    if (!(id & CAN_EFF_FLAG) || j1939_id_parse(id & CAN_EFF_MASK, &f) || f.pgn != J1939_PGN_ARI)
+        return false;
+    *sa = f.sa;
+    return true;
+}
+
+/* When foreign id @x carries ARI frames, more than @frames: "set j1939_sa = 0x81?". */
+static bool ari_sa_text(const struct stream_foreign *x, uint64_t frames, char *buf, size_t n)
+{
+    unsigned sa;
+
+    if (!ari_sa(x->id, &sa) || x->frames <= frames)
+        return false;
+    snprintf(buf, n,
+             "ARI frames seen from source address 0x%02X (%llu frames, id 0x%08X): set "
+             "j1939_sa = 0x%02X?",
+             sa, (unsigned long long)x->frames, (unsigned)(x->id & CAN_EFF_MASK), sa);
+    return true;
+}
+
+/* ARI frames from a source address none of the scene's gyros has, while one of them got
+ * fewer frames than that address sent: the scene's j1939_sa is likely wrong. */
+static void note_ari_sa(const struct stream *st, struct busnote *bn)
+{
+    uint64_t fewest = UINT64_MAX;
+    char *t;
+
+    for (size_t i = 0; i < st->ngyros; i++)
+        if (st->g[i].ari && st->g[i].frames < fewest)
+            fewest = st->g[i].frames;
+    for (size_t k = 0; fewest != UINT64_MAX && k < st->nforeign_ids; k++)
+        if ((t = next_note(bn)) && !ari_sa_text(&st->foreign_ids[k], fewest, t, BUSNOTE_LEN))
+            bn->n--;
+}
+
+int busnote_gyro_hint(const struct stream *st, size_t i, char *buf, size_t n)
+{
+    const struct stream_gyro *g = &st->g[i];
+
+    if (busnote_format_text(g, buf, n))
+        return 1;
+    for (size_t k = 0; k < st->nforeign_ids; k++)
+        if ((g->ari && ari_sa_text(&st->foreign_ids[k], g->frames, buf, n)) ||
+            fd_text(&st->foreign_ids[k], g, buf, n))
+            return 1;
+    return 0;
+}
+
 void busnote_collect(const struct stream *st, const char *const *names, uint64_t scene_samples,
                      uint64_t len, const char *extra, struct busnote *bn)
 {
@@ -110,7 +221,11 @@ void busnote_collect(const struct stream *st, const char *const *names, uint64_t
         note_counts(st, g, names[i], scene_samples, len, bn);
         if (g->ari)
             note_ari_period(st, g, names[i], bn);
+        if ((t = next_note(bn)) && !busnote_format_text(g, t, BUSNOTE_LEN))
+            bn->n--;
     }
+    note_fd_on_gyro(st, names, bn);
+    note_ari_sa(st, bn);
     if (extra && extra[0] && (t = next_note(bn)))
         snprintf(t, BUSNOTE_LEN, "%s", extra);
 }

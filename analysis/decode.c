@@ -211,7 +211,7 @@ int decode_frame(const struct scene *sc, uint32_t can_id, const uint8_t *data, u
             ari_signals(&o, data);
     }
     if (rc)
-        put(&o, " invalid");
+        put(&o, " invalid %s", frame_reject_why(rc));
     return o.full ? -ENOSPC : 1;
 }
 

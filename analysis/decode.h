@@ -12,8 +12,8 @@
  * hk, end, ari, fd-batch. RAW is the signal's raw value as a DBC decoder gives it (signed
  * for the two's-complement signals GYRO_RATE_*, TEMP, BATCH_RATE_*); VALUE is the
  * physical value the analyzer computes from its own constants (frame.h, j1939.h), for
- * the scaled signals, printed with %.9g. A frame whose payload does not decode (CRC,
- * length, fields) is written as "ID KIND invalid".
+ * the scaled signals, printed with %.9g. A frame whose payload does not decode is written
+ * as "ID KIND invalid WHY", WHY one of crc, length, fields (frame_reject_why()).
  *
  * Signals per kind, in DBC order:
  *   raw   RANGE_CODE, GYRO_RATE_80|160|320 (the one RANGE_CODE selects), GYRO_EA, GYRO_ND,

@@ -317,6 +317,14 @@ uint16_t frame_angle_word(int64_t counts, bool nd, bool ea)
     return (uint16_t)((unsigned)m | flag_bits(nd, ea));
 }
 
+const char *frame_reject_why(int rc)
+{
+    return rc == -EBADMSG    ? "crc"
+           : rc == -EMSGSIZE ? "length"
+           : rc == -EPROTO   ? "fields"
+                             : "unknown";
+}
+
 double frame_range_dps(unsigned range_code)
 {
     switch (range_code) {

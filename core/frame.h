@@ -249,6 +249,13 @@ uint16_t frame_gyro_word(int counts, bool nd, bool ea);
 /** frame_temp_word() - a TEMP_OUT word from counts (-2048..2047, clamped) and flags. */
 uint16_t frame_temp_word(int counts, bool nd, bool ea);
 
+/**
+ * frame_reject_why() - a decode function's negative return in words, for a frame that
+ * does not carry the format: "crc" (-EBADMSG: CRC, or an id out of range), "length"
+ * (-EMSGSIZE), "fields" (-EPROTO: range code, reserved bits), "unknown" otherwise.
+ */
+const char *frame_reject_why(int rc);
+
 /** frame_range_dps() - full-scale range in deg/s for a range code (80/160/320); 0 if invalid. */
 double frame_range_dps(unsigned range_code);
 

@@ -1,7 +1,9 @@
 #!/bin/bash
 # test_unseen.sh - what a log cannot say by itself is said (issue 13): a J1939 capture
 # analyzed with a --speed it was not sent at, a capture cut before its end-of-run frame,
-# timestamps going backwards or jumping by years, and a Vector ASC log given as --log.
+# timestamps going backwards or jumping by years, a Vector ASC log given as --log, and a
+# scene that does not match the bus: frames of another format on a gyro's id, ARI frames
+# from another source address, CAN FD frames on a raw gyro's id.
 # Host only (logs written by gyro-sim --out). Asserts counts and messages, never timing.
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -64,5 +66,37 @@ st=$?
 check "ASC log: exit 2, named, asc2log suggested" \
   exited_saying "$st" 2 "$T_DIR/v.txt" "$T_DIR/v.asc:1: a Vector ASC log"
 check "ASC log: the conversion command" grep -qF "asc2log -I $T_DIR/v.asc -O FILE.log" "$T_DIR/v.txt"
+
+# 4. A scene that does not match the log: the scene's X on 0x18F, the log's 0x250 frames
+#    moved there (every CRC fails: the CRC covers the id); the J1939 scene's j1939_sa 0x81
+#    for a log from 0x80; X's frames sent as CAN FD (##) frames. Each hint on stderr, in
+#    the text report and in the JSON notes.
+sed 's/^can_id   = 0x250/can_id   = 0x18F/' config/quick.ini >"$T_DIR/x18f.ini"
+sed 's/ 250#/ 18F#/' "$T_DIR/q.log" >"$T_DIR/q18f.log"
+"$BIN/gyro-analyze" --scene "$T_DIR/x18f.ini" --log "$T_DIR/q18f.log" --bootstrap 20 \
+  --report "$T_DIR/c.json" >"$T_DIR/c.txt" 2>"$T_DIR/c.err"
+st=$?
+check "CRC on 0x18F: exit 3, 'does not carry the raw-mirror format' on stderr (got $st)" \
+  exited_saying "$st" 3 "$T_DIR/c.err" "gyro X: no frames received: 0x18F does not carry the raw-mirror format: 30720 of its 30720 frames failed the CRC (30720)"
+check "CRC on 0x18F: the note in the text report" \
+  grep -qF "note: 0x18F does not carry the raw-mirror format" "$T_DIR/c.txt"
+check "CRC on 0x18F: the note in the JSON report, gyro Y analyzed" \
+  [ "$(json "$T_DIR/c.json" '(sum("0x18F does not carry" in n for n in r["bus"]["notes"]), r["gyros"][1]["error"])')" = "(1, None)" ]
+sed 's/^j1939_sa   = 0x80/j1939_sa   = 0x81/' "$T_DIR/j.ini" >"$T_DIR/j81.ini"
+"$BIN/gyro-analyze" --scene "$T_DIR/j81.ini" --log "$T_DIR/jcut.log" --bootstrap 20 \
+  --report "$T_DIR/sa.json" >"$T_DIR/sa.txt" 2>"$T_DIR/sa.err"
+st=$?
+check "ARI from 0x80, scene 0x81: exit 3, 'set j1939_sa = 0x80?' per gyro (got $st)" \
+  exited_saying "$st" 3 "$T_DIR/sa.err" "gyro yaw: no frames received: ARI frames seen from source address 0x80 (5900 frames, id 0x0CF02A80): set j1939_sa = 0x80?"
+check "ARI source address: one note in the JSON report" \
+  [ "$(json "$T_DIR/sa.json" 'sum("set j1939_sa = 0x80?" in n for n in r["bus"]["notes"])')" = 1 ]
+awk '{ if ($3 ~ /^250#/) sub(/#/, "##0", $3); print }' "$T_DIR/q.log" >"$T_DIR/qfd.log"
+"$BIN/gyro-analyze" --scene config/quick.ini --log "$T_DIR/qfd.log" --bootstrap 20 \
+  >"$T_DIR/fd.txt" 2>&1
+check "CAN FD frames on raw 0x250: 'format = fd-batch?'" \
+  grep -qF "note: gyro X: 30720 CAN FD frames on its id 0x250, where the scene expects classic raw-mirror frames: format = fd-batch?" "$T_DIR/fd.txt"
+check "CAN FD frames on raw 0x250: the hint in gyro X's error" \
+  grep -qF "gyro X: no frames received: 30720 CAN FD frames on its id 0x250" "$T_DIR/fd.txt"
+check "an intact log has no format hint" fails grep -q "does not carry\|j1939_sa =\|fd-batch?" "$T_DIR/qt.txt"
 
 summary unseen

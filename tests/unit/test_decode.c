@@ -100,7 +100,7 @@ static void test_decode_fd_batch(void **state)
              d[11]);
     assert_string_equal(buf, want);
     assert_int_equal(decode_frame(&sc, 0x280, d, 8, buf, sizeof buf), 1);
-    assert_string_equal(buf, "280 fd-batch invalid");
+    assert_string_equal(buf, "280 fd-batch invalid length");
 }
 
 static void test_decode_end_foreign_invalid(void **state)
@@ -114,16 +114,17 @@ static void test_decode_end_foreign_invalid(void **state)
     parse(SCENE, &sc);
     assert_int_equal(frame_end_encode(0x24F, &e, b), 0);
     assert_int_equal(decode_frame(&sc, 0x24F, b, 8, buf, sizeof buf), 1);
-    assert_string_equal(buf, "24F end END_TYPE=69 END_NGYROS=3 END_SAMPLES=1000 END_STOPPED=0 END_CRC=3");
+    assert_string_equal(
+        buf, "24F end END_TYPE=69 END_NGYROS=3 END_SAMPLES=1000 END_STOPPED=0 END_CRC=3");
     /* not the scene's: 0x251 (no gyro), 0x250 as a 29-bit id, 0x1F000260 (E has no hk) */
     assert_int_equal(decode_frame(&sc, 0x251, b, 8, buf, sizeof buf), 0);
     assert_int_equal(decode_frame(&sc, FRAME_ID_EXT | 0x250u, b, 8, buf, sizeof buf), 0);
     assert_int_equal(decode_frame(&sc, FRAME_ID_EXT | 0x1F000260u, b, 8, buf, sizeof buf), 0);
     /* the end frame's bytes on a raw id: bad CRC */
     assert_int_equal(decode_frame(&sc, 0x250, b, 8, buf, sizeof buf), 1);
-    assert_string_equal(buf, "250 raw invalid");
+    assert_string_equal(buf, "250 raw invalid crc");
     assert_int_equal(decode_frame(&sc, 0x260, b, 7, buf, sizeof buf), 1);
-    assert_string_equal(buf, "260 hk invalid");
+    assert_string_equal(buf, "260 hk invalid length");
     assert_int_equal(decode_frame(&sc, 0x24F, b, 8, buf, 10), -ENOSPC);
     assert_int_equal(decode_frame(NULL, 0x24F, b, 8, buf, sizeof buf), -EINVAL);
 }
