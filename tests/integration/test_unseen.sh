@@ -71,11 +71,15 @@ check "ASC log: the conversion command" grep -qF "asc2log -I $T_DIR/v.asc -O FIL
 #    moved there (every CRC fails: the CRC covers the id); the J1939 scene's j1939_sa 0x81
 #    for a log from 0x80; X's frames sent as CAN FD (##) frames. Each hint on stderr, in
 #    the text report and in the JSON notes.
+# mismatch SCENE LOG NAME: analyze, the report in NAME.json, .txt, .err; the status in st
+mismatch() {
+  "$BIN/gyro-analyze" --scene "$1" --log "$2" --bootstrap 20 --report "$T_DIR/$3.json" \
+    >"$T_DIR/$3.txt" 2>"$T_DIR/$3.err"
+  st=$?
+}
 sed 's/^can_id   = 0x250/can_id   = 0x18F/' config/quick.ini >"$T_DIR/x18f.ini"
 sed 's/ 250#/ 18F#/' "$T_DIR/q.log" >"$T_DIR/q18f.log"
-"$BIN/gyro-analyze" --scene "$T_DIR/x18f.ini" --log "$T_DIR/q18f.log" --bootstrap 20 \
-  --report "$T_DIR/c.json" >"$T_DIR/c.txt" 2>"$T_DIR/c.err"
-st=$?
+mismatch "$T_DIR/x18f.ini" "$T_DIR/q18f.log" c
 check "CRC on 0x18F: exit 3, 'does not carry the raw-mirror format' on stderr (got $st)" \
   exited_saying "$st" 3 "$T_DIR/c.err" "gyro X: no frames received: 0x18F does not carry the raw-mirror format: 30720 of its 30720 frames failed the CRC (30720)"
 check "CRC on 0x18F: the note in the text report" \
@@ -83,16 +87,14 @@ check "CRC on 0x18F: the note in the text report" \
 check "CRC on 0x18F: the note in the JSON report, gyro Y analyzed" \
   [ "$(json "$T_DIR/c.json" '(sum("0x18F does not carry" in n for n in r["bus"]["notes"]), r["gyros"][1]["error"])')" = "(1, None)" ]
 sed 's/^j1939_sa   = 0x80/j1939_sa   = 0x81/' "$T_DIR/j.ini" >"$T_DIR/j81.ini"
-"$BIN/gyro-analyze" --scene "$T_DIR/j81.ini" --log "$T_DIR/jcut.log" --bootstrap 20 \
-  --report "$T_DIR/sa.json" >"$T_DIR/sa.txt" 2>"$T_DIR/sa.err"
-st=$?
+mismatch "$T_DIR/j81.ini" "$T_DIR/jcut.log" sa
 check "ARI from 0x80, scene 0x81: exit 3, 'set j1939_sa = 0x80?' per gyro (got $st)" \
   exited_saying "$st" 3 "$T_DIR/sa.err" "gyro yaw: no frames received: ARI frames seen from source address 0x80 (5900 frames, id 0x0CF02A80): set j1939_sa = 0x80?"
 check "ARI source address: one note in the JSON report" \
   [ "$(json "$T_DIR/sa.json" 'sum("set j1939_sa = 0x80?" in n for n in r["bus"]["notes"])')" = 1 ]
 awk '{ if ($3 ~ /^250#/) sub(/#/, "##0", $3); print }' "$T_DIR/q.log" >"$T_DIR/qfd.log"
-"$BIN/gyro-analyze" --scene config/quick.ini --log "$T_DIR/qfd.log" --bootstrap 20 \
-  >"$T_DIR/fd.txt" 2>&1
+mismatch config/quick.ini "$T_DIR/qfd.log" fd
+cat "$T_DIR/fd.err" >>"$T_DIR/fd.txt"
 check "CAN FD frames on raw 0x250: 'format = fd-batch?'" \
   grep -qF "note: gyro X: 30720 CAN FD frames on its id 0x250, where the scene expects classic raw-mirror frames: format = fd-batch?" "$T_DIR/fd.txt"
 check "CAN FD frames on raw 0x250: the hint in gyro X's error" \
