@@ -10,6 +10,11 @@
  * --log (what was read is analyzed, the report marked partial), the analysis (the
  * bootstrap stops between replicas; the report is partial, its cut gyros without a
  * verdict), or the reading of a --csv/--raw record (nothing analyzed, no report).
+ *
+ * Environment: GB_GNUPLOT (plot.h); GB_PHASE_MARKS=1 prints "gyro-analyze: phase: reading"
+ * and "gyro-analyze: phase: analysis" on stderr as those phases begin, the signal handlers
+ * in place: a test waits for the mark before it signals, so that the signal cannot come
+ * before (or after) the phase it means (tests/integration/test_hostile_files.sh).
  */
 #include <errno.h>
 #include <math.h>
@@ -54,6 +59,17 @@ static void on_signal(int sig)
         stop_flag = sig;
 }
 
+/* A phase begins: its mark on stderr when GB_PHASE_MARKS is 1 (above). */
+static void phase_mark(const char *phase)
+{
+    const char *e = getenv("GB_PHASE_MARKS");
+
+    if (e && strcmp(e, "1") == 0) {
+        fprintf(stderr, "gyro-analyze: phase: %s\n", phase);
+        fflush(stderr);
+    }
+}
+
 static const char *signal_name(int sig)
 {
     return sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -74,6 +90,7 @@ static int read_log(struct anaopts *cf, struct stream *st, const char **partial,
         fprintf(stderr, "gyro-analyze: %s: %s\n", cf->log, infile_strerror(cf->log, r));
         return CAPTURE_UNREADABLE;
     }
+    phase_mark("reading");
     r = logread_stream_until(f, cf->log, st, &ls, &stop_flag, err, sizeof err);
     fclose(f);
     if (r == -EINTR) {
@@ -213,6 +230,7 @@ static void analysis_begin(struct anaopts *cf)
 {
     cf->ao.stop = &analysis_stop;
     analyzing = 1;
+    phase_mark("analysis");
 }
 
 /* The analysis phase ends. Return: the partial reason when a signal cut it, else NULL. */
@@ -319,6 +337,7 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
     cf->in.stop = &stop_flag;
     if (g) /* a rate beyond the scene gyro's saturation is absurd for it */
         cf->in.max_dps = (g->sat_counts + 0.5) * g->lsb_dps;
+    phase_mark("reading");
     r = input_read(f, cf->file, &cf->in, &in, err, sizeof err);
     fclose(f);
     if (r == -EINTR) { /* nothing is kept of a record cut short: no report */

@@ -19,7 +19,8 @@ TMO=20
 D=$T_DIR
 
 # A 20 s version of quick.ini, its log, a CSV record, a 120 MB tail of blank lines (about
-# 2 s of reading on an idle machine, 17 ns a byte: the signals at 0.4 s land while reading).
+# 2 s of reading on an idle machine, 17 ns a byte: the signal, sent at the reading's mark,
+# lands while reading).
 sed 's/^duration *=.*/duration = 20 s/' config/quick.ini >"$D/s.ini"
 "$BIN/gyro-sim" "$D/s.ini" --out "$D/q.log" --quiet >/dev/null 2>&1 || not_ok "gyro-sim: the test log"
 python3 - "$D" <<'PY'
@@ -165,15 +166,21 @@ case_ok "--decode-out of a log with a 300 kB line: error at file:1, no output" 3
 [ "$st0" -le 1 ] || not_ok "--decode-out of the good log: exit $st0"
 
 # ---- signals -------------------------------------------------------------------------
-# run_sig SIG AFTER ARGS...: gyro-analyze ARGS in the background, SIG after AFTER s; it
-# must end within 15 s of the signal (else it is killed: st 137). $el: seconds it took.
+# run_sig SIG PHASE ARGS...: gyro-analyze ARGS in the background, SIG as soon as it says
+# PHASE began (GB_PHASE_MARKS, gyro-analyze.c: the mark comes with the handlers in place
+# and the phase under way, so no timing is assumed); it must end within 15 s of the
+# signal (else it is killed: st 137). $el: seconds it took.
 run_sig() {
-  local sig=$1 after=$2 pid t0 i
+  local sig=$1 phase=$2 pid t0 i
   shift 2
   t0=$(date +%s)
-  "$BIN/gyro-analyze" --quiet "$@" >/dev/null 2>"$D/err" &
+  GB_PHASE_MARKS=1 "$BIN/gyro-analyze" --quiet "$@" >/dev/null 2>"$D/err" &
   pid=$!
-  sleep "$after"
+  for ((i = 0; i < 600; i++)); do
+    grep -qF "gyro-analyze: phase: $phase" "$D/err" 2>/dev/null && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+  done
   kill -"$sig" "$pid" 2>/dev/null
   for ((i = 0; i < 150; i++)); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
   kill -KILL "$pid" 2>/dev/null
@@ -182,13 +189,13 @@ run_sig() {
   el=$(($(date +%s) - t0))
 }
 partial() { [ "$(json "$1" "r['partial_reason']")" = "$2" ]; }
-run_sig TERM 0.4 --scene "$D/s.ini" --log "$D/slow.log" --report "$D/sig1.json"
+run_sig TERM reading --scene "$D/s.ini" --log "$D/slow.log" --report "$D/sig1.json"
 case_ok "SIGTERM while reading a log: stops, partial report (${el} s)" 4 \
   both said "reading stopped by SIGTERM" "" partial "$D/sig1.json" "SIGTERM while reading the log"
-run_sig INT 1.5 --scene "$D/s.ini" --log "$D/q.log" --bootstrap 50000 --report "$D/sig2.json"
+run_sig INT analysis --scene "$D/s.ini" --log "$D/q.log" --bootstrap 50000 --report "$D/sig2.json"
 case_ok "SIGINT during the bootstrap: stops between replicas, partial report (${el} s)" 4 \
   both said "analysis stopped by SIGINT" "" partial "$D/sig2.json" "SIGINT during the analysis"
-run_sig TERM 0.4 --csv "$D/slow.csv" --rate 100 --unit deg/s --report "$D/sig3.json"
+run_sig TERM reading --csv "$D/slow.csv" --rate 100 --unit deg/s --report "$D/sig3.json"
 case_ok "SIGTERM while reading a CSV: stops, nothing that looks like a report (${el} s)" 4 \
   both said "stopped by a signal" "no report" fails test -e "$D/sig3.json"
 
