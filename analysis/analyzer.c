@@ -315,31 +315,6 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     return 0;
 }
 
-int analyzer_record_check(const struct analyze_record *rec, const struct scene_gyro *g, char *err,
-                          size_t errsz)
-{
-    double hi = g ? (g->sat_counts + 0.5) * g->lsb_dps : ANALYZER_RATE_MAX_DPS;
-
-    for (size_t k = 0; rec->rate && k < rec->n; k++) {
-        double a = fabs(rec->rate[k]);
-        if (!isfinite(a) || a == 0.0 || (a >= ANALYZER_RATE_MIN_DPS && a <= hi))
-            continue;
-        if (a > hi)
-            snprintf(err, errsz,
-                     "sample %zu: %.6g deg/s is beyond %s (|rate| <= %.6g deg/s): a unit or "
-                     "format error?",
-                     k, rec->rate[k], g ? "the scene gyro's range" : "any gyro's range", hi);
-        else
-            snprintf(err, errsz,
-                     "sample %zu: %.6g deg/s is %s, below %.3g deg/s: no gyro resolves that (a "
-                     "unit or format error?)",
-                     k, rec->rate[k], fpclassify(a) == FP_SUBNORMAL ? "a subnormal number" : "tiny",
-                     ANALYZER_RATE_MIN_DPS);
-        return -ERANGE;
-    }
-    return 0;
-}
-
 int analyzer_stream_open(const struct scene *sc, struct stream *st, double ari_period_s)
 {
     uint32_t ids[SCENE_MAX_GYROS];

@@ -58,23 +58,6 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
                         const struct scene_gyro *g, const struct analyzer_options *opt,
                         struct analyzer_results *res, struct report *rep);
 
-#define ANALYZER_RATE_MAX_DPS 1e5 /* |rate| beyond any gyro (MEMS parts end near 2e4 deg/s) */
-#define ANALYZER_RATE_MIN_DPS                                                                      \
-    1e-30 /* a nonzero |rate| below it (subnormals included) is no                                 \
-             measurement: a unit or format error */
-
-/**
- * analyzer_record_check() - whether the rates of a record read from a file (rec->rate;
- * counts are bounded by the reader) can be a gyro's: every finite nonzero |rate| lies in
- * [ANALYZER_RATE_MIN_DPS, ANALYZER_RATE_MAX_DPS], and with a scene gyro @g (or NULL)
- * within its device's range, sat_counts x LSB + 1/2 LSB. gyro-analyze calls it between
- * reading and analysis (not in the CSV parser): a value outside is an input error.
- * Return: 0, or -ERANGE with @err naming the first such sample (index from 0), its value
- * and the bound ("subnormal" when it is one).
- */
-int analyzer_record_check(const struct analyze_record *rec, const struct scene_gyro *g, char *err,
-                          size_t errsz);
-
 /**
  * analyzer_stream_open() - @st initialised for @sc's gyros as a capture of gyro-sim sees
  * them: raw gyros by their 11-bit id, J1939 gyros by their ARI id and axis, counters from

@@ -355,11 +355,6 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
                                  .n = in.n,
                                  .lsb = in.lsb_dps,
                                  .tau0 = 1.0 / cf->rate_hz};
-    if (analyzer_record_check(&rec, g, err, sizeof err)) { /* absurd values: no report */
-        fprintf(stderr, "gyro-analyze: %s: %s\n", cf->file, err);
-        input_record_free(&in);
-        return 2;
-    }
     snprintf(source, sizeof source, "%s:%s", input_format_name(cf->in.format), cf->file);
     cf->ao.source = source;
     cf->ao.seed = cf->has_seed ? cf->seed : sc ? sc->seed : 1;
