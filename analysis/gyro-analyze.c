@@ -350,6 +350,8 @@ static int analyze_file(struct anaopts *cf, const struct scene *sc)
         return r == -EIO ? 3 : 2;
     }
     file_note(cf, &in);
+    if (in.warning[0])
+        fprintf(stderr, "gyro-analyze: %s: warning: %s\n", cf->file, in.warning);
     struct analyze_record rec = {.counts = in.counts,
                                  .rate = in.rate,
                                  .n = in.n,

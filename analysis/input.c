@@ -380,6 +380,11 @@ static int raw_sample(struct input_reader *rd, const unsigned char *p, uint64_t 
     unsigned long long byte = i * sample_size(fmt);
     const char *why = "is not a finite number";
     double v = decode(fmt, p);
+
+    if (fmt == INPUT_S16)
+        rawguess_feed_s16(&rd->guess, p);
+    else if (fmt == INPUT_F64)
+        rawguess_feed_f64(&rd->guess, p);
     int r = isfinite(v) ? input_put_value(rd, v, &why) : -EINVAL;
 
     if (r == -EINVAL)
@@ -442,6 +447,21 @@ static int read_raw(struct input_reader *rd, FILE *f)
     return raw_tail(rd, f, have);
 }
 
+/* Bytes of another format (rawguess.h): -EINVAL where certain, else a warning, or 0. */
+static int raw_guess(struct input_reader *rd)
+{
+    char b[sizeof rd->rec->warning];
+    int v = rawguess_judge(&rd->guess, input_format_name(rd->opt->format), b, sizeof b);
+
+    if (v == 2) {
+        input_seterr(rd->err, rd->errsz, "%s: %s", rd->name, b);
+        return -EINVAL;
+    }
+    if (v == 1)
+        snprintf(rd->rec->warning, sizeof rd->rec->warning, "%s", b);
+    return 0;
+}
+
 /* ---- entry point -------------------------------------------------------------------- */
 
 int input_read(FILE *f, const char *name, const struct input_options *opt, struct input_record *rec,
@@ -461,8 +481,10 @@ int input_read(FILE *f, const char *name, const struct input_options *opt, struc
         return r;
     reader_init(&rd, name, opt, rec, err, errsz);
     r = opt->format == INPUT_CSV ? inputcsv_read(&rd, f) : read_raw(&rd, f);
-    if (r == 0 && rec->n > 0)
-        r = check_absurd(&rd);
+    if (r == 0 && opt->format != INPUT_CSV)
+        r = raw_guess(&rd);
+    if (r == 0 && rec->n > 0 && (r = check_absurd(&rd)) != 0 && rec->warning[0] && err && errsz)
+        snprintf(err + strlen(err), errsz - strlen(err), " (%s)", rec->warning);
     if (r == 0 && rec->n == 0) {
         if (opt->format == INPUT_CSV)
             input_seterr(err, errsz, "%s: no samples (%llu lines, %llu skipped)", name,

@@ -64,7 +64,9 @@
  *     memory.
  * Raw: the whole stream is samples of one format, little-endian on any host; no header.
  * A size that is not a multiple of the sample size, a NaN or infinity, and absurd values
- * (above; counted over the whole file) are errors that suggest a wrong --format.
+ * (above; counted over the whole file) are errors that suggest a wrong --format; so are
+ * binary32 samples read as s16 or f64, found from their exponent bytes (rawguess.h: an
+ * error where certain, else input_record.warning).
  *
  * Errors are -errno with one line in @err naming the input:
  *   CSV  "NAME:LINE: column K: 'TEXT' is not a finite number"  (TEXT quoted with
@@ -157,6 +159,7 @@ struct input_record {
     unsigned time_column;             /* CSV: the time column (1-based), 0 none */
     char column_name[INPUT_NAME_MAX]; /* CSV: their header names, "" without a header */
     char time_name[INPUT_NAME_MAX];
+    char warning[256]; /* raw: a format that may be another's (rawguess.h), "" none */
 };
 
 /**

@@ -3,6 +3,7 @@
  * into one fixed buffer of INPUT_LINE_MAX bytes, so a hostile line costs no memory; the
  * header, the column read or asked for, missing values, decimal commas, the time column.
  */
+#include "core/infile.h"
 #include "analysis/inputrd.h"
 
 #include <errno.h>
@@ -115,7 +116,7 @@ static int next_line(struct input_reader *rd, struct csv *cs, FILE *f)
     }
     if (r == -E2BIG || nul) {
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s", rd->name, no,
-                     nul ? "NUL byte in line" : "line longer than 65536 bytes");
+                     nul ? infile_nul_why(cs->buf, cs->len) : "line longer than 65536 bytes");
         return -EINVAL;
     }
     if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) /* UTF-8 byte-order mark */

@@ -5,6 +5,7 @@
 #ifndef GB_INPUTRD_H
 #define GB_INPUTRD_H
 
+#include "analysis/rawguess.h"
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,14 +19,15 @@ struct input_reader {
     struct input_record *rec;
     char *err;
     size_t errsz;
-    size_t cap;         /* entries allocated in the active array */
-    size_t max;         /* bound on rec->n */
-    bool counts_mode;   /* values still go to rec->counts */
-    double mul, div;    /* deg/s = value * mul / div */
-    uint64_t absurd;    /* values absurd for a rate (input.h), the first at: */
-    uint64_t absurd_at; /* its sample index (raw) or line (CSV) */
-    double absurd_dps;  /* and its value, deg/s */
-    double max_dps;     /* |rate| above it is absurd (options' max_dps or the default) */
+    size_t cap;            /* entries allocated in the active array */
+    size_t max;            /* bound on rec->n */
+    bool counts_mode;      /* values still go to rec->counts */
+    double mul, div;       /* deg/s = value * mul / div */
+    uint64_t absurd;       /* values absurd for a rate (input.h), the first at: */
+    uint64_t absurd_at;    /* its sample index (raw) or line (CSV) */
+    double absurd_dps;     /* and its value, deg/s */
+    double max_dps;        /* |rate| above it is absurd (options' max_dps or the default) */
+    struct rawguess guess; /* raw s16, f64: another format's bytes? (rawguess.h) */
 };
 
 /** input_seterr() - a printf-style message into @err (@errsz bytes; NULL or 0: none). */

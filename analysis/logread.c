@@ -56,7 +56,8 @@ static int check_line(const char *line, size_t len, const char *name, uint64_t n
                       size_t errsz)
 {
     if (strlen(line) < len) {
-        snprintf(err, errsz, "%s:%llu: NUL byte in line", name, (unsigned long long)no);
+        snprintf(err, errsz, "%s:%llu: %s", name, (unsigned long long)no,
+                 infile_nul_why(line, len));
         return -EINVAL;
     }
     return 0;

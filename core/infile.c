@@ -93,3 +93,26 @@ int infile_line(FILE *f, char *buf, size_t size, size_t *len)
     *len = n;
     return n > 0 ? 1 : 0;
 }
+
+/* Whether the first bytes of @b hold NULs at every position of one parity, none at the other. */
+static int alternating_nul(const unsigned char *b, size_t len)
+{
+    size_t n = len < 64 ? len : 64, at[2] = {0, 0};
+
+    if (n < 8)
+        return 0;
+    n -= n % 2;
+    for (size_t i = 0; i < n; i++)
+        at[i % 2] += b[i] == 0;
+    return (at[0] == 0 && at[1] == n / 2) || (at[1] == 0 && at[0] == n / 2);
+}
+
+const char *infile_nul_why(const char *buf, size_t len)
+{
+    const unsigned char *b = (const unsigned char *)buf;
+
+    if ((len >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF))) ||
+        alternating_nul(b, len))
+        return "UTF-16 text, not UTF-8: convert it (iconv -f UTF-16 -t UTF-8 FILE >NEW)";
+    return "NUL byte in line; not a text file";
+}

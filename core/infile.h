@@ -40,4 +40,14 @@ const char *infile_strerror(const char *path, int err);
  */
 int infile_line(FILE *f, char *buf, size_t size, size_t *len);
 
+/**
+ * infile_nul_why() - what a line (or file start) @buf of @len bytes holding a NUL byte is,
+ * for a message: "UTF-16 text, not UTF-8: convert it (iconv -f UTF-16 -t UTF-8 FILE >NEW)"
+ * when it starts with a UTF-16 byte-order mark (FF FE, FE FF) or, in its first 64 bytes
+ * (at least 8), has a NUL at every odd or at every even position and none at the others
+ * (ASCII as UTF-16LE or BE); else "NUL byte in line; not a text file".
+ * Return: a static string.
+ */
+const char *infile_nul_why(const char *buf, size_t len);
+
 #endif

@@ -437,7 +437,7 @@ int scene_load(const char *path, struct scene *sc, char *err, size_t errsz)
         int line = 1;
         for (const char *p = buf; p < nul; p++)
             line += *p == '\n';
-        snprintf(msg, sizeof msg, "%s:%d: NUL byte; not a text file", path, line);
+        snprintf(msg, sizeof msg, "%s:%d: %s", path, line, infile_nul_why(buf, (size_t)n));
         copy_err(err, errsz, msg);
         free(buf);
         return -EINVAL;

@@ -297,7 +297,7 @@ static int load_csv(FILE *f, const char *path, struct profile *pr, char *err, si
 
         lineno++;
         if (strlen(line) != n) {
-            rc = fail(err, errsz, -EINVAL, "%s:%zu: NUL byte; not a text file", path, lineno);
+            rc = fail(err, errsz, -EINVAL, "%s:%zu: %s", path, lineno, infile_nul_why(line, n));
             break;
         }
         c = strchr(line, '#');

@@ -41,7 +41,37 @@ for i, v in enumerate(x):
 open(d + "/gaps.csv", "w").write("\n".join(g) + "\n")
 open(d + "/f32.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x))
 open(d + "/f32odd.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x[:2999]))
+# f32 near a constant (read as f64 it is not absurd: about 3e-5 deg/s); gyro-sim's GYRO_OUT
+# counts of the quick.ini log as raw s16 (a device record that must be read)
+open(d + "/f32c.bin", "wb").write(b"".join(struct.pack("<f", 0.5 + 0.02 * v) for v in x))
+counts = []
+log = open(d + "/q.log").read().splitlines()
+for ln in log:
+    i, _, h = ln.split()[2].partition("#")
+    if i == "250":
+        w = int(h[2:4] + h[0:2], 16) & 0x3FFF
+        counts.append(w - 0x4000 if w & 0x2000 else w)
+open(d + "/sim.s16", "wb").write(b"".join(struct.pack("<h", c) for c in counts))
+# a new user's files: a BOM, UTF-16, CAN FD and error frames in a candump log
+text = "rate_dps\n" + "".join("%.6f\n" % v for v in x)
+open(d + "/bom.csv", "w", encoding="utf-8-sig").write(text)
+open(d + "/u16.csv", "w", encoding="utf-16").write(text)
+open(d + "/u16le.csv", "w", encoding="utf-16-le").write(text)
+open(d + "/u16.ini", "w", encoding="utf-16").write(open("tests/hostile/scenes/crlf.ini").read())
+open(d + "/u16.log", "w", encoding="utf-16").write("\n".join(log[:100]) + "\n")
+fd, err, badfd = [], [], []
+for k, ln in enumerate(log):
+    for out in (fd, err, badfd):
+        out.append(ln)
+    if k % 100 == 50:
+        t = ln.split()[0]
+        fd.append(t + " vcan0 123##1" + "11" * 16)
+        err.append(t + " vcan0 20000080#0000000000000000")
+        badfd.append(t + " vcan0 123##1" + "11" * 15)
+for name, lines in (("fd", fd), ("errf", err), ("badfd", badfd)):
+    open(d + "/" + name + ".log", "w").write("\n".join(lines) + "\n")
 PY
+"$BIN/gyro-sim" tests/hostile/scenes/crlf.ini --out "$T_DIR/crlf.log" --quiet
 
 # one EXIT MESSAGE COMMAND: run COMMAND (placeholders replaced) and judge it.
 one() {

@@ -87,11 +87,28 @@ static void test_infile_line_bounds(void **state)
     fclose(f);
 }
 
+/* A NUL byte named: UTF-16 (a byte-order mark, or ASCII as UTF-16LE/BE), else a NUL. */
+static void test_infile_nul_why(void **state)
+{
+    static const char bom[] = "\xff\xfer\0a\0t\0e\0\n";
+    static const char le[] = "0\0.\0001\0\n\0";
+    static const char be[] = "\0000\0.\0001\0\n";
+    static const char mid[] = "0.1,0.2\0,0.3\n";
+    (void)state;
+
+    assert_non_null(strstr(infile_nul_why(bom, sizeof bom - 1), "UTF-16 text"));
+    assert_non_null(strstr(infile_nul_why(le, sizeof le - 1), "iconv -f UTF-16 -t UTF-8"));
+    assert_non_null(strstr(infile_nul_why(be, sizeof be - 1), "UTF-16 text"));
+    assert_string_equal(infile_nul_why(mid, sizeof mid - 1), "NUL byte in line; not a text file");
+    assert_string_equal(infile_nul_why("\0", 1), "NUL byte in line; not a text file");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_infile_kinds, setup, teardown),
         cmocka_unit_test_setup_teardown(test_infile_line_bounds, setup, teardown),
+        cmocka_unit_test(test_infile_nul_why),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
