@@ -78,6 +78,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script hostile-files tests/integration/test_hostile_files.sh
   run_script hostile-cli tests/integration/test_hostile_cli.sh
   run_script misuse tests/integration/test_misuse.sh
+  run_script catalogue tests/integration/test_catalogue.sh
   run_script hardening tests/integration/test_hardening.sh
   run_script stats tests/integration/test_stats.sh
   run_script floor tests/integration/test_floor.sh

@@ -302,6 +302,26 @@ static void warn_saturation(const struct scene *sc, const struct simrun *r)
 }
 
 /*
+ * Before a paced run (it lasts the scene's duration): every gyro whose rate without noise
+ * (bias, rate ramp, profile) will go beyond its range, when and how much of the run, on
+ * stderr (also with --quiet). An unpaced run says what saturated when it ends, at once.
+ */
+static void forecast_saturation(const struct simopts *cf, const struct scene *sc,
+                                const struct simrun *r)
+{
+    struct simrun_forecast fc;
+
+    for (size_t i = 0; cf->iface && !cf->fast && i < sc->ngyros; i++)
+        if (simrun_forecast(r, i, &fc))
+            fprintf(stderr,
+                    "gyro-sim: warning: gyro %s will saturate from t = %.6g s of the %.6g s run "
+                    "(bias, rate ramp and profile give %.6g deg/s there, beyond its range of "
+                    "%.6g deg/s; %.3g %% of the run): the analyzer leaves those samples out\n",
+                    sc->gyro[i].name, fc.first_s, sc->duration_s, fc.rate_dps, fc.range_dps,
+                    100.0 * fc.share);
+}
+
+/*
  * Send the run of @r to the sink (a socket or a log, and the --truth file), then say what
  * was sent. Return: the exit status: 0, or 3 (I/O or bus error, or stopped by a signal).
  */
@@ -368,6 +388,7 @@ int main(int argc, char **argv)
     if (bad_fault)
         goto out_destroy_run;
     announce(&cf, &sc, seed, busline);
+    forecast_saturation(&cf, &sc, r);
     rc = simulate(&cf, &sc, r, fi);
     fault_destroy(fi);
 out_destroy_run:

@@ -4,6 +4,7 @@
 #include "sim/simrun.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -357,6 +358,30 @@ void simrun_end_frame(const struct simrun *r, uint8_t out[FRAME_DLC])
         .stopped = r->reads < r->sc->reads, /* stopped before the scene's end */
     };
     (void)frame_end_encode(r->sc->end_id, &e, out);
+}
+
+int simrun_forecast(const struct simrun *r, size_t i, struct simrun_forecast *fc)
+{
+    if (!r || !fc || i >= r->sc->ngyros)
+        return 0;
+    const struct scene_gyro *sg = &r->sc->gyro[i];
+    uint64_t n = r->sc->samples, step = n > SIMRUN_FORECAST_MAX ? n / SIMRUN_FORECAST_MAX : 1;
+    double tau0 = r->sc->tau0_s, bias = sg->has_bias ? sg->bias_dps : 0.0;
+    double ramp = (sg->terms & TERM_BIT(TERM_R)) ? sg->coef[TERM_R] * tau0 : 0.0;
+    uint64_t seen = 0, beyond = 0;
+
+    fc->range_dps = sg->sat_counts * sg->lsb_dps;
+    for (uint64_t k = 0; k < n; k += step, seen++) {
+        double v = bias + ramp * (double)k + profile_sample(r->g[i].profile, k, tau0);
+        if (!(fabs(v) > fc->range_dps))
+            continue;
+        if (beyond++ == 0) {
+            fc->first_s = (double)k * tau0;
+            fc->rate_dps = v;
+        }
+    }
+    fc->share = seen ? (double)beyond / (double)seen : 0.0;
+    return beyond > 0;
 }
 
 uint64_t simrun_saturated(const struct simrun *r, size_t i)

@@ -68,6 +68,26 @@ int simrun_truth(const struct simrun *r, size_t i, struct simrun_truth *t);
  */
 uint64_t simrun_saturated(const struct simrun *r, size_t i);
 
+/** What the scene's deterministic rate does against a gyro's range (simrun_forecast()). */
+struct simrun_forecast {
+    double first_s;   /* the first sample time beyond the range, s */
+    double rate_dps;  /* the rate there (bias + R t + profile), deg/s */
+    double share;     /* the share of the run's samples beyond it, 0..1 (of those looked at) */
+    double range_dps; /* the range: sat_counts x LSB */
+};
+
+/**
+ * simrun_forecast() - before the run: whether gyro @i's deterministic rate, the constant
+ * bias + R t (the rate ramp) + the profile's rate, goes beyond its range (sat_counts x
+ * LSB) within the scene's duration; the noise terms are left out (they saturate by chance,
+ * counted after the run by simrun_saturated()). Every internal sample is looked at up to
+ * SIMRUN_FORECAST_MAX of them, then that many evenly spaced (a profile faster than that
+ * spacing may be missed). Return: 1 with @fc filled when it does, 0 when not or a bad @i.
+ */
+int simrun_forecast(const struct simrun *r, size_t i, struct simrun_forecast *fc);
+
+#define SIMRUN_FORECAST_MAX (1u << 22)
+
 /** simrun_index() - internal samples stepped so far (per gyro). */
 uint64_t simrun_index(const struct simrun *r);
 

@@ -7,7 +7,8 @@
 # thinning, dropping and rounding said, a scene's unknown key with every known key).
 # Each runs under a timeout on the host (no bus: live cases are refused before opening
 # the interface) and must exit as listed (never a crash >= 128 or a hang 124), print the
-# message, and after a refusal leave no output file behind.
+# message, and after a refusal (exit 2) leave no output file behind; after another
+# failure (exit 3) no report but one whose verdict is "error".
 #   tests/integration/test_hostile_cli.sh
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -98,6 +99,10 @@ one() {
   if [ "$want" -eq 2 ] && compgen -G "$T_DIR/out*" >/dev/null; then
     ok=0
     why="$why; wrote $(cd "$T_DIR" && echo out*)"
+  elif [ "$want" -ne 0 ] && [ -e "$T_DIR/out.json" ] &&
+    [ "$(json "$T_DIR/out.json" 'r["verdict"]')" != error ]; then
+    ok=0
+    why="$why; wrote a report whose verdict is not error"
   fi
   local said
   said=$(head -n 1 "$T_DIR/err" | cut -c1-160)

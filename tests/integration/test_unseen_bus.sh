@@ -1,7 +1,8 @@
 #!/bin/bash
 # test_unseen_bus.sh - live captures that main got wrong (issue 13), over real SocketCAN:
 # only cangen traffic on the bus (foreign frames kept both timers alive: the capture never
-# ended), and gyro-sim stopped by SIGINT (its end-of-run frame made the run look complete).
+# ended), gyro-sim stopped by SIGINT (its end-of-run frame made the run look complete), and
+# a paced run that will saturate (said before it starts, not only after).
 # Run inside vcan-setup:
 #   ./vcan-setup --auto vcan0 -- tests/integration/test_unseen_bus.sh
 set -u
@@ -46,5 +47,21 @@ check "SIGINT: the end-of-run frame was seen and says stopped" \
 check "SIGINT: the report is partial" [ "$(json "$T_DIR/s.json" 'r["partial"]')" = True ]
 check "SIGINT: 'the simulator was stopped: N of 30720 samples'" \
   grep -qE "note: the simulator was stopped: [0-9]+ of 30720 samples" "$T_DIR/s.txt"
+
+# 3. A paced run that will saturate: gyro-sim says so before it starts (when and which
+#    gyro, from the scene), and still counts what saturated at the end. 3 s on the bus.
+printf '%s\n' '[scene]' 'name = sat' 'rate = 256 Hz' 'duration = 3 s' 'seed = 1' '[gyro X]' \
+  'can_id = 0x250' 'range = 80 deg/s' 'N = 0.05 deg/sqrt(s)' \
+  'profile = steps 0 deg/s 1 s, 200 deg/s 2 s' '[gyro Y]' 'can_id = 0x251' \
+  'N = 0.05 deg/sqrt(s)' >"$T_DIR/sat.ini"
+"$BIN/gyro-sim" "$T_DIR/sat.ini" --iface "$IF" --quiet 2>"$T_DIR/sat.err"
+st=$?
+cat "$T_DIR/sat.err"
+check "paced saturation: warned before the run, from t = 1 s, gyro X only (exit $st)" \
+  exited_saying "$st" 0 "$T_DIR/sat.err" "gyro-sim: warning: gyro X will saturate from t = 1 s of the 3 s run (bias, rate ramp and profile give 200 deg/s there, beyond its range of 80.0218 deg/s; 66.7 % of the run)"
+check "paced saturation: the forecast is the first line, the count after the run follows" \
+  [ "$(grep -n "will saturate" "$T_DIR/sat.err" | cut -d: -f1),$(grep -c "gyro Y" "$T_DIR/sat.err")" = "1,0" ]
+check "paced saturation: the observed share after the run" \
+  grep -qF "gyro X: 512 of 768 samples (66.7 %) saturated" "$T_DIR/sat.err"
 
 summary unseen-bus

@@ -338,6 +338,42 @@ static void test_simrun_saturation(void **state)
     expect_constant(&sc, 2, 100, FRAME_ST_OVER_RANGE);
 }
 
+/* The forecast before a run: a constant beyond the range from t = 0, a ramp reaching it
+ * (R = 100 deg/s^2 at range 320: t = 3.2 s, the rest of the run), a sine's peaks, none
+ * for a gyro within its range; the after-run count of a ramp agrees with the share. */
+static void test_simrun_forecast(void **state)
+{
+    struct scene sc;
+    struct simrun_forecast fc;
+    (void)state;
+
+    parse("[scene]\nrate = 256 Hz\nduration = 20 s\n"
+          "[gyro A]\nrange = 80 deg/s\nprofile = constant 200 deg/s\n"
+          "[gyro B]\nR = 100 deg/s^2\n"
+          "[gyro C]\nrange = 80 deg/s\nprofile = sine 100 deg/s 1 Hz\n"
+          "[gyro D]\nbias = -0.02 deg/s\nN = 0.05 deg/sqrt(s)\nprofile = sine 300 deg/s 1 Hz\n",
+          &sc);
+    struct simrun *r = create(&sc, 1);
+    assert_int_equal(simrun_forecast(r, 0, &fc), 1);
+    assert_abs(fc.first_s, 0.0, 0.0);
+    assert_abs(fc.rate_dps, 200.0, 1e-12);
+    assert_abs(fc.share, 1.0, 0.0);
+    assert_int_equal(simrun_forecast(r, 1, &fc), 1);
+    double reach = fc.range_dps / 100.0; /* 320.04 deg/s at 100 deg/s^2 */
+    assert_true(fc.first_s >= reach && fc.first_s < reach + 1.0 / 256);
+    assert_abs(fc.share, (20.0 - fc.first_s) / 20.0, 2.0 / 5120);
+    assert_int_equal(simrun_forecast(r, 2, &fc), 1);
+    assert_abs(fc.first_s, asin(fc.range_dps / 100.0) / (2 * M_PI), 1.0 / 256);
+    assert_int_equal(simrun_forecast(r, 3, &fc), 0);
+    assert_int_equal(simrun_forecast(r, 4, &fc), 0); /* no such gyro */
+    uint8_t out[SCENE_MAX_GYROS][FRAME_DLC];
+    while (simrun_step(r, out, NULL) == 0)
+        ;
+    assert_true(simrun_forecast(r, 1, &fc));
+    assert_abs((double)simrun_saturated(r, 1) / (double)sc.samples, fc.share, 0.01);
+    simrun_destroy(r);
+}
+
 /* Gyro X's frames are the same whatever gyro Y simulates. */
 static void test_simrun_gyros_independent(void **state)
 {
@@ -626,6 +662,7 @@ int main(void)
         cmocka_unit_test(test_simrun_bias_only_exact_counts),
         cmocka_unit_test(test_simrun_no_terms_zero_counts),
         cmocka_unit_test(test_simrun_saturation),
+        cmocka_unit_test(test_simrun_forecast),
         cmocka_unit_test(test_simrun_gyros_independent),
         cmocka_unit_test(test_simrun_create_rejects),
         cmocka_unit_test(test_simrun_ari_bytes_exact),
