@@ -109,7 +109,7 @@ int busnote_format_text(const struct stream_gyro *g, char *buf, size_t n)
     unsigned id = (unsigned)(g->can_id & CAN_EFF_MASK);
 
     /* an ARI's bad_frames also counts valid frames whose reading is "not available" */
-    if (g->ari ? (g->frames || !g->bad_frames) : failed <= g->frames)
+    if (failed < BUSNOTE_FORMAT_MIN || (g->ari ? g->frames > 0 : failed <= g->frames))
         return 0;
     if (g->ari)
         snprintf(buf, n,

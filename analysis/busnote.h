@@ -19,9 +19,10 @@
 
 #include "analysis/stream.h"
 
-#define BUSNOTE_MAX     (4 * STREAM_MAX_GYROS + 6) /* notes at most */
-#define BUSNOTE_LEN     320
-#define BUSNOTE_NAMELEN 64
+#define BUSNOTE_MAX        (4 * STREAM_MAX_GYROS + 6) /* notes at most */
+#define BUSNOTE_LEN        320
+#define BUSNOTE_NAMELEN    64
+#define BUSNOTE_FORMAT_MIN 16 /* failed frames on an id before its format is doubted */
 
 /** The notes of one stream. */
 struct busnote {
@@ -38,11 +39,12 @@ void busnote_collect(const struct stream *st, const char *const *names, uint64_t
                      uint64_t len, const char *extra, struct busnote *bn);
 
 /**
- * busnote_format_text() - when most frames on gyro @g's id failed its wire format (raw,
- * fd-batch: CRC errors and bad frames more than the valid ones; J1939 ARI: no valid frame
- * and frames of another length), "0x18F does not carry the raw-mirror format: N of its M
- * frames failed the CRC (C) or the layout (L: length, fields) (...)" into @buf.
- * Return: 1 when written, 0 when the frames mostly were valid (nothing written).
+ * busnote_format_text() - when most frames on gyro @g's id failed its wire format, at
+ * least BUSNOTE_FORMAT_MIN of them (a frame or two cut or corrupted say nothing of the
+ * format: raw, fd-batch: CRC errors and bad frames more than the valid ones; J1939 ARI:
+ * no valid frame and frames of another length), "0x18F does not carry the raw-mirror format: N of
+ * its M frames failed the CRC (C) or the layout (L: length, fields) (...)" into @buf. Return: 1
+ * when written, 0 when the frames mostly were valid (nothing written).
  */
 int busnote_format_text(const struct stream_gyro *g, char *buf, size_t n);
 

@@ -31,12 +31,13 @@
  * s16 pairs of two zero halves (0.0 as f32; zero counts) are left out of the fractions: a
  * quantized f32 record of mostly exact zeros is judged by its other pairs.
  * Below RAWGUESS_MIN samples (non-zero pairs for s16) nothing is said.
- * Measured (tests/stats/rawguess_rates.py 300; tests/unit/test_rawguess.c; 300 seeded
- * records of each kind, docs/programs.md "Raw formats" says how they were drawn): true f64
- * and s16 records flagged 0 times; f32 as f64 flagged 241 times (59 others refused as
- * absurd, read as constant, or, 6 quantized records of two or three levels, not found),
- * f32 as s16 277 (23 quantized below one LSB, mostly exact zeros, not found). gyro-sim's
- * GYRO_OUT counts of config/quick.ini and seven other scenes as s16 are read.
+ * Measured (nice -n 10 python3 tests/stats/rawguess_rates.py 300: 300 seeded records of
+ * each kind, half of them quantized; docs/programs.md "Raw formats"): true f64 and s16
+ * records flagged 0 times; f32 as f64 flagged 237 times (the others, quantized where looked at,
+ * refused as absurd, read as constant, or, two or three levels, not found), f32 as s16 280 (the
+ * other 20 quantized below one LSB, mostly exact zeros, not found). gyro-sim's GYRO_OUT
+ * counts of config/quick.ini and seven other scenes as s16 are read
+ * (tests/unit/test_rawguess.c, tests/integration/test_hostile_cli.sh).
  */
 #ifndef GB_RAWGUESS_H
 #define GB_RAWGUESS_H

@@ -166,8 +166,8 @@ static void test_analyzer_run_wrong_scene_fails(void **state)
     assert_int_equal(analyzer_exit_code(&rep), 1);
 }
 
-/* Gyro Y's frames never arrive: with the end frame its 15360 positions are all lost
-   (too few samples), without it there is no timeline at all (no frames received). */
+/* Gyro Y's frames never arrive: with the end frame its 15360 positions are all lost,
+   without it there is no timeline at all; either way no frames received. */
 static void test_analyzer_run_gyro_without_frames(void **state)
 {
     (void)state;
@@ -181,9 +181,7 @@ static void test_analyzer_run_gyro_without_frames(void **state)
         assert_non_null(rep.g[0].ar);
         assert_int_equal(rep.g[0].ar->verdict, VERDICT_PASS);
         assert_null(rep.g[1].ar);
-        assert_string_equal(rep.g[1].error, end ? "too few samples or tau points for the "
-                                                  "scene's terms"
-                                                : "no frames received");
+        assert_string_equal(rep.g[1].error, "no frames received");
         assert_int_equal(rep.failed, 1);
         assert_int_equal(rep.verdict, VERDICT_FAIL); /* a gyro without a result counts as fail */
         assert_int_equal(analyzer_exit_code(&rep), 3);

@@ -55,6 +55,14 @@ static void test_busnote_crc_hint(void **state)
     assert_true(has_note(&bn, "0x18F does not carry the raw-mirror format"));
     stream_free(&s);
 
+    /* 15 frames, all failing: too few to doubt the format; 16: said */
+    assert_int_equal(stream_init(&s, ids, 1, END, 1000), 0);
+    feed_raw(&s, 0x18F, 0x250, BUSNOTE_FORMAT_MIN - 1);
+    assert_int_equal(busnote_format_text(&s.g[0], buf, sizeof buf), 0);
+    feed_raw(&s, 0x18F, 0x250, 1);
+    assert_int_equal(busnote_format_text(&s.g[0], buf, sizeof buf), 1);
+    stream_free(&s);
+
     /* 3 CRC errors among 50 valid frames: counted, no hint */
     assert_int_equal(stream_init(&s, ids, 1, END, 1000), 0);
     feed_raw(&s, 0x18F, 0x18F, 50);
