@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/busnote.h"
 #include "core/adis_limits.h"
 #include "core/frame.h"
 #include "core/j1939.h"
@@ -250,11 +251,12 @@ void analyzer_results_free(struct analyzer_results *res)
         devtable_free(&res->table[i]);
 }
 
-static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
+static void run_gyro(const struct scene *sc, size_t i, const struct stream *st,
                      const struct analyzer_options *opt, struct analyzer_results *res,
                      struct report *rep)
 {
     const struct scene_gyro *g = &sc->gyro[i];
+    const struct stream_gyro *sg = &st->g[i];
     struct report_gyro *rg = &rep->g[i];
     struct analyze_options ao = options_for(opt, sc, g, (unsigned)i);
 
@@ -265,8 +267,11 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
     rg->tau0 = scene_record_tau0(sc);
     double dev_lsb;
     record_lsb(g, &rg->lsb, &dev_lsb);
-    if (sg->n == 0) {
-        snprintf(res->error[i], sizeof res->error[i], "no frames received");
+    if (sg->n == 0 || sg->frames == 0) { /* n > 0: the end-of-run count's missing ones */
+        char why[BUSNOTE_LEN];
+        bool hint = busnote_gyro_hint(st, i, why, sizeof why);
+        snprintf(res->error[i], sizeof res->error[i], "no frames received%s%s", hint ? ": " : "",
+                 hint ? why : "");
         rg->error = res->error[i];
         return;
     }
@@ -377,36 +382,11 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     rep->ngyros = sc->ngyros;
     family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {
-        run_gyro(sc, i, &st->g[i], opt, res, rep);
+        run_gyro(sc, i, st, opt, res, rep);
         if (!rep->g[i].ar && !rep->g[i].curve)
             rep->failed = 1;
     }
     rep->verdict = combine(rep);
-    return 0;
-}
-
-int analyzer_record_check(const struct analyze_record *rec, const struct scene_gyro *g, char *err,
-                          size_t errsz)
-{
-    double hi = g ? (g->sat_counts + 0.5) * g->lsb_dps : ANALYZER_RATE_MAX_DPS;
-
-    for (size_t k = 0; rec->rate && k < rec->n; k++) {
-        double a = fabs(rec->rate[k]);
-        if (!isfinite(a) || a == 0.0 || (a >= ANALYZER_RATE_MIN_DPS && a <= hi))
-            continue;
-        if (a > hi)
-            snprintf(err, errsz,
-                     "sample %zu: %.6g deg/s is beyond %s (|rate| <= %.6g deg/s): a unit or "
-                     "format error?",
-                     k, rec->rate[k], g ? "the scene gyro's range" : "any gyro's range", hi);
-        else
-            snprintf(err, errsz,
-                     "sample %zu: %.6g deg/s is %s, below %.3g deg/s: no gyro resolves that (a "
-                     "unit or format error?)",
-                     k, rec->rate[k], fpclassify(a) == FP_SUBNORMAL ? "a subnormal number" : "tiny",
-                     ANALYZER_RATE_MIN_DPS);
-        return -ERANGE;
-    }
     return 0;
 }
 

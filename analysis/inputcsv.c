@@ -5,6 +5,7 @@
  * for, missing values, decimal commas, the time column. Numbers go through
  * csvfield_number() (exact, strtod()'s double) and strtod() for the rest.
  */
+#include "core/infile.h"
 #include "analysis/inputrd.h"
 
 #include <errno.h>
@@ -112,7 +113,7 @@ static int next_line(struct input_reader *rd, struct csv *cs)
     }
     if (r == -E2BIG || nul) {
         input_seterr(rd->err, rd->errsz, "%s:%llu: %s", rd->name, no,
-                     nul ? "NUL byte in line" : "line longer than 65536 bytes");
+                     nul ? infile_nul_why(cs->buf, cs->len) : "line longer than 65536 bytes");
         return -EINVAL;
     }
     if (no == 1 && !strncmp(cs->buf, "\xef\xbb\xbf", 3)) { /* UTF-8 byte-order mark */

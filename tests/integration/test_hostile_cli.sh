@@ -7,7 +7,8 @@
 # thinning, dropping and rounding said, a scene's unknown key with every known key).
 # Each runs under a timeout on the host (no bus: live cases are refused before opening
 # the interface) and must exit as listed (never a crash >= 128 or a hang 124), print the
-# message, and after a refusal leave no output file behind.
+# message, and after a refusal (exit 2) leave no output file behind; after another
+# failure (exit 3) no report but one whose verdict is "error".
 #   tests/integration/test_hostile_cli.sh
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -41,7 +42,37 @@ for i, v in enumerate(x):
 open(d + "/gaps.csv", "w").write("\n".join(g) + "\n")
 open(d + "/f32.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x))
 open(d + "/f32odd.bin", "wb").write(b"".join(struct.pack("<f", v) for v in x[:2999]))
+# f32 near a constant (read as f64 it is not absurd: about 3e-5 deg/s); gyro-sim's GYRO_OUT
+# counts of the quick.ini log as raw s16 (a device record that must be read)
+open(d + "/f32c.bin", "wb").write(b"".join(struct.pack("<f", 0.5 + 0.02 * v) for v in x))
+counts = []
+log = open(d + "/q.log").read().splitlines()
+for ln in log:
+    i, _, h = ln.split()[2].partition("#")
+    if i == "250":
+        w = int(h[2:4] + h[0:2], 16) & 0x3FFF
+        counts.append(w - 0x4000 if w & 0x2000 else w)
+open(d + "/sim.s16", "wb").write(b"".join(struct.pack("<h", c) for c in counts))
+# a new user's files: a BOM, UTF-16, CAN FD and error frames in a candump log
+text = "rate_dps\n" + "".join("%.6f\n" % v for v in x)
+open(d + "/bom.csv", "w", encoding="utf-8-sig").write(text)
+open(d + "/u16.csv", "w", encoding="utf-16").write(text)
+open(d + "/u16le.csv", "w", encoding="utf-16-le").write(text)
+open(d + "/u16.ini", "w", encoding="utf-16").write(open("tests/hostile/scenes/crlf.ini").read())
+open(d + "/u16.log", "w", encoding="utf-16").write("\n".join(log[:100]) + "\n")
+fd, err, badfd = [], [], []
+for k, ln in enumerate(log):
+    for out in (fd, err, badfd):
+        out.append(ln)
+    if k % 100 == 50:
+        t = ln.split()[0]
+        fd.append(t + " vcan0 123##1" + "11" * 16)
+        err.append(t + " vcan0 20000080#0000000000000000")
+        badfd.append(t + " vcan0 123##1" + "11" * 15)
+for name, lines in (("fd", fd), ("errf", err), ("badfd", badfd)):
+    open(d + "/" + name + ".log", "w").write("\n".join(lines) + "\n")
 PY
+"$BIN/gyro-sim" tests/hostile/scenes/crlf.ini --out "$T_DIR/crlf.log" --quiet
 
 # one EXIT MESSAGE COMMAND: run COMMAND (placeholders replaced) and judge it.
 one() {
@@ -68,6 +99,10 @@ one() {
   if [ "$want" -eq 2 ] && compgen -G "$T_DIR/out*" >/dev/null; then
     ok=0
     why="$why; wrote $(cd "$T_DIR" && echo out*)"
+  elif [ "$want" -ne 0 ] && [ -e "$T_DIR/out.json" ] &&
+    [ "$(json "$T_DIR/out.json" 'r["verdict"]')" != error ]; then
+    ok=0
+    why="$why; wrote a report whose verdict is not error"
   fi
   local said
   said=$(head -n 1 "$T_DIR/err" | cut -c1-160)
