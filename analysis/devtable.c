@@ -70,12 +70,26 @@ void devtable_noise(const struct devtable_input *in, struct devtable_row *row)
     row->method = noiseid_method_name(err ? NOISEID_NONE : id.method);
 }
 
-/* The EDF of @row (NaN where none is defined for its kind and noise). */
+/*
+ * The EDF of @row (NaN where none is defined for its kind and noise). Where the noise type
+ * cannot be told at this m (too few points, a constant record: DEVTABLE_NO_ALPHA), the
+ * least EDF over every power-law alpha the deviation admits (+2 .. -2, -4 with a third
+ * difference): the widest interval any noise type would give, still from the record and m
+ * alone (never from a fit or another tau); the row's method says "none".
+ */
 static double row_edf(const struct devtable_input *in, const struct devtable_row *row)
 {
-    if (row->alpha == DEVTABLE_NO_ALPHA || !row->terms)
+    if (!row->terms)
         return NAN;
-    return edf_dev(row->kind, row->alpha, row->m, rate_samples(in) + 1);
+    if (row->alpha != DEVTABLE_NO_ALPHA)
+        return edf_dev(row->kind, row->alpha, row->m, rate_samples(in) + 1);
+    double least = NAN;
+    for (int a = 2; a >= 2 - 2 * d_max(row->kind); a--) {
+        double e = edf_dev(row->kind, a, row->m, rate_samples(in) + 1);
+        if (isfinite(e) && e > 0.0 && !(e >= least))
+            least = e;
+    }
+    return least;
 }
 
 void devtable_bounds(const struct devtable_input *in, double confidence, struct devtable_row *row)

@@ -109,7 +109,9 @@ void devtable_noise(const struct devtable_input *in, struct devtable_row *row);
 
 /**
  * devtable_bounds() - @row's EDF (from kind, alpha, m and the record's phase points) and
- * the bounds of row->dev at @confidence; NaN where the EDF is not defined.
+ * the bounds of row->dev at @confidence; NaN where the EDF is not defined. An alpha that
+ * could not be told (DEVTABLE_NO_ALPHA) takes the least EDF over every alpha the kind
+ * admits: the widest interval of any noise type (devtable.c row_edf()).
  */
 void devtable_bounds(const struct devtable_input *in, double confidence, struct devtable_row *row);
 

@@ -245,12 +245,15 @@ static void test_analyze_all_missing_and_short(void **state)
         lost[i] = AVAR_MISSING;
     assert_int_equal(analyze_gyro(lost, n, LSB, TAU0, &o, white_coef, &res), -EDOM);
     assert_int_equal(res.missing, n);
-    /* 15 usable samples among 1000 */
+    /* 15 usable samples among 1000: analyzed since records from 2 samples are (issue 14),
+     * on the few m whose clusters avoid the lost samples */
     memcpy(lost + 400, c + 400, 15 * sizeof *c);
-    assert_int_equal(analyze_gyro(lost, n, LSB, TAU0, &o, white_coef, &res), -EDOM);
+    assert_int_equal(analyze_gyro(lost, n, LSB, TAU0, &o, white_coef, &res), 0);
     assert_int_equal(res.missing, n - 15);
-    /* a record 15 samples long, and an empty one */
-    assert_int_equal(analyze_gyro(c, 15, LSB, TAU0, &o, white_coef, &res), -EDOM);
+    assert_true(res.npts >= 1 && res.term[TERM_N].estimate > 0.0);
+    /* a record 15 samples long is analyzed too; an empty one is not */
+    assert_int_equal(analyze_gyro(c, 15, LSB, TAU0, &o, white_coef, &res), 0);
+    assert_true(res.term[TERM_N].estimate > 0.0);
     assert_int_equal(analyze_gyro(c, 0, LSB, TAU0, &o, white_coef, &res), -EDOM);
     free(lost);
     free(c);

@@ -87,7 +87,9 @@ static void test_devtable_two_samples_one_row(void **state)
     assert_int_equal(t.rows[0].terms, 1);
     assert_true(fabs(t.rows[0].dev - sqrt(2.0)) < 1e-15);
     assert_int_equal(t.rows[0].alpha, DEVTABLE_NO_ALPHA); /* nothing to identify from */
-    assert_true(isnan(t.rows[0].lo));
+    /* the widest interval of any noise type (devtable.h), around the estimate */
+    assert_true(t.rows[0].edf > 0.0 && t.rows[0].lo > 0.0);
+    assert_true(t.rows[0].lo <= t.rows[0].dev && t.rows[0].dev <= t.rows[0].hi);
     devtable_free(&t);
 }
 

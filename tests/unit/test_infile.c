@@ -132,6 +132,7 @@ static void test_infile_lines_bounds_across_blocks(void **state)
     infile_lines_close(&lr);
     assert_int_equal(infile_lines_open(&lr, f, 0), -EINVAL);
     fclose(f);
+}
 
 /* A NUL byte named: UTF-16 (a byte-order mark, or ASCII as UTF-16LE/BE), else a NUL. */
 static void test_infile_nul_why(void **state)
