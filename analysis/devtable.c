@@ -143,23 +143,59 @@ static void noise_cached(const struct devtable_input *in, const struct devtable 
     devtable_noise(in, row);
 }
 
-/* Rows of kind @k appended to @t (room for them made here). */
-static int kind_rows(const struct devtable_input *in, enum dev_kind k,
-                     const struct devtable_grid *g, struct devtable *t)
+static int cmp_u64(const void *a, const void *b)
 {
-    uint64_t *m;
-    size_t nm;
-    int err = kind_grid(in, k, g, t, &m, &nm);
-    if (err || nm == 0) {
-        free(m);
-        return err;
-    }
-    struct dev_point *pts = malloc(nm * sizeof *pts);
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Counts: every kind's points from one dev_counts_many() call over the union of the
+ * kinds' m (MDEV, TDEV, OHDEV and TOTDEV's interior share one pass per m; bit for bit
+ * dev_counts()). @pts[k] gets kind k's points on its own grid @m[k]. */
+static int counts_shared(const struct devtable_input *in, const uint64_t *const *m,
+                         const size_t *nm, struct dev_point **pts)
+{
+    enum dev_kind kinds[DEV_KINDS];
+    size_t nk = 0, nu = 0, cap = 0;
+    for (int k = 0; k < DEV_KINDS; k++)
+        if (pts[k]) {
+            kinds[nk++] = (enum dev_kind)k;
+            cap += nm[k];
+        }
+    uint64_t *u = malloc((cap ? cap : 1) * sizeof *u);
+    if (!u)
+        return -ENOMEM;
+    for (int k = 0; k < DEV_KINDS; k++)
+        for (size_t i = 0; pts[k] && i < nm[k]; i++)
+            u[nu++] = m[k][i];
+    qsort(u, nu, sizeof *u, cmp_u64);
+    size_t w = 0;
+    for (size_t i = 0; i < nu; i++)
+        if (w == 0 || u[w - 1] != u[i])
+            u[w++] = u[i];
+    nu = w;
+    struct dev_point *all = malloc((nk * nu > 0 ? nk * nu : 1) * sizeof *all);
+    int err = all ? dev_counts_many(kinds, nk, in->counts, in->n, in->lsb, in->tau0, u, nu, all)
+                  : -ENOMEM;
+    for (size_t q = 0; !err && q < nk; q++)
+        for (size_t i = 0; i < nm[kinds[q]]; i++) {
+            const uint64_t *at = bsearch(&m[kinds[q]][i], u, nu, sizeof *u, cmp_u64);
+            pts[kinds[q]][i] = all[q * nu + (size_t)(at - u)];
+        }
+    free(all);
+    free(u);
+    return err;
+}
+
+/* Rows of kind @k from its points @pts at @nm factors, appended to @t. */
+static int kind_rows(const struct devtable_input *in, enum dev_kind k, const struct dev_point *pts,
+                     size_t nm, struct devtable *t)
+{
     struct devtable_row *rows = realloc(t->rows, (t->nrows + nm) * sizeof *rows);
-    if (rows)
-        t->rows = rows;
-    err = !pts || !rows ? -ENOMEM : kind_points(in, k, m, nm, pts);
-    for (size_t i = 0; !err && i < nm; i++) {
+    if (!rows)
+        return -ENOMEM;
+    t->rows = rows;
+    for (size_t i = 0; i < nm; i++) {
         struct devtable_row *r = &t->rows[t->nrows++];
         *r = (struct devtable_row){.kind = k,
                                    .m = pts[i].m,
@@ -169,8 +205,27 @@ static int kind_rows(const struct devtable_input *in, enum dev_kind k,
         noise_cached(in, t, r);
         devtable_bounds(in, t->confidence, r);
     }
-    free(pts);
-    free(m);
+    return 0;
+}
+
+/* Each asked kind's grid @m, @nm and points @pts (counts: shared passes). */
+static int all_points(const struct devtable_input *in, unsigned kinds,
+                      const struct devtable_grid *g, struct devtable *t, uint64_t **m, size_t *nm,
+                      struct dev_point **pts)
+{
+    int err = 0;
+    for (int k = 0; !err && k < DEV_KINDS; k++) {
+        if (!(kinds & (1u << k)))
+            continue;
+        err = kind_grid(in, (enum dev_kind)k, g, t, &m[k], &nm[k]);
+        if (!err && nm[k] > 0 && !(pts[k] = malloc(nm[k] * sizeof *pts[k])))
+            err = -ENOMEM;
+    }
+    if (!err && in->counts)
+        return counts_shared(in, (const uint64_t *const *)m, nm, pts);
+    for (int k = 0; !err && k < DEV_KINDS; k++)
+        if (pts[k])
+            err = kind_points(in, (enum dev_kind)k, m[k], nm[k], pts[k]);
     return err;
 }
 
@@ -181,16 +236,20 @@ int devtable_build(const struct devtable_input *in, unsigned kinds, const struct
         (!in->counts && !in->rate && !in->phase) || (in->counts && !(in->lsb > 0.0)))
         return -EINVAL;
     *t = (struct devtable){.confidence = confidence, .kinds = kinds, .tau0 = in->tau0};
+    uint64_t *m[DEV_KINDS] = {0};
+    size_t nm[DEV_KINDS] = {0};
+    struct dev_point *pts[DEV_KINDS] = {0};
+    int err = all_points(in, kinds, g, t, m, nm, pts);
+    for (int k = 0; !err && k < DEV_KINDS; k++)
+        if (pts[k])
+            err = kind_rows(in, (enum dev_kind)k, pts[k], nm[k], t);
     for (int k = 0; k < DEV_KINDS; k++) {
-        if (!(kinds & (1u << k)))
-            continue;
-        int err = kind_rows(in, (enum dev_kind)k, g, t);
-        if (err) {
-            devtable_free(t);
-            return err;
-        }
+        free(m[k]);
+        free(pts[k]);
     }
-    return 0;
+    if (err)
+        devtable_free(t);
+    return err;
 }
 
 void devtable_free(struct devtable *t)
