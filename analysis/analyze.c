@@ -438,8 +438,12 @@ static int estimate(const struct analyze_record *r, const struct analyze_options
 static void curve_bars(const struct analyze_record *r, const struct analyze_options *opt,
                        struct analyze_result *res)
 {
-    struct devtable_input in = {
-        .counts = r->counts, .rate = r->rate, .n = r->n, .lsb = r->lsb, .tau0 = r->tau0};
+    struct devtable_input in = {.counts = r->counts,
+                                .rate = r->rate,
+                                .n = r->n,
+                                .lsb = r->lsb,
+                                .tau0 = r->tau0,
+                                .memo = opt->noise_memo};
     enum dev_kind kind = opt->est == AVAR_NON_OVERLAPPING ? DEV_ADEV : DEV_OADEV;
     double conf = opt->curve_confidence > 0.0 ? opt->curve_confidence : ANALYZE_CURVE_CONFIDENCE;
 

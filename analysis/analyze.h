@@ -151,6 +151,8 @@ struct analyze_record {
                           deg/s; 0 = the counts are the device's own */
 };
 
+struct noiseid_memo;
+
 /** How to analyze. */
 struct analyze_options {
     unsigned mask; /* terms to fit (ANALYZE_FIT_AUTO: the candidates) */
@@ -182,13 +184,16 @@ struct analyze_options {
     const volatile sig_atomic_t *stop; /* set by a signal: the bootstrap stops, -EINTR */
     bool curve_only;                   /* the curve alone (pts, EDF, bounds): no fit, no bootstrap,
                                           no stationarity, no verdict (a deviation table alone) */
-    double curve_confidence; /* of the curve's bounds curve_lo, curve_hi (--confidence when
-                                given); 0: ANALYZE_CURVE_CONFIDENCE */
-    bool family;             /* ANALYZE_FIT_AUTO of a record at its internal rate whose
-                                filter is not known (a characterization): the model family
-                                (filter M 0..7, a Gauss-Markov term G) is chosen first by
-                                family_choose() (family.h), then the terms within it are
-                                selected with filter_m = the chosen M (filter_m ignored) */
+    double curve_confidence;         /* of the curve's bounds curve_lo, curve_hi (--confidence when
+                                        given); 0: ANALYZE_CURVE_CONFIDENCE */
+    bool family;                     /* ANALYZE_FIT_AUTO of a record at its internal rate whose
+                                        filter is not known (a characterization): the model family
+                                        (filter M 0..7, a Gauss-Markov term G) is chosen first by
+                                        family_choose() (family.h), then the terms within it are
+                                        selected with filter_m = the chosen M (filter_m ignored) */
+    struct noiseid_memo *noise_memo; /* the curve's noise identifications kept here for the
+                                        deviation tables of the same record (noiseid.h), or
+                                        NULL: identified afresh */
 };
 
 /** One term's outcome. */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/noiseid.h"
 #include "core/adis_limits.h"
 #include "core/frame.h"
 #include "core/j1939.h"
@@ -251,11 +252,13 @@ void analyzer_results_free(struct analyzer_results *res)
 
 static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
                      const struct analyzer_options *opt, struct analyzer_results *res,
-                     struct report *rep)
+                     struct report *rep, struct noiseid_memo *memo)
 {
     const struct scene_gyro *g = &sc->gyro[i];
     struct report_gyro *rg = &rep->g[i];
     struct analyze_options ao = options_for(opt, sc, g, (unsigned)i);
+
+    ao.noise_memo = memo;
 
     ao.family_m = rep->family_m;
 
@@ -270,7 +273,8 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
         return;
     }
     int err = analyze_scene_gyro(sc, g, sg, &ao, &res->r[i], res->error[i], sizeof res->error[i]);
-    struct devtable_input in = {.counts = sg->counts, .n = sg->n, .lsb = rg->lsb, .tau0 = rg->tau0};
+    struct devtable_input in = {
+        .counts = sg->counts, .n = sg->n, .lsb = rg->lsb, .tau0 = rg->tau0, .memo = memo};
     if (err != -EBADMSG && !g->profile[0])
         gyro_table(opt, &in, res, i, rep);
     if (err != -EBADMSG && keep_curve(res, i, err, ao.curve_only, rep))
@@ -333,6 +337,7 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
 {
     struct analyze_options ao = options_for(opt, sc, g, 0);
     struct report_gyro *rg = &rep->g[0];
+    struct noiseid_memo memo = {0};
 
     report_head(rep, sc && g ? sc->name : "(none)", opt);
     family_of(sc, g, opt->confidence, rep);
@@ -342,13 +347,20 @@ int analyzer_run_record(const char *name, const struct analyze_record *rec, cons
     rg->name = g ? g->name : name;
     rg->tau0 = rec->tau0;
     rg->lsb = rec->counts ? rec->lsb : 0.0;
+    ao.noise_memo = &memo;
     int err = analyze_record(rec, &ao, g && g->terms ? g->coef : NULL, &res->r[0]);
-    struct devtable_input in = {
-        .counts = rec->counts, .rate = rec->rate, .n = rec->n, .lsb = rec->lsb, .tau0 = rec->tau0};
+    struct devtable_input in = {.counts = rec->counts,
+                                .rate = rec->rate,
+                                .n = rec->n,
+                                .lsb = rec->lsb,
+                                .tau0 = rec->tau0,
+                                .memo = &memo};
     if (opt->phase) {
-        in = (struct devtable_input){.phase = opt->phase, .n = opt->n_phase, .tau0 = rec->tau0};
+        in = (struct devtable_input){
+            .phase = opt->phase, .n = opt->n_phase, .tau0 = rec->tau0, .memo = &memo};
     }
     gyro_table(opt, &in, res, 0, rep);
+    noiseid_memo_free(&memo);
     if (keep_curve(res, 0, err, ao.curve_only, rep)) {
         rep->verdict = VERDICT_NONE;
         return 0;
@@ -375,7 +387,9 @@ int analyzer_run(const struct scene *sc, const struct stream *st,
     rep->ngyros = sc->ngyros;
     family_of(sc, NULL, opt->confidence, rep);
     for (size_t i = 0; i < sc->ngyros; i++) {
-        run_gyro(sc, i, &st->g[i], opt, res, rep);
+        struct noiseid_memo memo = {0};
+        run_gyro(sc, i, &st->g[i], opt, res, rep, &memo);
+        noiseid_memo_free(&memo);
         if (!rep->g[i].ar && !rep->g[i].curve)
             rep->failed = 1;
     }

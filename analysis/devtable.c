@@ -60,7 +60,10 @@ void devtable_noise(const struct devtable_input *in, struct devtable_row *row)
     struct noiseid id = {.method = NOISEID_NONE};
     int err = -ERANGE;
 
-    if (in->counts)
+    if (in->memo)
+        err = noiseid_memo_get(in->memo, in->counts, in->rate, in->phase, in->n, row->m,
+                               d_max(row->kind), &id);
+    else if (in->counts)
         err = noiseid_counts(in->counts, in->n, row->m, d_max(row->kind), &id);
     else if (in->rate)
         err = noiseid_rate(in->rate, in->n, row->m, d_max(row->kind), &id);

@@ -42,14 +42,17 @@
 /* No noise type identified (too few terms): the row's alpha. */
 #define DEVTABLE_NO_ALPHA 99
 
+struct noiseid_memo;
+
 /** One record, in one of three forms. */
 struct devtable_input {
-    const int16_t *counts; /* n exact counts (AVAR_MISSING lost), or NULL and: */
-    const double *rate;    /* n rate samples (NaN lost), or NULL and: */
-    const double *phase;   /* n phase samples (NaN lost) */
-    size_t n;              /* entries of the array given */
-    double lsb;            /* counts: value of one count in the rate unit */
-    double tau0;           /* s */
+    const int16_t *counts;     /* n exact counts (AVAR_MISSING lost), or NULL and: */
+    const double *rate;        /* n rate samples (NaN lost), or NULL and: */
+    const double *phase;       /* n phase samples (NaN lost) */
+    size_t n;                  /* entries of the array given */
+    double lsb;                /* counts: value of one count in the rate unit */
+    double tau0;               /* s */
+    struct noiseid_memo *memo; /* identifications shared with the curve (noiseid.h), or NULL */
 };
 
 /** The grid asked for (as analyze_options: a named grid or an explicit list). */

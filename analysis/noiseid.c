@@ -115,30 +115,47 @@ static int clampi(int v, int lo, int hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-static int id_lag1(double *x, size_t n, int d_max, bool phase, struct noiseid *out)
+/* The lag-1 result with @d differences and final @delta, for difference order @d_max. */
+static void lag1_result(int d, double delta, int d_max, bool phase, struct noiseid *out)
 {
-    detrend(x, n, phase ? 2 : 1);
-    int d = 0;
-    double delta;
-    for (;;) {
-        double r1 = lag1(x, n);
-        if (!isfinite(r1))
-            return -ERANGE;
-        delta = r1 / (1.0 + r1);
-        if (delta < DELTA_STOP || d >= d_max || n < 3)
-            break;
-        for (size_t i = 0; i + 1 < n; i++)
-            x[i] = x[i + 1] - x[i];
-        n--;
-        d++;
-    }
     int add = phase ? 2 : 0;
     out->method = NOISEID_LAG1;
     out->d = d;
     out->stat = delta;
     out->alpha_est = -2.0 * (delta + d) + add;
     out->alpha = clampi((int)-lround(2.0 * delta) - 2 * d + add, 2 - 2 * d_max, 2);
-    return 0;
+}
+
+/*
+ * The lag-1 method for difference orders 1 .. @d_max at once: rc[j], out[j] is the result
+ * with d_max = j + 1 (the series and its differences are the same for every order; an
+ * order stops where it would stop alone). Return: rc[d_max - 1].
+ */
+static int id_lag1(double *x, size_t n, int d_max, bool phase, struct noiseid *out, int *rc)
+{
+    detrend(x, n, phase ? 2 : 1);
+    int d = 0, done = 0; /* orders 1..done are decided */
+    while (done < d_max) {
+        double r1 = lag1(x, n);
+        if (!isfinite(r1)) {
+            for (; done < d_max; done++)
+                rc[done] = -ERANGE;
+            break;
+        }
+        double delta = r1 / (1.0 + r1);
+        for (; done < d_max && (delta < DELTA_STOP || d >= done + 1 || n < 3); done++) {
+            out[done] = out[d_max - 1];
+            lag1_result(d, delta, done + 1, phase, &out[done]);
+            rc[done] = 0;
+        }
+        if (done >= d_max)
+            break;
+        for (size_t i = 0; i + 1 < n; i++)
+            x[i] = x[i + 1] - x[i];
+        n--;
+        d++;
+    }
+    return rc[d_max - 1];
 }
 
 double noiseid_b1_theory(uint64_t n, int mu)
@@ -319,30 +336,51 @@ static int id_b1(const struct src *s, uint64_t m, double *y, size_t n, bool phas
     return best == -2 ? id_rn(s, m, out) : 0;
 }
 
-static int identify(const struct src *s, uint64_t m, int d_max, struct noiseid *out)
+/* Every difference order 1 .. @d_max at @m from one averaging: rc[j], out[j] for order
+ * j + 1 (out[j] reset here). Return: rc[d_max - 1]. */
+static int identify_orders(const struct src *s, uint64_t m, int d_max, struct noiseid *out, int *rc)
 {
     if (!out || m == 0 || d_max < 1 || d_max > 3 || (s->n > 0 && !s->v && !s->c))
         return -EINVAL;
-    *out = (struct noiseid){
-        .alpha = 0, .alpha_est = NAN, .method = NOISEID_NONE, .rn = NAN, .stat = NAN};
+    for (int j = 0; j < d_max; j++)
+        out[j] = (struct noiseid){
+            .alpha = 0, .alpha_est = NAN, .method = NOISEID_NONE, .rn = NAN, .stat = NAN};
     bool phase = s->kind == SRC_PHASE;
     size_t cap = s->n / m + 1;
     double *x = malloc(cap * sizeof *x);
     if (!x)
         return -ENOMEM;
     size_t n = averaged(s, m, x);
-    out->points = n;
-    int rc;
-    if (n >= NOISEID_MIN_LAG1)
-        rc = id_lag1(x, n, d_max, phase, out);
-    else
-        rc = id_b1(s, m, x, n, phase, out);
-    free(x);
-    if (rc != 0) {
-        out->method = NOISEID_NONE;
-        out->alpha_est = NAN;
+    for (int j = 0; j < d_max; j++)
+        out[j].points = n;
+    if (n >= NOISEID_MIN_LAG1) {
+        id_lag1(x, n, d_max, phase, out, rc);
+    } else {
+        rc[0] = id_b1(s, m, x, n, phase, &out[0]);
+        for (int j = 1; j < d_max; j++) {
+            out[j] = out[0];
+            rc[j] = rc[0];
+        }
     }
-    return rc;
+    free(x);
+    for (int j = 0; j < d_max; j++)
+        if (rc[j] != 0) {
+            out[j].method = NOISEID_NONE;
+            out[j].alpha_est = NAN;
+        }
+    return rc[d_max - 1];
+}
+
+static int identify(const struct src *s, uint64_t m, int d_max, struct noiseid *out)
+{
+    struct noiseid all[3];
+    int rc[3];
+    if (!out || d_max < 1 || d_max > 3)
+        return -EINVAL;
+    int err = identify_orders(s, m, d_max, all, rc);
+    if (err != -EINVAL)
+        *out = all[d_max - 1];
+    return err;
 }
 
 int noiseid_rate(const double *y, size_t n, uint64_t m, int d_max, struct noiseid *out)
@@ -361,6 +399,56 @@ int noiseid_phase(const double *x, size_t n, uint64_t m, int d_max, struct noise
 {
     struct src s = {SRC_PHASE, x, NULL, n};
     return identify(&s, m, d_max, out);
+}
+
+int noiseid_memo_get(struct noiseid_memo *memo, const int16_t *c, const double *y, const double *x,
+                     size_t n, uint64_t m, int d_max, struct noiseid *out)
+{
+    const void *data = c ? (const void *)c : y ? (const void *)y : (const void *)x;
+    if (!memo || !out || d_max < 2 || d_max > 3 || !data)
+        return -EINVAL;
+    if (memo->data != data || memo->n != n || memo->phase != (x != NULL && data == x)) {
+        memo->len = 0; /* another record: forget the old one */
+        memo->data = data;
+        memo->n = n;
+        memo->phase = x != NULL && data == x;
+    }
+    for (size_t i = 0; i < memo->len; i++)
+        if (memo->e[i].m == m) {
+            *out = memo->e[i].id[d_max - 2];
+            return memo->e[i].rc[d_max - 2];
+        }
+    struct src s = {c             ? SRC_COUNTS
+                    : memo->phase ? SRC_PHASE
+                                  : SRC_RATE,
+                    c ? NULL : (const double *)data, c, n};
+    struct noiseid all[3];
+    int rc[3];
+    int err = identify_orders(&s, m, 3, all, rc);
+    if (err == -EINVAL || err == -ENOMEM) {
+        *out = all[d_max - 1];
+        return err;
+    }
+    if (memo->len == memo->cap) {
+        size_t cap = memo->cap ? 2 * memo->cap : 32;
+        struct noiseid_memo_entry *e = realloc(memo->e, cap * sizeof *e);
+        if (!e)
+            return -ENOMEM;
+        memo->e = e;
+        memo->cap = cap;
+    }
+    struct noiseid_memo_entry *e = &memo->e[memo->len++];
+    *e = (struct noiseid_memo_entry){m, {rc[1], rc[2]}, {all[1], all[2]}};
+    *out = all[d_max - 1];
+    return rc[d_max - 1];
+}
+
+void noiseid_memo_free(struct noiseid_memo *memo)
+{
+    if (!memo)
+        return;
+    free(memo->e);
+    *memo = (struct noiseid_memo){0};
 }
 
 int noiseid_dmax(enum dev_kind k)

@@ -92,6 +92,40 @@ int noiseid_counts(const int16_t *c, size_t n, uint64_t m, int d_max, struct noi
  */
 int noiseid_phase(const double *x, size_t n, uint64_t m, int d_max, struct noiseid *out);
 
+/** One averaging factor's identification for difference orders 2 and 3. */
+struct noiseid_memo_entry {
+    uint64_t m;
+    int rc[2];            /* d_max 2, 3: the identification's return */
+    struct noiseid id[2]; /* d_max 2, 3 */
+};
+
+/**
+ * A memo of identifications of one record (caller-owned; zero-initialize it, free it with
+ * noiseid_memo_free()): the curve's EDF and the deviation tables ask the same m, and the
+ * difference orders 2 and 3 share the averaged series, so each m is averaged once.
+ */
+struct noiseid_memo {
+    const void *data; /* the record the entries belong to (its array and n) */
+    size_t n;
+    int phase; /* the record is phase data */
+    size_t len, cap;
+    struct noiseid_memo_entry *e;
+};
+
+/**
+ * noiseid_memo_get() - as noiseid_counts() (@c non-NULL), else noiseid_rate() (@y), else
+ * noiseid_phase() (@x), for @d_max 2 or 3, from @memo when it holds @m of this record
+ * (the same array and @n), else identified (both orders in one pass) and remembered.
+ * Another record than the memo's makes it forget the old one. The result is bit for bit
+ * what the direct call gives. Return: as those; -EINVAL also for a NULL @memo or all of
+ * @c, @y, @x NULL, or d_max not 2..3.
+ */
+int noiseid_memo_get(struct noiseid_memo *memo, const int16_t *c, const double *y, const double *x,
+                     size_t n, uint64_t m, int d_max, struct noiseid *out);
+
+/** noiseid_memo_free() - free @memo's entries (@memo zeroed; NULL is a no-op). */
+void noiseid_memo_free(struct noiseid_memo *memo);
+
 /**
  * noiseid_b1_theory() - Barnes' B1(N, mu) for @n (>= 2) frequency averages, ratio of the
  * N-sample variance to the Allan variance for sigma^2(tau) ~ tau^mu (mu -2..3); NaN

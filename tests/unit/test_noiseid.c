@@ -14,6 +14,7 @@
 #include "testutil.h"
 
 #include "analysis/noiseid.h"
+#include "analysis/avar.h"
 
 #include <errno.h>
 #include <math.h>
@@ -248,6 +249,75 @@ static void test_noiseid_edges(void **state)
     assert_string_equal(noiseid_method_name((enum noiseid_method)9), "?");
 }
 
+/* Field by field: @a and @b are the same identification (NaN equal to NaN). */
+static void same_id(const struct noiseid *a, const struct noiseid *b)
+{
+    assert_int_equal(a->alpha, b->alpha);
+    assert_int_equal(a->method, b->method);
+    assert_int_equal(a->d, b->d);
+    assert_int_equal(a->points, b->points);
+    assert_true(memcmp(&a->alpha_est, &b->alpha_est, sizeof a->alpha_est) == 0);
+    assert_true(memcmp(&a->stat, &b->stat, sizeof a->stat) == 0);
+    assert_true(memcmp(&a->rn, &b->rn, sizeof a->rn) == 0);
+}
+
+/* One record's m and orders through the memo: bit for bit the direct calls.
+ * Return: the most differences any of them took. */
+static int memo_check(struct noiseid_memo *mm, const int16_t *c, const double *y, const double *x,
+                      size_t n)
+{
+    static const uint64_t mv[] = {1, 2, 8, 64, 300, 1000, 1500};
+    struct noiseid a, b;
+    int dmost = 0;
+    for (int pass = 0; pass < 2; pass++) /* the second pass from the memo */
+        for (size_t i = 0; i < sizeof mv / sizeof mv[0]; i++)
+            for (int d = 3; d >= 2; d--) {
+                int ra = noiseid_memo_get(mm, c, y, x, n, mv[i], d, &a);
+                int rb = c   ? noiseid_counts(c, n, mv[i], d, &b)
+                         : y ? noiseid_rate(y, n, mv[i], d, &b)
+                             : noiseid_phase(x, n, mv[i], d, &b);
+                assert_int_equal(ra, rb);
+                same_id(&a, &b);
+                dmost = a.d > dmost ? a.d : dmost;
+            }
+    return dmost;
+}
+
+/* noiseid_memo_get() gives what noiseid_counts/rate/phase() give, for orders 2 and 3, on
+ * every noise (random run FM, alpha -4, reaches d = 3), and forgets a record for another. */
+static void test_noiseid_memo_same(void **state)
+{
+    (void)state;
+    enum { N = 4000 };
+    struct noiseid_memo mm = {0};
+    double *y = malloc(N * sizeof *y), *x = malloc((N + 1) * sizeof *x);
+    double *x2 = malloc((N + 2) * sizeof *x2);
+    assert_true(y && x && x2);
+    for (int alpha = -2; alpha <= 2; alpha++) {
+        power_law(alpha, 40u + (unsigned)(alpha + 2), y, N);
+        integrate(y, N, x);
+        integrate(x, N + 1, x2); /* as rate data: alpha - 2 */
+        memo_check(&mm, NULL, y, NULL, N);
+        memo_check(&mm, NULL, NULL, x, N + 1);
+        int dmost = memo_check(&mm, NULL, x2, NULL, N + 2);
+        if (alpha == -2)
+            assert_int_equal(dmost, 3); /* the third difference taken */
+    }
+    int16_t *c = test_random_counts(N, 300, 11);
+    c[77] = AVAR_MISSING;
+    memo_check(&mm, c, NULL, NULL, N);
+    struct noiseid r;
+    assert_int_equal(noiseid_memo_get(&mm, NULL, NULL, NULL, N, 1, 2, &r), -EINVAL);
+    assert_int_equal(noiseid_memo_get(&mm, c, NULL, NULL, N, 1, 1, &r), -EINVAL);
+    assert_int_equal(noiseid_memo_get(NULL, c, NULL, NULL, N, 1, 2, &r), -EINVAL);
+    noiseid_memo_free(&mm);
+    assert_null(mm.e);
+    free(c);
+    free(y);
+    free(x);
+    free(x2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -255,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_noiseid_stable32_phasedat),
         cmocka_unit_test(test_noiseid_counts_and_purity),
         cmocka_unit_test(test_noiseid_edges),
+        cmocka_unit_test(test_noiseid_memo_same),
         cmocka_unit_test(test_noiseid_power_law_share),
     };
     gsl_set_error_handler_off();
