@@ -74,11 +74,12 @@ static size_t averaged(const struct src *s, uint64_t m, double *out)
 }
 
 /* Remove the least-squares polynomial of degree 1 or 2 in t = 0..n-1 (orthogonal basis
- * 1, u, u^2 - (n^2 - 1)/12 with u = t - (n - 1)/2). */
-static void detrend(double *x, size_t n, int deg)
+ * 1, u, u^2 - (n^2 - 1)/12 with u = t - (n - 1)/2). Return: the sum of the result (the
+ * same long double sum lag1() would form: its mean pass fused here). */
+static long double detrend(double *x, size_t n, int deg)
 {
     long double nn = (long double)n, c = (nn * nn - 1.0L) / 12.0L, tb = (nn - 1.0L) / 2.0L;
-    long double s0 = 0, s1 = 0, s2 = 0, q1 = 0, q2 = 0;
+    long double s0 = 0, s1 = 0, s2 = 0, q1 = 0, q2 = 0, sum = 0;
     for (size_t i = 0; i < n; i++) {
         long double u = (long double)i - tb, p2 = u * u - c;
         s0 += x[i];
@@ -91,16 +92,16 @@ static void detrend(double *x, size_t n, int deg)
     for (size_t i = 0; i < n; i++) {
         long double u = (long double)i - tb;
         x[i] = (double)(x[i] - b0 - b1 * u - b2 * (u * u - c));
+        sum += x[i];
     }
+    return sum;
 }
 
-/* Lag-1 autocorrelation about the mean (Riley & Greenhall eq. 2); NaN for a constant. */
-static double lag1(const double *x, size_t n)
+/* Lag-1 autocorrelation about the mean (Riley & Greenhall eq. 2) of @x, whose long double
+ * sum is @sum; NaN for a constant. */
+static double lag1(const double *x, size_t n, long double sum)
 {
-    long double mu = 0, num = 0, den = 0;
-    for (size_t i = 0; i < n; i++)
-        mu += x[i];
-    mu /= (long double)n;
+    long double mu = sum / (long double)n, num = 0, den = 0;
     for (size_t i = 0; i < n; i++) {
         long double a = x[i] - mu;
         den += a * a;
@@ -108,6 +109,17 @@ static double lag1(const double *x, size_t n)
             num += a * (x[i + 1] - mu);
     }
     return den > 0 ? (double)(num / den) : NAN;
+}
+
+/* @x[0..n-2] = the first differences of @x. Return: their long double sum. */
+static long double difference(double *x, size_t n)
+{
+    long double sum = 0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        x[i] = x[i + 1] - x[i];
+        sum += x[i];
+    }
+    return sum;
 }
 
 static int clampi(int v, int lo, int hi)
@@ -133,10 +145,10 @@ static void lag1_result(int d, double delta, int d_max, bool phase, struct noise
  */
 static int id_lag1(double *x, size_t n, int d_max, bool phase, struct noiseid *out, int *rc)
 {
-    detrend(x, n, phase ? 2 : 1);
+    long double sum = detrend(x, n, phase ? 2 : 1);
     int d = 0, done = 0; /* orders 1..done are decided */
     while (done < d_max) {
-        double r1 = lag1(x, n);
+        double r1 = lag1(x, n, sum);
         if (!isfinite(r1)) {
             for (; done < d_max; done++)
                 rc[done] = -ERANGE;
@@ -150,8 +162,7 @@ static int id_lag1(double *x, size_t n, int d_max, bool phase, struct noiseid *o
         }
         if (done >= d_max)
             break;
-        for (size_t i = 0; i + 1 < n; i++)
-            x[i] = x[i + 1] - x[i];
+        sum = difference(x, n);
         n--;
         d++;
     }
