@@ -250,6 +250,20 @@ void analyzer_results_free(struct analyzer_results *res)
         devtable_free(&res->table[i]);
 }
 
+/* A gyro with a rate profile gets no table (its counts hold the commanded rate, which the
+ * tables would measure as noise): said in its warning, @buf. */
+static void table_skipped(const struct analyzer_options *opt, const struct scene_gyro *g, char *buf,
+                          size_t size, struct report_gyro *rg)
+{
+    if (!opt->dev_kinds || !g->profile[0])
+        return;
+    snprintf(buf, size,
+             "no deviation table: gyro %s has a rate profile (%s), which the tables would "
+             "measure as noise (they are of the record as recorded)",
+             g->name, g->profile);
+    rg->warning = buf;
+}
+
 static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro *sg,
                      const struct analyzer_options *opt, struct analyzer_results *res,
                      struct report *rep, struct noiseid_memo *memo)
@@ -277,6 +291,8 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
         .counts = sg->counts, .n = sg->n, .lsb = rg->lsb, .tau0 = rg->tau0, .memo = memo};
     if (err != -EBADMSG && !g->profile[0])
         gyro_table(opt, &in, res, i, rep);
+    else if (err != -EBADMSG)
+        table_skipped(opt, g, res->warning[i], sizeof res->warning[i], rg);
     if (err != -EBADMSG && keep_curve(res, i, err, ao.curve_only, rep))
         return;
     if (err == -EBADMSG) {
@@ -291,7 +307,7 @@ static void run_gyro(const struct scene *sc, size_t i, const struct stream_gyro 
         return;
     }
     rg->ar = &res->r[i];
-    if (saturation_text(g, sg, 0, res->warning[i], sizeof res->warning[i]))
+    if (!rg->warning && saturation_text(g, sg, 0, res->warning[i], sizeof res->warning[i]))
         rg->warning = res->warning[i];
 }
 

@@ -4,7 +4,8 @@
 # tests/data/expected_values.csv, and the command-line cases of issue 14: a tau list over
 # 128 values, a lone .5, the decade grid 1-2-4, a 2-sample record, --confidence on the
 # bounds, --input angle equal to the rate, a failed coefficient fit that keeps the curve,
-# and a tau's interval independent of the other tau asked for. Host only, no bus; ~5 s.
+# a tau's interval independent of the other tau asked for, and a gyro with a rate
+# profile (no table: a warning). Host only, no bus; ~5 s.
 #
 # Tolerances: a deviation agrees with a published value within one unit of its last
 # printed digit (plus 1e-12 relative for the decimal-binary conversions): the sources
@@ -211,5 +212,15 @@ check "a failed coefficient fit: said" grep -q "coefficient fit failed" "$T_DIR/
   --avar-out "$T_DIR/from64.csv" -q 2>/dev/null
 check "a tau's EDF does not depend on the other tau asked for (m = 128: octave list vs from m = 64)" \
   [ "$(grep ',128,' "$T_DIR/oct.csv" | cut -d, -f7-9)" = "$(grep ',128,' "$T_DIR/from64.csv" | cut -d, -f7-9)" ]
+
+# A scene gyro with a rate profile: its counts hold the commanded rate, so no table, said.
+printf '[scene]\nrate = 100 Hz\nduration = 10 s\n[gyro X]\nprofile = steps 0 deg/s 2 s, 10 deg/s 3 s\nN = 0.05 deg/sqrt(s)\n' \
+  >"$T_DIR/prof.ini"
+"${GB_BIN:-bin}/gyro-sim" "$T_DIR/prof.ini" --out "$T_DIR/prof.log" --quiet
+"$A" --scene "$T_DIR/prof.ini" --log "$T_DIR/prof.log" --deviation adev --dev-out "$T_DIR/prof.csv" \
+  -q 2>"$T_DIR/prof.err"
+check "a gyro with a rate profile: no table rows" [ "$(tail -n +2 "$T_DIR/prof.csv" | wc -l)" -eq 0 ]
+check "a gyro with a rate profile: a warning naming the gyro and why" \
+  grep -q "gyro X: warning: no deviation table: gyro X has a rate profile" "$T_DIR/prof.err"
 
 summary test_devtable
