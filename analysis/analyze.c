@@ -16,6 +16,7 @@
 #include "analysis/edf.h"
 #include "analysis/gof.h"
 #include "analysis/model.h"
+#include "analysis/staircase.h"
 #include "analysis/select.h"
 #include "analysis/slope.h"
 
@@ -153,6 +154,19 @@ static bool outside_interval(const struct analyze_term *t)
     return t->has_injected && !(t->estimate >= t->lo - slack && t->estimate <= t->hi + slack);
 }
 
+/* A pass or fail of a term that the sub-LSB staircase decides (staircase.h): inconclusive. */
+static void judge_staircase(const struct analyze_result *res, const struct analyze_record *r, int t,
+                            struct analyze_term *at)
+{
+    double lsb = r->device_lsb > r->lsb ? r->device_lsb : r->lsb;
+    if ((at->verdict == VERDICT_PASS || at->verdict == VERDICT_FAIL) &&
+        staircase_term((enum term)t, res->fit.coef, res->mask, res->floor_mask, res->pts, res->npts,
+                       lsb, r->tau0)) {
+        at->verdict = VERDICT_INCONCLUSIVE;
+        at->staircase = true;
+    }
+}
+
 static void judge(struct analyze_result *res, const double *injected,
                   const struct analyze_record *r, const struct analyze_options *opt)
 {
@@ -169,6 +183,7 @@ static void judge(struct analyze_result *res, const double *injected,
             at->effective = t == TERM_N ? effective_n(res, r, opt, injected[t]) : injected[t];
         }
         at->verdict = outside_interval(at) ? VERDICT_INCONCLUSIVE : term_verdict(at);
+        judge_staircase(res, r, t, at);
         at->record_needed_s = record_needed(at, r);
         any = any || at->has_injected;
         any_fail = any_fail || at->verdict == VERDICT_FAIL;

@@ -189,6 +189,8 @@ struct analyze_term {
     enum verdict verdict;
     bool misfit;            /* inconclusive because the gyro's model misfits (gof.misfit)
                                where it would have passed */
+    bool staircase;         /* inconclusive where it would have passed or failed: a sub-LSB
+                               staircase (staircase.h, reason "sub-LSB staircase") */
     double record_needed_s; /* unidentifiable terms: the record length that would bring
                                hi/lo to the ratio, assuming the log-width of the interval
                                shrinks as 1/sqrt(length) (a rule of thumb, exact for N and

@@ -127,12 +127,16 @@ static void failure_message(char *msg, size_t sz, const struct subject *sj,
                  "Sidak m = %u) [%.4g, %.4g]: effective truth %.4g %s (injected %.4g) outside it",
                  name, at->estimate, unit, conf, at->lo, at->hi, unit, level, r->family_m, at->vlo,
                  at->vhi, at->effective, unit, at->injected);
-    else if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
+    else if (at->verdict == VERDICT_INCONCLUSIVE && (at->staircase || at->misfit))
         snprintf(msg, sz,
-                 "%s inconclusive: model misfit (the gyro's fit does not describe the record, "
-                 "fit.*.p): estimate %.4g %s, %.0f %% interval [%.4g, %.4g] %s (effective "
-                 "truth %.4g)",
-                 name, at->estimate, unit, conf, at->lo, at->hi, unit, at->effective);
+                 "%s inconclusive: %s: estimate %.4g %s, %.0f %% interval [%.4g, %.4g] %s "
+                 "(effective truth %.4g)",
+                 name,
+                 at->staircase ? "sub-LSB staircase (the term moves less than an LSB beside "
+                                 "another input, staircase.h)"
+                               : "model misfit (the gyro's fit does not describe the record, "
+                                 "fit.*.p)",
+                 at->estimate, unit, conf, at->lo, at->hi, unit, at->effective);
     else if (at->verdict == VERDICT_INCONCLUSIVE)
         snprintf(msg, sz,
                  "%s inconclusive: estimate %.4g %s outside its own %.0f %% interval [%.4g, %.4g] "

@@ -73,7 +73,12 @@ static void text_term_row(FILE *f, const char *name, const char *unit,
                 ci, verdict_name(at->verdict), unit);
     if (at->verdict == VERDICT_UNIDENTIFIABLE)
         text_unidentifiable(f, name, at);
-    if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
+    if (at->verdict == VERDICT_INCONCLUSIVE && at->staircase)
+        fprintf(f,
+                "       %s: moves less than an LSB beside another input: the rounding's "
+                "staircase decides it (inconclusive: sub-LSB staircase)\n",
+                name);
+    else if (at->verdict == VERDICT_INCONCLUSIVE && at->misfit)
         fprintf(f, "       %s: would pass, but the model misfits the record (inconclusive)\n",
                 name);
     else if (at->verdict == VERDICT_INCONCLUSIVE)
@@ -390,9 +395,10 @@ static json_t *json_term(enum term t, const struct analyze_term *at)
             : json_null());
     json_object_set_new(o, "record_needed_s", real_or_null(at->record_needed_s));
     if (at->verdict == VERDICT_INCONCLUSIVE)
-        json_object_set_new(
-            o, "reason",
-            json_string(at->misfit ? "model misfit" : "estimate outside its own interval"));
+        json_object_set_new(o, "reason",
+                            json_string(at->staircase ? "sub-LSB staircase"
+                                        : at->misfit  ? "model misfit"
+                                                      : "estimate outside its own interval"));
     return o;
 }
 

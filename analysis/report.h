@@ -42,7 +42,8 @@
  *                     "tradeoff": null | {"with": "B", "corr": -0.61} (K/B/R: why the term
  *                     is unidentifiable, analyze.h),
  *                     "record_needed_s": null | 3600,
- *                     "reason": "estimate outside its own interval" | "model misfit"
+ *                     "reason": "estimate outside its own interval" | "model misfit" |
+ *                               "sub-LSB staircase" (staircase.h)
  *                               (inconclusive only),
  *                     "typical": null | {"value": 0.056, "source": "..."}}, ...,
  *               "G": {... as N, "tc": {"unit": "s", "injected", "effective", "estimate",

@@ -86,6 +86,7 @@ if [ "$unit_only" -eq 0 ]; then
   run_script autofit tests/integration/test_autofit.sh
   run_script familywise tests/integration/test_familywise.sh
   run_script map tests/integration/test_map.sh
+  run_script staircase tests/integration/test_staircase.sh
   run_script misfit tests/integration/test_misfit.sh
   run_script family tests/integration/test_family.sh
   run_script dbc tests/integration/test_dbc.sh
