@@ -70,7 +70,19 @@
  *                   a record would; or the term trades off with another (below)
  *   pass            the effective truth lies in [vlo, vhi]
  *   fail            otherwise
- *   inconclusive    the estimate lies outside its own interval (above)
+ *   inconclusive    the estimate lies outside its own interval (above); or the sub-LSB
+ *                   staircase decides it (analyze_term.staircase, reason "sub-LSB
+ *                   staircase", staircase.h): a K, B or R that moves less than 0.5 LSB at
+ *                   every tau of the fit (its own deviation sqrt(c^2 basis(m)), from its
+ *                   estimate), beside another of K, B, R in the fit, in a record whose white
+ *                   noise beyond the rounding (fitted N, Q) is below 0.5 LSB per sample. The
+ *                   rounding of such an input is a staircase whose flicker-shaped excess the
+ *                   fit takes for B: B 0.02 beside K, B 0.016 beside R (0.18, 0.145 LSB, 30 s,
+ *                   no N) had c^2 +15 to +31 % and failed in 10-15 of 50 runs; now 0-1
+ *                   (gyro-bench map, docs/calibration-map.md). A pass or fail becomes
+ *                   inconclusive; the interval is unchanged (its coverage too). B alone is
+ *                   not flagged (its staircase is its own, the replicas' too: B 0.01 over
+ *                   120 s, 0.09 LSB, covers 48/50 with bias +3.8 %).
  * K/B/R trade-off: K, B and R share the long-tau end of the curve. When one of them is
  * not pinned down by its own interval (lo = 0, hi = inf or hi / lo over the ratio) and
  * another's bootstrap replicas correlate with it (|r| >= ANALYZE_TRADEOFF_CORR and

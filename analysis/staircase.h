@@ -50,7 +50,8 @@ double staircase_move_lsb(enum term t, const double coef[TERM_COUNT], const stru
  * @floor_mask aside) is the staircase's (above): the record not dithered, @t moving less
  * than STAIRCASE_MOVE_LSB, and another of K, B, R in the fit (whatever its estimate: the
  * staircase is then not @t's own; a K at 0.01 deg/s/sqrt(s) over 30 s is often fitted as 0
- * beside B, whose estimate then holds the staircase). False for other terms, lsb <= 0 or a bad tau0.
+ * beside B, whose estimate then holds the staircase). False for other terms, lsb <= 0 or a bad
+ * tau0.
  */
 bool staircase_term(enum term t, const double coef[TERM_COUNT], unsigned mask, unsigned floor_mask,
                     const struct avar_point *pts, size_t npts, double lsb, double tau0);
