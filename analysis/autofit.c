@@ -12,6 +12,7 @@
 
 #include <gsl/gsl_sort.h>
 
+#include "analysis/ramp.h"
 #include "analysis/select.h"
 
 struct autofit_ctx {
@@ -20,12 +21,35 @@ struct autofit_ctx {
     struct bootstrap_setup boot;
     struct avar_point *rp; /* a replica's curve, boot.nm points */
     unsigned floor;        /* B_q after a staircase drop: fitted, simulated as 0, untested */
+    /* the rounded ramp (autofit.h, "The rounded ramp"; ramp.h): each curve's sawtooth, the
+     * record's and the current replica's (NULL: none), subtracted in the fits with R */
+    bool saw_on;
+    const double *saw_rec, *saw_rep;
+    double *saw_buf, *work;
+    int16_t *rep_counts;
+    struct avar_point *tmp;
+    uint64_t *mb;
 };
+
+/* @pts less the sawtooth @saw (each point kept above 1e-6 of itself: the fit's weights
+ * need a positive AVAR) into cx->tmp. */
+static const struct avar_point *less_saw(struct autofit_ctx *cx, const struct avar_point *pts,
+                                         size_t n, const double *saw)
+{
+    for (size_t i = 0; i < n; i++) {
+        cx->tmp[i] = pts[i];
+        cx->tmp[i].avar = fmax(pts[i].avar - saw[i], 1e-6 * pts[i].avar);
+    }
+    return cx->tmp;
+}
 
 static int fit_mask(struct autofit_ctx *cx, const struct avar_point *pts, size_t n, unsigned mask,
                     struct fit_result *r)
 {
+    const double *saw = pts == cx->rp ? cx->saw_rep : cx->saw_rec;
     cx->opt.mask = mask;
+    if (saw && (mask & TERM_BIT(TERM_R)))
+        pts = less_saw(cx, pts, n, saw);
     return fit_nnls(pts, n, cx->s->tau0, &cx->opt, r);
 }
 
@@ -44,7 +68,18 @@ static int null_curve(struct autofit_ctx *cx, unsigned mask, const double *coef,
     unsigned fl = mask != TERM_BIT(TERM_N) ? cx->s->forced & TERM_BIT(TERM_N) : 0u;
     cx->boot.floor_mask = (cx->s->boot.floor_mask | stair | fl) & mask;
     cx->boot.seed = cx->s->boot.seed ^ (0xA5A5F17Eull * (salt + 1u));
-    return bootstrap_curve(&cx->boot, coef, rep, cx->rp);
+    int err = bootstrap_curve(&cx->boot, coef, rep, cx->rp);
+    cx->saw_rep = NULL;
+    if (!err && cx->saw_on) { /* the replica is tested for a ramp as the record is */
+        struct ramp_line l;
+        const struct bootstrap_setup *b = &cx->s->boot;
+        err = ramp_fit(cx->rep_counts, b->n, &l);
+        if (!err && l.rounded)
+            err = ramp_excess(&l, b->pattern, b->n, b->lsb, cx->s->tau0, cx->s->base.est, b->m,
+                              b->nm, cx->work, cx->saw_buf);
+        cx->saw_rep = !err && l.rounded ? cx->saw_buf : NULL;
+    }
+    return err;
 }
 
 /* The Monte Carlo test of dropping the terms @drop from @mask (fit @full): the replicas
@@ -180,15 +215,62 @@ static int drop_bounds(struct autofit_ctx *cx, struct autofit_out *out)
     return 0;
 }
 
+/* The rounded ramp (autofit.h): on when the record is counts of a plain device (no
+ * filter, reads or re-quantization) with R a candidate, and its own sawtooth when its
+ * counts are a rounded ramp (ramp.h). Return: 0, -ENOMEM, the errors of ramp.h. */
+static int saw_setup(struct autofit_ctx *cx, double **saw_rec)
+{
+    const struct autofit_setup *s = cx->s;
+    const struct bootstrap_setup *b = &s->boot;
+    struct ramp_line l;
+    *saw_rec = NULL;
+    cx->saw_on = b->pattern && b->lsb > 0.0 && !(b->device_lsb > 0.0) && !b->fit.filter_m &&
+                 !b->fit.decim && (s->base.mask & TERM_BIT(TERM_R));
+    if (!cx->saw_on)
+        return 0;
+    size_t nm = s->n > b->nm ? s->n : b->nm;
+    cx->saw_buf = malloc(b->nm * sizeof *cx->saw_buf);
+    cx->work = malloc(b->n * sizeof *cx->work);
+    cx->rep_counts = malloc(b->n * sizeof *cx->rep_counts);
+    cx->tmp = malloc(nm * sizeof *cx->tmp);
+    cx->mb = malloc(s->n * sizeof *cx->mb);
+    *saw_rec = malloc(s->n * sizeof **saw_rec);
+    if (!cx->saw_buf || !cx->work || !cx->rep_counts || !cx->tmp || !cx->mb || !*saw_rec)
+        return -ENOMEM;
+    cx->boot.curve_counts = cx->rep_counts;
+    int err = ramp_fit(b->pattern, b->n, &l);
+    for (size_t i = 0; !err && i < s->n; i++)
+        cx->mb[i] = s->pts[i].m;
+    if (!err && l.rounded)
+        err = ramp_excess(&l, b->pattern, b->n, b->lsb, s->tau0, s->base.est, cx->mb, s->n,
+                          cx->work, *saw_rec);
+    cx->saw_rec = !err && l.rounded ? *saw_rec : NULL;
+    return err;
+}
+
+static void saw_free(struct autofit_ctx *cx, double *saw_rec)
+{
+    free(cx->saw_buf);
+    free(cx->work);
+    free(cx->rep_counts);
+    free(cx->tmp);
+    free(cx->mb);
+    free(saw_rec);
+}
+
 int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
 {
     if (out)
         memset(out, 0, sizeof *out);
     if (!s || !out || !s->pts || s->base.mask == 0 || !(s->pre_alpha > 0.0 && s->pre_alpha < 1.0))
         return -EINVAL;
-    struct autofit_ctx cx = {s, s->base, s->boot, malloc(s->boot.nm * sizeof *cx.rp), 0u};
+    struct autofit_ctx cx = {.s = s, .opt = s->base, .boot = s->boot};
+    cx.rp = malloc(s->boot.nm * sizeof *cx.rp);
     unsigned mask = 0;
-    int err = cx.rp ? select_terms(s->pts, s->n, s->tau0, &s->base, s->pre_alpha, &mask, &out->fit)
+    double *saw_rec;
+    int err = saw_setup(&cx, &saw_rec);
+    if (!err)
+        err = cx.rp ? select_terms(s->pts, s->n, s->tau0, &s->base, s->pre_alpha, &mask, &out->fit)
                     : -ENOMEM;
     cx.boot.method = BOOTSTRAP_NNLS;
     if (!err && (mask | s->forced) != mask) {
@@ -223,6 +305,7 @@ int autofit_select(const struct autofit_setup *s, struct autofit_out *out)
     out->dropped = s->base.mask & ~mask;
     if (!err && out->dropped)
         err = drop_bounds(&cx, out);
+    saw_free(&cx, saw_rec);
     free(cx.rp);
     return err;
 }

@@ -55,6 +55,26 @@
  * sub-LSB N, large N (2 min) and B + R (33 min) unchanged; the dithered records take the
  * old path (N + K, N + B 33 min: identical over 20 seeds).
  *
+ * The rounded ramp (ramp.h). A rate ramp rounded to counts is a staircase: the ramp plus
+ * a deterministic sawtooth whose AVAR below half its period P = lsb / R is lsb R tau / 3,
+ * K-shaped (K_saw^2 = lsb R). Measured cause of the calibration map's R cells keeping K
+ * in 50/50 runs (R0.01-120s, one record through gyro-analyze --fit auto, by instrumenting
+ * keep_set): the record's fit of {N, K, R} has K = 0.0267 = sqrt(lsb R) and R = 0.0057;
+ * the null of K's test, {N, R}, fits R = 0.144 (R^2 tau^2 / 2 must reach the sawtooth's
+ * line), and its replicas, ramps of 0.144 rounded, give dchi2(K) 3532 against the record's
+ * 4015: K kept. So when R is a candidate and the record is counts of a plain device (no
+ * filter, reads, re-quantization), every curve whose counts are a rounded ramp (the
+ * record's by ramp_fit() on them; each replica's on its own counts, bootstrap_setup.
+ * curve_counts, so record and replicas are judged alike) is fitted, in every fit with R,
+ * less its own sawtooth (ramp_excess(): exact expected excess on the curve's estimator,
+ * grid and gaps, dithered by the white the curve's scatter shows); the fits without R see
+ * the curve as it is (the sawtooth is part of R's shape). The criterion is the record's:
+ * its residual about its line must be the rounding plus white scatter, which a random
+ * walk (K cells) or white noise far above an LSB (dither: excess 0) does not change.
+ * Measured (the record above): K's dchi2 2e-8 (dropped at the first replica), R 0.0100023
+ * (the ramp's slope; out.fit is this fit). Map cells, 30 runs (gyro-bench map, FILE.grid
+ * --workers 1; docs/calibration-map.md): R0.01-120s K kept 100 -> 0 %.
+ *
  * Bound of a dropped candidate d: with S the final set, c_obs = d's coefficient in the fit
  * of S + {d} to the record (0 when NNLS sets it to 0), and c*_d the same coefficient in
  * the fits of S + {d} to AUTOFIT_REPS replicas of the fit of S (where d is 0), the bound

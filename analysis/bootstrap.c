@@ -546,6 +546,8 @@ int bootstrap_curve(const struct bootstrap_setup *s, const double coef[TERM_COUN
         g = noise_create(&np, s->seed, rep);
         err = g ? replica_avar(s, g, c, rate, blk, pts) : -errno;
     }
+    if (!err && c && s->curve_counts)
+        memcpy(s->curve_counts, c, s->n * sizeof *c);
     noise_destroy(g);
     free(blk);
     free(rate);

@@ -71,17 +71,20 @@ struct bootstrap_setup {
     double verdict_confidence; /* of the second, verdict interval (bootstrap_out.vlo, vhi):
                                   [confidence, 1); 0: confidence */
     uint64_t seed;
-    double gm_tc_s;      /* G in fit.mask: the fitted Tc the replicas simulate (each
-                            replica re-estimates it when fit.shape.gm_tc_s is 0);
-                            V's frequency is fit.shape.vib_hz */
-    unsigned floor_mask; /* terms of fit.mask that are the device floor's nuisance (N, B;
-                            analyze.h): N simulated as the white noise beyond the rounding
-                            only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
-                            replica's own rounding makes the staircase) */
-    double *rep_chi2;    /* caller-owned, reps long, or NULL: each fitted replica's
-                            goodness-of-fit statistic gof_chi2() (gof.h) of its own fit,
-                            in the order of the replicas that fitted (bootstrap_out.
-                            replicas of them are set) */
+    double gm_tc_s;        /* G in fit.mask: the fitted Tc the replicas simulate (each
+                              replica re-estimates it when fit.shape.gm_tc_s is 0);
+                              V's frequency is fit.shape.vib_hz */
+    unsigned floor_mask;   /* terms of fit.mask that are the device floor's nuisance (N, B;
+                              analyze.h): N simulated as the white noise beyond the rounding
+                              only, sqrt(max(N_hat^2 - lsb^2 tau0 / 12, 0)); B as 0 (the
+                              replica's own rounding makes the staircase) */
+    int16_t *curve_counts; /* caller-owned, n long, or NULL: bootstrap_curve() of a counts
+                              record copies its replica's counts there (ramp.h's test of
+                              the replica as of the record, autofit.h) */
+    double *rep_chi2;      /* caller-owned, reps long, or NULL: each fitted replica's
+                              goodness-of-fit statistic gof_chi2() (gof.h) of its own fit,
+                              in the order of the replicas that fitted (bootstrap_out.
+                              replicas of them are set) */
     const volatile sig_atomic_t *stop; /* non-NULL and set (a signal): stop before the
                                           next replica, -EINTR (gyro-analyze's SIGINT) */
 };
