@@ -73,7 +73,8 @@
  * walk (K cells) or white noise far above an LSB (dither: excess 0) does not change.
  * Measured (the record above): K's dchi2 2e-8 (dropped at the first replica), R 0.0100023
  * (the ramp's slope; out.fit is this fit). Map cells, 30 runs (gyro-bench map, FILE.grid
- * --workers 1; docs/calibration-map.md): R0.01-120s K kept 100 -> 0 %.
+ * --workers 1; docs/calibration-map.md): R0.01-120s K kept 100 -> 0 % (30 runs), R1-30s
+ * 100 -> 0 % (10 runs, B and Q 0 %); R0.001-480s (6.5 periods) still {N, K} in its first run: open.
  *
  * Bound of a dropped candidate d: with S the final set, c_obs = d's coefficient in the fit
  * of S + {d} to the record (0 when NNLS sets it to 0), and c*_d the same coefficient in
