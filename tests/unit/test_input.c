@@ -79,7 +79,8 @@ static void test_input_parse_unit_and_format(void **state)
         const char *s;
         enum input_unit u;
     } units[] = {{"deg/s", INPUT_DEG_S}, {"dps", INPUT_DEG_S}, {"rad/s", INPUT_RAD_S},
-                 {"deg/h", INPUT_DEG_H}, {"LSB", INPUT_LSB},   {"lsb", INPUT_LSB}};
+                 {"deg/h", INPUT_DEG_H}, {"LSB", INPUT_LSB},   {"lsb", INPUT_LSB},
+                 {"1", INPUT_ONE}};
     static const char *const formats[] = {"csv", "s16", "s32", "f32", "f64"};
     static const char *const bad[] = {"", "deg", "Deg/s", "deg/s ", "rad", "LSBs", "CSV", "u16"};
     enum input_unit u = INPUT_DEG_H;
@@ -107,7 +108,8 @@ static void test_input_parse_unit_and_format(void **state)
     assert_int_equal(input_parse_format(NULL, &f), -EINVAL);
     assert_string_equal(input_unit_name(INPUT_DEG_H), "deg/h");
     assert_string_equal(input_unit_name(INPUT_LSB), "LSB");
-    assert_null(input_unit_name((enum input_unit)4));
+    assert_string_equal(input_unit_name(INPUT_ONE), "1"); /* dimensionless (--unit 1) */
+    assert_null(input_unit_name((enum input_unit)5));
     assert_null(input_format_name((enum input_format)5));
 }
 
