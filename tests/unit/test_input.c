@@ -475,22 +475,23 @@ static void test_input_bad_options(void **state)
         struct input_options o;
         const char *word;
     } bad[] = {
-        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
-        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit LSB"},
-        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "lsb_dps"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL, NULL, NULL, 0.0, 0.0},
+        {{INPUT_CSV, INPUT_LSB, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, -0.1, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "unit LSB"},
+        {{INPUT_S16, INPUT_LSB, NAN, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "unit LSB"},
+        {{INPUT_CSV, INPUT_LSB, 1e101, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "unit LSB"},
+        {{INPUT_CSV, INPUT_DEG_S, -1.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, INFINITY, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "lsb_dps"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, INPUT_COLUMN_MAX + 1, 0, NULL, NULL, NULL, 0.0, 0.0, false},
          "column"},
-        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL, NULL, NULL, 0.0, 0.0}, "CSV"},
-        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "format"},
-        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0}, "unit"},
-        {{INPUT_S16, INPUT_DEG_S, 0.0, 0, 0, NULL, "rate", NULL, 0.0, 0.0}, "CSV"},
-        {{INPUT_F32, INPUT_DEG_S, 0.0, 0, 0, NULL, NULL, "t", 0.0, 0.0}, "CSV"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, -1.0, 0.0}, "rate_hz"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, NAN, 0.0}, "rate_hz"},
-        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, -1.0}, "max_dps"},
+        {{INPUT_F64, INPUT_DEG_S, 0.0, 2, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "CSV"},
+        {{(enum input_format)9, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false},
+         "format"},
+        {{INPUT_CSV, (enum input_unit)9, 0.0, 1, 0, NULL, NULL, NULL, 0.0, 0.0, false}, "unit"},
+        {{INPUT_S16, INPUT_DEG_S, 0.0, 0, 0, NULL, "rate", NULL, 0.0, 0.0, false}, "CSV"},
+        {{INPUT_F32, INPUT_DEG_S, 0.0, 0, 0, NULL, NULL, "t", 0.0, 0.0, false}, "CSV"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, -1.0, 0.0, false}, "rate_hz"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, NAN, 0.0, false}, "rate_hz"},
+        {{INPUT_CSV, INPUT_DEG_S, 0.0, 1, 0, NULL, NULL, NULL, 0.0, -1.0, false}, "max_dps"},
     };
     struct input_record rec;
     char err[INPUT_ERR_MAX];
