@@ -491,6 +491,19 @@ static inline bool plain_rate(const struct input_reader *rd, double y)
  * an absurd value, a count beyond the 14-bit range, a fraction with unit LSB), which the
  * per-sample path then takes, and at the bound. The values are the same doubles.
  */
+/* The format guess (rawguess.h) sees every sample the fast loop stores, as raw_sample()'s. */
+static void raw_guess_feed(struct input_reader *rd, const unsigned char *p, size_t count)
+{
+    enum input_format fmt = rd->opt->format;
+    size_t size = sample_size(fmt);
+
+    for (size_t j = 0; j < count; j++)
+        if (fmt == INPUT_S16)
+            rawguess_feed_s16(&rd->guess, p + j * size);
+        else if (fmt == INPUT_F64)
+            rawguess_feed_f64(&rd->guess, p + j * size);
+}
+
 static size_t raw_fast(struct input_reader *rd, const unsigned char *p, size_t count)
 {
     enum input_format fmt = rd->opt->format;
@@ -519,6 +532,7 @@ static size_t raw_fast(struct input_reader *rd, const unsigned char *p, size_t c
         }
     }
     rd->rec->n += i;
+    raw_guess_feed(rd, p, i);
     return i;
 }
 
